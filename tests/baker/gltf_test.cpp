@@ -13,6 +13,7 @@
 #include "ctex/bake/error.h"
 #include "ctex/bake/gltf.h"
 #include "gltf_test_model.h"
+#include "test_images.h"
 
 namespace ctex::bake {
 namespace {
@@ -20,17 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::GltfBuilder;
 using testing::TwoBoneModel;
-
-std::string TempDir(const std::string& name) {
-  const fs::path dir = fs::path(CTEX_TEST_TMP) / ("gltf_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-void WriteFile(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-}
 
 // Expects `f` to throw Error whose message contains every one of `parts`.
 template <typename F>
@@ -255,9 +245,9 @@ TEST(GltfLoad, GltfWithExternalBufferAndMatrixNodeLoads) {
   GltfBuilder b;
   const int pos = b.Floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);
   const int col = b.Floats({1, 0, 0, 0, 1, 0, 0, 0, 1}, "VEC3", 3);
-  const std::string dir = TempDir("external");
-  WriteFile(dir + "/mesh.bin", b.bin());
-  WriteFile(dir + "/mesh.gltf",
+  const std::string dir = test::ScratchDir("gltf_test_external");
+  test::WriteBytes(dir + "/mesh.bin", b.bin());
+  test::WriteBytes(dir + "/mesh.gltf",
             b.Json("\"nodes\":[{\"mesh\":0,\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,3,0,1]}],"
                    "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" +
                        std::to_string(pos) + ",\"COLOR_0\":" + std::to_string(col) + "}}]}]",
@@ -293,8 +283,8 @@ TEST(GltfErrors, NotGltfAtAll) {
 TEST(GltfErrors, MissingBufferFile) {
   GltfBuilder b;
   const int pos = b.Floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);
-  const std::string dir = TempDir("missing");
-  WriteFile(dir + "/lonely.gltf",
+  const std::string dir = test::ScratchDir("gltf_test_missing");
+  test::WriteBytes(dir + "/lonely.gltf",
             b.Json("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" +
                        std::to_string(pos) + "}}]}],\"nodes\":[{\"mesh\":0}]",
                    "missing.bin"));

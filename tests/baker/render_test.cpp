@@ -12,6 +12,7 @@
 #include "ctex/bake/frameset.h"
 #include "ctex/bake/render.h"
 #include "gltf_test_model.h"
+#include "test_images.h"
 
 namespace ctex::bake {
 namespace {
@@ -19,17 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::GltfBuilder;
 using testing::TwoBoneModel;
-
-std::string TempDir(const std::string& name) {
-  const fs::path dir = fs::path(CTEX_TEST_TMP) / ("render_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-void WriteFile(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-}
 
 RenderOptions FrontView(int size) {
   RenderOptions o;
@@ -119,7 +109,7 @@ TEST(RenderFraming, OneCameraFromTheAnimatedBoundsOfTheSelectedClips) {
 }
 
 TEST(RenderColour, FactorTimesTextureTimesVertexColour) {
-  const std::string dir = TempDir("colour");
+  const std::string dir = test::ScratchDir("render_test_colour");
   RgbaImage texture(2, 1);
   const std::uint8_t texels[8] = {255, 0, 0, 255, 0, 255, 0, 255};  // red | green
   std::copy(texels, texels + 8, texture.pixels.begin());
@@ -130,8 +120,8 @@ TEST(RenderColour, FactorTimesTextureTimesVertexColour) {
   const int uv = b.Floats({0, 1, 1, 1, 1, 0, 0, 0}, "VEC2", 2);
   const int col = b.Floats({1, 0.5f, 1, 1, 1, 0.5f, 1, 1, 1, 0.5f, 1, 1, 1, 0.5f, 1, 1}, "VEC4", 4);
   const int idx = b.UShorts({0, 1, 2, 0, 2, 3}, "SCALAR", 1);
-  WriteFile(dir + "/mesh.bin", b.bin());
-  WriteFile(
+  test::WriteBytes(dir + "/mesh.bin", b.bin());
+  test::WriteBytes(
       dir + "/quad.gltf",
       b.Json("\"nodes\":[{\"mesh\":0}],\"images\":[{\"uri\":\"tex.png\"}],"
              "\"samplers\":[{\"magFilter\":9728}],"
@@ -216,10 +206,10 @@ TEST(RenderShading, OutlinesAndBands) {
 }
 
 TEST(RenderFolders, ClipFoldersReadBackAsOneClipPerAnimation) {
-  const std::string dir = TempDir("folders");
-  WriteFile(dir + "/two_bone.glb", TwoBoneModel());
+  const std::string dir = test::ScratchDir("render_test_folders");
+  test::WriteBytes(dir + "/two_bone.glb", TwoBoneModel());
   fs::create_directories(dir + "/frames/01_Bend");
-  WriteFile(dir + "/frames/01_Bend/Bend_99.png", "stale");
+  test::WriteBytes(dir + "/frames/01_Bend/Bend_99.png", "stale");
   RenderOptions o;
   o.width = o.height = 48;
   o.supersample = 2;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "ctex/bake/image.h"
@@ -18,6 +19,12 @@ inline std::string ScratchDir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
+}
+
+/// Writes `bytes` to `path`, creating its folder first.
+inline void WriteBytes(const std::string& path, const std::string& bytes) {
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  std::ofstream(path, std::ios::binary) << bytes;
 }
 
 /// A disc of radius `r` centred at (cx, cy) (source-pixel coordinates, pixel centres at +0.5),
