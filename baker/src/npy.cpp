@@ -116,16 +116,25 @@ Eigen::MatrixXf ReadNpy(const std::string& path) {
   return matrix;
 }
 
-void WriteHeatMap(const std::string& path, const Eigen::MatrixXf& matrix) {
-  if (matrix.size() == 0) throw Error(path + ": cannot draw a heat map of an empty matrix");
+void HeatMapColour(float t, std::uint8_t rgb[3]) {
+  // A perceptually ordered ramp (black, purple, red-orange, light yellow), like magma.
+  static const float kStops[5][3] = {
+      {0, 0, 4}, {80, 18, 123}, {183, 55, 121}, {251, 135, 97}, {252, 253, 191}};
+  const float scaled = (std::isnan(t) ? 0.0f : std::clamp(t, 0.0f, 1.0f)) * 4.0f;
+  const int k = std::min(3, int(scaled));
+  const float f = scaled - float(k);
+  for (int c = 0; c < 3; ++c) {
+    rgb[c] = std::uint8_t(std::lround(kStops[k][c] + f * (kStops[k + 1][c] - kStops[k][c])));
+  }
+}
+
+RgbaImage HeatMapImage(const Eigen::MatrixXf& matrix) {
+  if (matrix.size() == 0) throw Error("cannot draw a heat map of an empty matrix");
   float top = 0.0f;
   for (Eigen::Index i = 0; i < matrix.size(); ++i) {
     if (std::isfinite(matrix.data()[i])) top = std::max(top, matrix.data()[i]);
   }
   if (top <= 0.0f) top = 1.0f;
-  // A perceptually ordered ramp (black, purple, red-orange, light yellow), like magma.
-  static const float kStops[5][3] = {
-      {0, 0, 4}, {80, 18, 123}, {183, 55, 121}, {251, 135, 97}, {252, 253, 191}};
   const int factor =
       std::max<int>(1, int(512 / std::max<Eigen::Index>(matrix.rows(), matrix.cols())));
   RgbaImage image(int(matrix.cols() * factor), int(matrix.rows() * factor));
@@ -138,15 +147,15 @@ void WriteHeatMap(const std::string& path, const Eigen::MatrixXf& matrix) {
         px[0] = 0, px[1] = 200, px[2] = 0;  // non-finite entries stand out in green
         continue;
       }
-      const float t = std::clamp(value / top, 0.0f, 1.0f) * 4.0f;
-      const int k = std::min(3, int(t));
-      const float f = t - float(k);
-      for (int c = 0; c < 3; ++c) {
-        px[c] = std::uint8_t(std::lround(kStops[k][c] + f * (kStops[k + 1][c] - kStops[k][c])));
-      }
+      HeatMapColour(value / top, px);
     }
   }
-  WriteImage(path, image);
+  return image;
+}
+
+void WriteHeatMap(const std::string& path, const Eigen::MatrixXf& matrix) {
+  if (matrix.size() == 0) throw Error(path + ": cannot draw a heat map of an empty matrix");
+  WriteImage(path, HeatMapImage(matrix));
 }
 
 }  // namespace ctex::bake

@@ -2,8 +2,6 @@
 // ctex-bake report: the paper's figures for a baked asset, and an index.html (report.h).
 #include "ctex/bake/report.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,25 +23,6 @@ using plot::LegendEntry;
 namespace {
 
 const Colour kWhite{255, 255, 255}, kInk{40, 40, 40}, kMuted{110, 110, 110};
-
-RgbaImage ReadRgba(const std::string& path) {
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) throw Error(path + ": cannot read back: " + OIIO::geterror());
-  const OIIO::ImageSpec spec = in->spec();
-  RgbaImage image(spec.width, spec.height);
-  std::vector<std::uint8_t> raw(std::size_t(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, raw.data())) {
-    throw Error(path + ": cannot decode: " + in->geterror());
-  }
-  for (std::size_t i = 0, n = std::size_t(spec.width) * spec.height; i < n; ++i) {
-    for (int c = 0; c < 3; ++c)
-      image.pixels[i * 4 + c] = raw[i * spec.nchannels + std::min(c, spec.nchannels - 1)];
-    image.pixels[i * 4 + 3] = spec.nchannels == 4 ? raw[i * 4 + 3] : 255;
-  }
-  return image;
-}
 
 std::string MetricUnits(Metric metric) {
   switch (metric) {
@@ -115,10 +94,14 @@ Eigen::MatrixXf HeatMatrix(const OpenedAsset& asset, SourceFrames& sources,
 }
 
 // Figure 3: the heat map with frame axes, clip boundaries and a colour bar.
-void DrawHeatMapFigure(const std::string& raw_png, const std::string& bar_png,
-                       const Eigen::MatrixXf& d, const AssetContents& a, const std::string& out) {
-  const RgbaImage heat = ReadRgba(raw_png);
-  const RgbaImage bar = ReadRgba(bar_png);
+void DrawHeatMapFigure(const RgbaImage& heat, const Eigen::MatrixXf& d, const AssetContents& a,
+                       const std::string& out) {
+  // The colour bar: the heat map's own ramp, top = the largest entry.
+  RgbaImage bar(1, 256);
+  for (int y = 0; y < 256; ++y) {
+    HeatMapColour(float(255 - y) / 255.0f, bar.At(0, y));
+    bar.At(0, y)[3] = 255;
+  }
   const int n = int(d.rows());
   const int size = 640, x0 = 130, y0 = 130;
   Canvas canvas(size + 330, size + 205, kWhite);
@@ -457,20 +440,10 @@ ReportResult WriteReport(const std::string& asset_path, const std::string& out_d
   std::string provenance;
   if (!options.skip_heat_map) {
     const Eigen::MatrixXf d = HeatMatrix(*asset, sources, options, progress, &provenance);
-    WriteHeatMap(file("distances.png"), d);
+    const RgbaImage heat = HeatMapImage(d);
+    WriteImage(file("distances.png"), heat);
     result.files.push_back(file("distances.png"));
-    // The colour bar through the same writer (so both use the one ramp), read back and removed.
-    Eigen::MatrixXf ramp(256, 1);
-    for (int i = 0; i < 256; ++i) ramp(i, 0) = float(255 - i);
-    const std::string bar = file(".colour-bar.png");
-    WriteHeatMap(bar, ramp);
-    try {
-      DrawHeatMapFigure(file("distances.png"), bar, d, a, file("figure3_distances.png"));
-    } catch (...) {
-      fs::remove(bar);
-      throw;
-    }
-    fs::remove(bar);
+    DrawHeatMapFigure(heat, d, a, file("figure3_distances.png"));
     result.files.push_back(file("figure3_distances.png"));
     result.heat_map_size = int(d.rows());
   }
