@@ -7,3 +7,7 @@ foreach(source ${sources})
   target_link_libraries(${name} PRIVATE ctex_bake benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE CTEX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 endforeach()
+
+# Not a timing benchmark: compares frame orders for the compressed first-move rows.
+add_executable(first_move_orders first_move_orders.cpp)
+target_link_libraries(first_move_orders PRIVATE ctex_bake)

@@ -60,7 +60,7 @@ void BM_SecondHalfStages(benchmark::State& state) {
   for (auto _ : state) {
     BakeReport report;
     const AssetContents asset = BakeAsset(set, d, options, nullptr, &report);
-    benchmark::DoNotOptimize(asset.first_move.data());
+    benchmark::DoNotOptimize(asset.first_moves.runs.data());
     last = report.timings;
   }
   for (const StageTiming& t : last) state.counters[t.name + "_s"] = t.seconds;

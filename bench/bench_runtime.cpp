@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
-// The runtime's speed on a 2000-frame asset: opening (verification included), FindPath,
-// Resequence, Player::GoTo and Player::Update. Figures go in docs/benchmarks.md.
+// The runtime's speed on a 2000-frame asset: opening (verification included), a single
+// Asset::FirstMove lookup, FindPath, Resequence, Player::GoTo and Player::Update. Figures go in
+// docs/benchmarks.md.
 //
 // The asset: 2000 frames in 4 clips along a smooth closed curve in 4-D (each clip a different
 // stretch with its own noise), a kNN graph (k = 7) plus 2 temporal neighbours each side, edge
-// weights the Euclidean distance with temporal edges divided by 6 as ST-Isomap does, first moves
-// from Dijkstra: the shape of a real bake. CTEX_BENCH_ASSET=path.ctex benchmarks a real asset
-// instead.
+// weights the Euclidean distance with temporal edges divided by 6 as ST-Isomap does, path tables
+// from bake::ComputePathTables with the default PathOptions (format 2, default slack and frame
+// order): the shape of a real bake. Each benchmark is named .../synthetic; with
+// CTEX_BENCH_ASSET=path.ctex every one also runs on that asset, named .../asset (not registered
+// otherwise).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -17,14 +20,13 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
-#include <limits>
-#include <queue>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "ctex/asset.h"
 #include "ctex/bake/asset.h"
+#include "ctex/bake/paths.h"
 #include "ctex/path.h"
 #include "ctex/player.h"
 #include "ctex/resequence.h"
@@ -97,7 +99,6 @@ std::string MakeAssetBytes() {
     return i / per_clip == j / per_clip && std::abs(i - j) <= temporal;
   };
   a.offsets.push_back(0);
-  std::vector<std::vector<std::pair<int, float>>> weighted(kFrames);
   for (int i = 0; i < kFrames; ++i) {
     auto& row = adj[std::size_t(i)];
     std::sort(row.begin(), row.end());
@@ -109,41 +110,22 @@ std::string MakeAssetBytes() {
       a.embedding_weight.push_back(w);
       a.transition_cost.push_back(d * 10.0f);
       a.temporal.push_back(is_temporal(i, j));
-      weighted[std::size_t(i)].push_back({j, w});
     }
     a.offsets.push_back(std::uint32_t(a.neighbours.size()));
   }
-  // Connect clips if kNN left them apart (it does not on this curve, but be safe).
-  a.first_move.assign(std::size_t(kFrames) * kFrames, 0);
-  std::uint32_t longest = 1;
-  for (int t = 0; t < kFrames; ++t) {
-    std::vector<float> best(kFrames, std::numeric_limits<float>::infinity());
-    std::vector<int> parent(kFrames, -1), depth(kFrames, 0);
-    using Item = std::pair<float, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
-    best[std::size_t(t)] = 0;
-    q.push({0, t});
-    while (!q.empty()) {
-      auto [d, u] = q.top();
-      q.pop();
-      if (d > best[std::size_t(u)]) continue;
-      for (auto [v, w] : weighted[std::size_t(u)]) {
-        if (d + w < best[std::size_t(v)]) {
-          best[std::size_t(v)] = d + w;
-          parent[std::size_t(v)] = u;
-          depth[std::size_t(v)] = depth[std::size_t(u)] + 1;
-          q.push({d + w, v});
-        }
-      }
-    }
-    for (int s = 0; s < kFrames; ++s) {
-      if (s != t && parent[std::size_t(s)] < 0) std::abort();  // not connected
-      a.first_move[std::size_t(t) * kFrames + std::size_t(s)] =
-          std::uint16_t(s == t ? t : parent[std::size_t(s)]);
-      longest = std::max(longest, std::uint32_t(depth[std::size_t(s)] + 1));
-    }
-  }
-  a.max_path_frames = longest;
+  // The path tables as ctex-bake makes them (throws if kNN left the clips apart).
+  ctex::bake::NeighbourGraph graph;
+  graph.offsets = a.offsets;
+  graph.neighbours = a.neighbours;
+  graph.frame_distance = a.transition_cost;
+  graph.graph_weight = a.embedding_weight;
+  graph.is_temporal = a.temporal;
+  const ctex::bake::PathOptions options;
+  ctex::bake::PathTables tables =
+      ctex::bake::ComputePathTables(graph, a.embedding_weight, nullptr, nullptr, options);
+  a.first_moves = std::move(tables.moves);
+  a.path_slack = options.slack;
+  a.max_path_frames = tables.max_path_frames;
   a.dimension = a.stored_dims = dims;
   a.coordinates = x;
   a.k_used = k;
@@ -156,19 +138,12 @@ std::string MakeAssetBytes() {
   return ctex::bake::BuildAssetBytes(a);
 }
 
-// The asset bytes (4-byte aligned) and an open view, made once.
+// The asset bytes (4-byte aligned) and an open view.
 struct Fixture {
   std::vector<std::uint32_t> words;
   std::size_t size = 0;
   ctex::Asset asset;
-  Fixture() {
-    std::string bytes;
-    if (const char* path = std::getenv("CTEX_BENCH_ASSET")) {
-      std::ifstream in(path, std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), {});
-    } else {
-      bytes = MakeAssetBytes();
-    }
+  explicit Fixture(const std::string& bytes) {
     size = bytes.size();
     words.resize((size + 3) / 4);
     std::memcpy(words.data(), bytes.data(), size);
@@ -185,33 +160,85 @@ struct Fixture {
     for (auto& [a, b] : p) a = f(rng), b = f(rng);
     return p;
   }
+  // What every benchmark reports about the asset.
+  void Describe(benchmark::State& state) const {
+    state.counters["frames"] = asset.FrameCount();
+    state.counters["format"] = asset.FormatVersion();
+    state.counters["runs"] = double(asset.FirstMoveRuns());
+    state.counters["table_bytes"] = double(asset.FirstMoveBytes());
+  }
 };
 
-const Fixture& Get() {
-  static const Fixture fixture;
+using FixtureGetter = const Fixture& (*)();
+
+// The synthetic asset and the CTEX_BENCH_ASSET one, each made on first use.
+const Fixture& Synthetic() {
+  static const Fixture fixture(MakeAssetBytes());
+  return fixture;
+}
+const Fixture& FromFile() {
+  static const Fixture fixture([] {
+    const char* path = std::getenv("CTEX_BENCH_ASSET");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      std::fprintf(stderr, "bench_runtime: cannot read CTEX_BENCH_ASSET=%s\n", path);
+      std::abort();
+    }
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }());
   return fixture;
 }
 
-void BM_Open(benchmark::State& state) {
-  const Fixture& f = Get();
-  const auto level = ctex::Verification(state.range(0));
+// Median and 90th percentile of `time_one(pair)` (ns) over the first 1024 of `pairs`.
+template <typename TimeOne>
+void ReportPerPair(benchmark::State& state, const std::vector<std::pair<int, int>>& pairs,
+                   TimeOne&& time_one) {
+  std::vector<double> each;
+  for (std::size_t p = 0; p < 1024 && p < pairs.size(); ++p) each.push_back(time_one(pairs[p]));
+  std::sort(each.begin(), each.end());
+  state.counters["median_ns"] = each[each.size() / 2];
+  state.counters["p90_ns"] = each[each.size() * 9 / 10];
+}
+
+void BM_Open(benchmark::State& state, FixtureGetter get, ctex::Verification level) {
+  const Fixture& f = get();
   for (auto _ : state) {
     ctex::Asset asset;
     const ctex::Status s = asset.Open(f.words.data(), f.size, level);
     benchmark::DoNotOptimize(s);
   }
-  state.SetLabel(level == ctex::Verification::kFull ? "full" : "structure");
-  state.counters["frames"] = f.asset.FrameCount();
+  f.Describe(state);
   state.counters["bytes"] = double(f.size);
 }
-BENCHMARK(BM_Open)
-    ->Arg(int(ctex::Verification::kStructure))
-    ->Arg(int(ctex::Verification::kFull))
-    ->Unit(benchmark::kMicrosecond);
+
+// One Asset::FirstMove over random pairs: the loop's time is the throughput of independent
+// lookups among varied rows; the counters time each pair alone (256 repeats, so warm), each
+// lookup waiting for the one before (its result feeds the next one's index through a zero the
+// compiler cannot see), so they measure a lookup's latency: median and p90.
+void BM_FirstMove(benchmark::State& state, FixtureGetter get) {
+  const Fixture& f = get();
+  const auto pairs = f.Pairs(4096);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto [a, b] = pairs[i++ & 4095];
+    benchmark::DoNotOptimize(f.asset.FirstMove(a, b));
+  }
+  int zero = 0;
+  benchmark::DoNotOptimize(zero);
+  ReportPerPair(state, pairs, [&](std::pair<int, int> pair) {
+    int move = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int r = 0; r < 256; ++r) move = f.asset.FirstMove(pair.first + (move & zero), pair.second);
+    benchmark::DoNotOptimize(move);
+    return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
+           256;
+  });
+  f.Describe(state);
+}
 
 // FindPath over random pairs; each timed alone (64 repeats) for a per-pair median and p90.
-void BM_FindPath(benchmark::State& state) {
-  const Fixture& f = Get();
+void BM_FindPath(benchmark::State& state, FixtureGetter get) {
+  const Fixture& f = get();
   const auto pairs = f.Pairs(4096);
   std::vector<int> path(std::size_t(f.asset.MaxPathFrames()));
   std::size_t i = 0;
@@ -222,28 +249,22 @@ void BM_FindPath(benchmark::State& state) {
     benchmark::DoNotOptimize(ctex::FindPath(f.asset, a, b, path, &count));
     frames += count;
   }
-  std::vector<double> each;
-  for (int p = 0; p < 1024; ++p) {
-    const auto [a, b] = pairs[std::size_t(p)];
+  ReportPerPair(state, pairs, [&](std::pair<int, int> pair) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int r = 0; r < 64; ++r) {
       int count = 0;
-      benchmark::DoNotOptimize(ctex::FindPath(f.asset, a, b, path, &count));
+      benchmark::DoNotOptimize(ctex::FindPath(f.asset, pair.first, pair.second, path, &count));
     }
-    each.push_back(
-        std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
-        64);
-  }
-  std::sort(each.begin(), each.end());
-  state.counters["median_ns"] = each[each.size() / 2];
-  state.counters["p90_ns"] = each[each.size() * 9 / 10];
+    return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
+           64;
+  });
   state.counters["mean_frames"] = double(frames) / double(state.iterations());
   state.counters["max_path"] = f.asset.MaxPathFrames();
+  f.Describe(state);
 }
-BENCHMARK(BM_FindPath);
 
-void BM_Resequence(benchmark::State& state) {
-  const Fixture& f = Get();
+void BM_Resequence(benchmark::State& state, FixtureGetter get) {
+  const Fixture& f = get();
   const auto pairs = f.Pairs(256);
   std::vector<std::vector<int>> paths;
   for (const auto& [a, b] : pairs) {
@@ -261,11 +282,10 @@ void BM_Resequence(benchmark::State& state) {
     benchmark::DoNotOptimize(ctex::Resequence(f.asset, paths[i++ & 255], {}, out, &count));
   }
 }
-BENCHMARK(BM_Resequence);
 
 // A GoTo from a running path: FindPathThrough + Resequence into the plan buffers.
-void BM_PlayerGoTo(benchmark::State& state) {
-  const Fixture& f = Get();
+void BM_PlayerGoTo(benchmark::State& state, FixtureGetter get) {
+  const Fixture& f = get();
   const auto pairs = f.Pairs(4096);
   ctex::Player player;
   if (!player.Init(f.asset, {}).IsOk()) std::abort();
@@ -275,15 +295,14 @@ void BM_PlayerGoTo(benchmark::State& state) {
     benchmark::DoNotOptimize(player.GoTo(pairs[i++ & 4095].second));
   }
 }
-BENCHMARK(BM_PlayerGoTo);
 
 // Update at 60 Hz while travelling (a new GoTo whenever it arrives, outside the timing), events
 // polled: the per-tick cost a game pays.
-void BM_PlayerUpdate(benchmark::State& state) {
-  const Fixture& f = Get();
+void BM_PlayerUpdate(benchmark::State& state, FixtureGetter get, ctex::ArrivalMode arrival) {
+  const Fixture& f = get();
   const auto pairs = f.Pairs(4096);
   ctex::PlayerOptions options;
-  options.arrival = ctex::ArrivalMode(state.range(0));
+  options.arrival = arrival;
   ctex::Player player;
   if (!player.Init(f.asset, options).IsOk()) std::abort();
   (void)player.Play(0);
@@ -291,20 +310,44 @@ void BM_PlayerUpdate(benchmark::State& state) {
   std::size_t i = 1;
   ctex::PlayerEvent events[16];
   ctex::SpriteState s;
+  const bool travel = arrival == ctex::ArrivalMode::kHold;
   for (auto _ : state) {
     benchmark::DoNotOptimize(player.Update(1.0f / 60.0f, &s));
     while (player.PollEvents(events) > 0) {
     }
-    if (!s.travelling && state.range(0) == 0) {
+    if (!s.travelling && travel) {
       state.PauseTiming();
       (void)player.GoTo(pairs[i++ & 4095].second);
       state.ResumeTiming();
     }
   }
-  state.SetLabel(state.range(0) == 0 ? "travelling" : "looping clip");
+  state.SetLabel(travel ? "travelling" : "looping clip");
 }
-BENCHMARK(BM_PlayerUpdate)->Arg(0)->Arg(1);
+
+// Every benchmark on the asset `get` gives, named "<benchmark>/<name>".
+void RegisterAll(const std::string& name, FixtureGetter get) {
+  using ctex::Verification;
+  auto add = [&](const std::string& bench, auto&&... args) {
+    return benchmark::RegisterBenchmark((bench + "/" + name).c_str(), args...);
+  };
+  add("BM_Open/structure", BM_Open, get, Verification::kStructure)->Unit(benchmark::kMicrosecond);
+  add("BM_Open/full", BM_Open, get, Verification::kFull)->Unit(benchmark::kMicrosecond);
+  add("BM_FirstMove", BM_FirstMove, get);
+  add("BM_FindPath", BM_FindPath, get);
+  add("BM_Resequence", BM_Resequence, get);
+  add("BM_PlayerGoTo", BM_PlayerGoTo, get);
+  add("BM_PlayerUpdate/travelling", BM_PlayerUpdate, get, ctex::ArrivalMode::kHold);
+  add("BM_PlayerUpdate/looping", BM_PlayerUpdate, get, ctex::ArrivalMode::kLoopClip);
+}
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  RegisterAll("synthetic", Synthetic);
+  if (std::getenv("CTEX_BENCH_ASSET")) RegisterAll("asset", FromFile);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -116,6 +116,66 @@ Status VerifyFirstMoves(const Asset& asset) {
   return Status();
 }
 
+// Format 2: target_rank is a permutation, and every row is a non-empty run list from position 0,
+// strictly ascending, each run naming an edge of its source (or no move). After this every
+// FirstMove is a neighbour or the source itself, whatever the bytes were.
+Status VerifyRuns(const Asset& asset, const fbs::PathTables* paths) {
+  const std::uint32_t n = std::uint32_t(asset.FrameCount());
+  const std::uint16_t* rank = paths->target_rank()->data();
+  const std::uint32_t* row_offsets = paths->row_offsets()->data();
+  const std::uint8_t* runs = paths->runs()->data();
+  const std::uint32_t width = paths->run_bytes(), edge_bits = paths->edge_bits();
+  if (width < 2 || width > 4) return Corrupt("paths.run_bytes: not 2, 3 or 4");
+  if (edge_bits < 1 || edge_bits > 16) return Corrupt("paths.edge_bits: outside [1, 16]");
+  if (std::uint64_t(n - 1) << edge_bits >> (8 * width) != 0) {
+    return Corrupt("paths.edge_bits: positions do not fit run_bytes");
+  }
+  if (paths->runs()->size() % width != 0) return Corrupt("paths.runs: not whole runs");
+  const std::uint32_t run_count = paths->runs()->size() / width;
+  const std::uint32_t mask = (1u << edge_bits) - 1u;
+  if (!std::isfinite(paths->step_slack()) || paths->step_slack() < 0.0f) {
+    return Corrupt("paths.step_slack: negative or not finite");
+  }
+  std::uint64_t seen[65536 / 64] = {};  // N <= 65535 ranks, on the stack: Open does not allocate
+  for (std::uint32_t t = 0; t < n; ++t) {
+    const std::uint32_t r = rank[t];
+    if (r >= n) return Corrupt("paths.target_rank: a rank is out of range");
+    if (seen[r / 64] >> (r % 64) & 1u) {
+      return Corrupt("paths.target_rank: not a permutation of the frames");
+    }
+    seen[r / 64] |= std::uint64_t(1) << (r % 64);
+  }
+  if (row_offsets[0] != 0 || row_offsets[n] != run_count) {
+    return Corrupt("paths.row_offsets: do not span the runs");
+  }
+  for (std::uint32_t s = 0; s < n; ++s) {
+    const std::uint32_t begin = row_offsets[s], end = row_offsets[s + 1];
+    if (begin >= end || end > run_count) {
+      return Corrupt("paths.row_offsets: a row is empty or out of order");
+    }
+    const std::uint32_t degree = std::uint32_t(asset.Neighbours(int(s)).size());
+    // Edges 0..degree-1 must all differ from the all-ones "no move".
+    if (degree > mask) return Corrupt("paths.edge_bits: too narrow for a frame's edges");
+    std::uint32_t previous = 0;
+    for (std::uint32_t r = begin; r < end; ++r) {
+      const std::uint8_t* p = runs + std::size_t(r) * width;
+      std::uint32_t run = std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8;
+      if (width >= 3) run |= std::uint32_t(p[2]) << 16;
+      if (width == 4) run |= std::uint32_t(p[3]) << 24;
+      const std::uint32_t position = run >> edge_bits, edge = run & mask;
+      if (r == begin ? position != 0 : position <= previous) {
+        return Corrupt("paths.runs: a row does not ascend from position 0");
+      }
+      if (position >= n) return Corrupt("paths.runs: a run starts past the last target");
+      if (edge >= degree && edge != mask) {
+        return Corrupt("paths.runs: a first move is not an edge of its frame");
+      }
+      previous = position;
+    }
+  }
+  return Status();
+}
+
 }  // namespace
 
 const char* StatusCodeName(StatusCode code) {
@@ -176,7 +236,7 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   if (Status s = ReadFormatVersion(data, size, &version); !s.IsOk()) return s;
   if (version > kFormatVersion) {
     return Status(StatusCode::kNewerFormat,
-                  "asset format is newer than this runtime reads (version 1); update the runtime");
+                  "asset format is newer than this runtime reads (version 2); update the runtime");
   }
   if (version == 0) return Corrupt("format_version is 0 or missing");
   {
@@ -248,7 +308,15 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
 
   // Paths and thresholds.
   const fbs::PathTables* paths = root->paths();
-  if (!SizeIs(paths->first_move(), n * n)) return Corrupt("paths.first_move: size is not N x N");
+  if (version == 1) {
+    if (!SizeIs(paths->first_move(), n * n)) return Corrupt("paths.first_move: size is not N x N");
+  } else {
+    if (!SizeIs(paths->target_rank(), n)) return Corrupt("paths.target_rank: size is not N");
+    if (!SizeIs(paths->row_offsets(), n + 1)) {
+      return Corrupt("paths.row_offsets: size is not N + 1");
+    }
+    if (!paths->runs()) return Corrupt("paths.runs: missing");
+  }
   if (paths->max_path_frames() < 1 || paths->max_path_frames() > n) {
     return Corrupt("paths.max_path_frames: outside [1, N]");
   }
@@ -278,7 +346,21 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   view.offsets_ = offsets->data();
   view.neighbours_ = neighbours->data();
   view.costs_ = graph->transition_cost()->data();
-  view.first_move_ = paths->first_move()->data();
+  if (version == 1) {
+    view.first_move_ = paths->first_move()->data();
+    view.first_move_bytes_ = n * n * sizeof(std::uint16_t);
+  } else {
+    view.target_rank_ = paths->target_rank()->data();
+    view.row_offsets_ = paths->row_offsets()->data();
+    view.runs_ = paths->runs()->data();
+    view.run_bytes_ = paths->run_bytes();
+    view.edge_bits_ = paths->edge_bits();
+    view.edge_mask_ = (1u << std::min<std::uint32_t>(view.edge_bits_, 16)) - 1u;
+    view.run_count_ = view.run_bytes_ ? paths->runs()->size() / view.run_bytes_ : 0;
+    view.step_slack_ = paths->step_slack();
+    view.first_move_bytes_ =
+        n * sizeof(std::uint16_t) + (n + 1) * sizeof(std::uint32_t) + paths->runs()->size();
+  }
   view.coordinates_ = embedding->coordinates() && embedding->coordinates()->size() != 0
                           ? embedding->coordinates()->data()
                           : nullptr;
@@ -302,22 +384,28 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
       if (!Finite(row_costs[e]) || row_costs[e] < 0.0f) {
         return Corrupt("graph.transition_cost: negative or not finite");
       }
-      // Only check the mirror once, from the lower end; the row of j is already range-checked
-      // where it matters because EdgeIndex only compares values.
-      if (std::uint32_t(i) < j) {
-        const int back = view.EdgeIndex(int(j), i);
-        if (back < 0) return Corrupt("graph: an edge is not stored in both directions");
-        if (view.NeighbourCosts(int(j))[std::size_t(back)] != row_costs[e]) {
-          return Corrupt("graph.transition_cost: the two directions of an edge differ");
-        }
+      // Every edge needs its mirror (an edge only one way round would make EdgeIndex and
+      // TransitionCost disagree by direction); costs are compared once, from the lower end.
+      // EdgeIndex only compares values, so j's row need not be checked yet.
+      const int back = view.EdgeIndex(int(j), i);
+      if (back < 0) return Corrupt("graph: an edge is not stored in both directions");
+      if (std::uint32_t(i) < j &&
+          view.NeighbourCosts(int(j))[std::size_t(back)] != row_costs[e]) {
+        return Corrupt("graph.transition_cost: the two directions of an edge differ");
       }
     }
   }
-  for (int t = 0; t < int(n); ++t) {
-    if (view.FirstMove(t, t) != t) return Corrupt("paths.first_move: a frame's move to itself");
+  if (version == 1) {
+    for (int t = 0; t < int(n); ++t) {
+      if (view.FirstMove(t, t) != t) return Corrupt("paths.first_move: a frame's move to itself");
+    }
+  } else {
+    if (Status s = VerifyRuns(view, paths); !s.IsOk()) return s;
+    view.first_moves_checked_ = true;
   }
   if (verification == Verification::kFull) {
     if (Status s = VerifyFirstMoves(view); !s.IsOk()) return s;
+    view.first_moves_checked_ = true;
   }
   *this = view;
   return Status();

@@ -97,11 +97,11 @@ const char* ctex_version(void) {
 ctex_status ctex_asset_open(const void* bytes, size_t size, int verification, ctex_asset** out,
                             const char** message) {
   if (message) *message = "ok";
+  if (out) *out = nullptr;  // on any failure, as ctex.h promises
   if (out == nullptr || !ValidVerification(verification)) {
     if (message) *message = "out is null or verification is not CTEX_VERIFY_*";
     return kInvalid;
   }
-  *out = nullptr;
   auto* a = new (std::nothrow) ctex_asset;
   if (a == nullptr) return CTEX_OUT_OF_MEMORY;
   const Status s = a->asset.Open(bytes, size, ToVerification(verification));
@@ -117,11 +117,11 @@ ctex_status ctex_asset_open(const void* bytes, size_t size, int verification, ct
 ctex_status ctex_asset_open_file(const char* path, int verification, ctex_asset** out,
                                  const char** message) {
   if (message) *message = "ok";
+  if (out) *out = nullptr;  // on any failure, as ctex.h promises
   if (out == nullptr || path == nullptr || !ValidVerification(verification)) {
     if (message) *message = "path or out is null, or verification is not CTEX_VERIFY_*";
     return kInvalid;
   }
-  *out = nullptr;
   auto* a = new (std::nothrow) ctex_asset;
   if (a == nullptr) return CTEX_OUT_OF_MEMORY;
   Status s = a->file.Open(path);

@@ -25,7 +25,7 @@ Status Walk(const Asset& asset, int from, int to, std::span<int> path, std::size
     if (next < 0 || next >= n) {
       return Status(StatusCode::kCorrupt, "corrupt asset: a first move is out of range");
     }
-    if (asset.EdgeIndex(cur, next) < 0) {
+    if (!asset.FirstMovesChecked() && asset.EdgeIndex(cur, next) < 0) {
       return Status(StatusCode::kCorrupt, "corrupt asset: a first move is not a neighbour");
     }
     if (++frames > limit) {

@@ -50,7 +50,8 @@ const char kUsage[] =
     "      (D.frames.csv)\n"
     "  bake INPUTS... -o sprite.ctex [--metric M] [--k 7] [--temporal 2]\n"
     "       [--temporal-factor C] [--dims auto|N] [--connect grow|bridge]\n"
-    "       [--distances D.npy] [--good G] [--abrupt A] [--no-isomap-curve] [load options]\n"
+    "       [--distances D.npy] [--good G] [--abrupt A] [--path-slack S]\n"
+    "       [--path-order bake|dfs|dfs-nearest|bfs|spt|mst] [--no-isomap-curve] [load options]\n"
     "      ST-Isomap embedding, path tables and thresholds into a .ctex asset\n"
     "  info sprite.ctex [--json]\n"
     "      what an asset holds\n"
@@ -300,6 +301,19 @@ int RunBake(Args& args) {
   if (auto v = args.Float("--good", 0.0f, 1e30f)) options.good = *v;
   if (auto v = args.Float("--abrupt", 0.0f, 1e30f)) options.abrupt = *v;
   options.isomap_curve = !args.Flag("--no-isomap-curve");
+  if (auto v = args.Float("--path-slack", 0.0f, 1.0f)) options.paths.slack = *v;
+  if (auto v = args.String("--path-order")) {
+    bool known = false;
+    for (FrameOrder order :
+         {FrameOrder::kBake, FrameOrder::kDepthFirst, FrameOrder::kDepthFirstNearest,
+          FrameOrder::kBreadthFirst, FrameOrder::kShortestPathTree, FrameOrder::kSpanningTree}) {
+      if (*v == FrameOrderName(order)) options.paths.order = order, known = true;
+    }
+    if (!known) {
+      throw UsageError("bake: --path-order expects bake, dfs, dfs-nearest, bfs, spt or mst, got '" +
+                       *v + "'");
+    }
+  }
   RenderOptions render = ParseRenderOptions(args, /*with_fps=*/false);
   const auto distances_path = args.String("--distances");
   const auto output = args.String("-o");
@@ -416,8 +430,12 @@ int RunInfo(Args& args) {
     const char* name;
     std::size_t bytes;
   };
+  // What the file stores: format 1 kept the raw N x N uint16 table, format 2 the runs.
+  const std::size_t raw_first_move_bytes = n * n * sizeof(std::uint16_t);
+  const std::size_t first_move_bytes =
+      a.format_version == 1 ? raw_first_move_bytes : a.first_moves.Bytes();
   const std::vector<Table> tables = {
-      {"first_move", a.first_move.size() * sizeof(std::uint16_t)},
+      {"first_move", first_move_bytes},
       {"graph", (a.offsets.size() + a.neighbours.size()) * 4 + edges * (4 + 4 + 1)},
       {"embedding", a.coordinates.size() * 4},
       {"frames", n * 56},
@@ -429,7 +447,7 @@ int RunInfo(Args& args) {
   const double mean_degree = double(edges) / double(n);
   if (json) {
     std::printf("{\n  \"file\": %s,\n  \"file_bytes\": %zu,\n  \"format_version\": %u,\n",
-                JsonString(path).c_str(), file_bytes, kAssetFormatVersion);
+                JsonString(path).c_str(), file_bytes, a.format_version);
     std::printf("  \"frames\": %zu,\n  \"clips\": [", n);
     for (std::size_t c = 0; c < a.clips.size(); ++c) {
       std::printf("%s{\"name\": %s, \"first_frame\": %d, \"frame_count\": %d, \"fps\": %s}",
@@ -457,8 +475,11 @@ int RunInfo(Args& args) {
                 JsonString(a.threshold_rule).c_str());
     std::printf("  \"max_path_frames\": %u,\n  \"working_size\": [%d, %d],\n", a.max_path_frames,
                 a.working_width, a.working_height);
-    std::printf("  \"first_move_bytes\": %zu,\n  \"first_move_raw_bytes\": %zu,\n", tables[0].bytes,
-                n * n * sizeof(std::uint16_t));
+    std::printf("  \"first_move_bytes\": %zu,\n  \"first_move_raw_bytes\": %zu,\n",
+                first_move_bytes, raw_first_move_bytes);
+    std::printf("  \"first_move_runs\": %zu,\n  \"path_slack\": %s,\n  \"step_slack\": %s,\n",
+                a.first_moves.runs.size(), JsonNumber(a.path_slack).c_str(),
+                JsonNumber(a.first_moves.step_slack).c_str());
     std::printf("  \"table_bytes\": {");
     for (std::size_t t = 0; t < tables.size(); ++t) {
       std::printf("%s\"%s\": %zu", t ? ", " : "", tables[t].name, tables[t].bytes);
@@ -466,7 +487,7 @@ int RunInfo(Args& args) {
     std::printf("}\n}\n");
     return 0;
   }
-  std::printf("%s: .ctex format %u, %s\n", path.c_str(), kAssetFormatVersion,
+  std::printf("%s: .ctex format %u, %s\n", path.c_str(), a.format_version,
               FormatBytes(file_bytes).c_str());
   std::printf("frames      %zu in %zu clips:", n, a.clips.size());
   for (const ClipInfo& clip : a.clips) std::printf(" %s %d,", clip.name.c_str(), clip.frame_count);
@@ -496,7 +517,17 @@ int RunInfo(Args& args) {
   }
   std::printf("thresholds  good < %.4g, abrupt > %.4g (%s)\n", a.good_threshold, a.abrupt_threshold,
               a.threshold_rule.c_str());
-  std::printf("paths       longest %u frames\n", a.max_path_frames);
+  std::printf("paths       longest %u frames; %s\n", a.max_path_frames,
+              a.first_moves.step_slack > 0.0f
+                  ? ("within " + std::to_string(a.first_moves.step_slack) + " per step of the " +
+                     "shortest (slack " + std::to_string(a.path_slack) + " of the median edge)")
+                        .c_str()
+                  : "shortest");
+  std::printf("first moves %s stored, %s raw (%.1fx smaller); %zu runs, %.1f per frame%s\n",
+              FormatBytes(first_move_bytes).c_str(), FormatBytes(raw_first_move_bytes).c_str(),
+              double(raw_first_move_bytes) / double(first_move_bytes), a.first_moves.runs.size(),
+              double(a.first_moves.runs.size()) / double(n),
+              a.format_version == 1 ? " (format 1 stores them raw: re-bake to compress)" : "");
   std::printf("tables:\n");
   for (const Table& t : tables) std::printf("  %-12s %s\n", t.name, FormatBytes(t.bytes).c_str());
   return 0;

@@ -25,7 +25,7 @@ std::string Sizes(std::size_t got, std::size_t expected) {
 
 }  // namespace
 
-void AssetContents::Validate() const {
+void AssetContents::ValidateExceptPaths() const {
   const std::size_t n = frames.size();
   Require(n >= 3, "frames: " + std::to_string(n) + " frames, at least 3 are needed");
   Require(n <= 65535, "frames: " + std::to_string(n) +
@@ -69,21 +69,15 @@ void AssetContents::Validate() const {
               "graph.neighbours of frame " + std::to_string(i) + " are not strictly ascending");
     }
   }
-  Require(first_move.size() == n * n, "paths.first_move: " + Sizes(first_move.size(), n * n));
-  // Every first move is a step to a neighbour (or stays at the target).
-  for (std::size_t target = 0; target < n; ++target) {
-    for (std::size_t source = 0; source < n; ++source) {
-      const std::uint16_t next = first_move[target * n + source];
-      if (source == target) {
-        Require(next == target, "paths.first_move: a target does not map to itself");
-        continue;
-      }
-      Require(next < n &&
-                  std::binary_search(neighbours.begin() + offsets[source],
-                                     neighbours.begin() + offsets[source + 1], std::uint32_t(next)),
-              "paths.first_move from " + std::to_string(source) + " toward " +
-                  std::to_string(target) + " is not a neighbour");
-    }
+}
+
+void AssetContents::Validate() const {
+  ValidateExceptPaths();
+  const std::size_t n = frames.size();
+  try {
+    first_moves.Validate(offsets);
+  } catch (const Error& error) {
+    throw Error(std::string("asset: ") + error.what());
   }
   Require(max_path_frames >= 1 && max_path_frames <= n,
           "paths.max_path_frames " + std::to_string(max_path_frames) + " outside [1, N]");
@@ -130,7 +124,7 @@ std::string BuildAssetBytes(const AssetContents& a) {
       std::uint32_t(a.components_before), std::uint32_t(a.bridges_added),
       std::uint32_t(a.dims_requested), std::uint32_t(a.load_options.working_size),
       std::uint32_t(a.working_width), std::uint32_t(a.working_height), a.working_scale,
-      a.load_options.key_tolerance, a.canny_sigma);
+      a.load_options.key_tolerance, a.canny_sigma, a.path_slack);
   const auto embedding =
       s::CreateEmbedding(b, std::uint32_t(a.dimension), std::uint32_t(a.stored_dims),
                          b.CreateVector(a.coordinates), b.CreateVector(a.residual_variance),
@@ -138,7 +132,11 @@ std::string BuildAssetBytes(const AssetContents& a) {
   const auto graph = s::CreateGraph(b, b.CreateVector(a.offsets), b.CreateVector(a.neighbours),
                                     b.CreateVector(a.embedding_weight),
                                     b.CreateVector(a.transition_cost), b.CreateVector(a.temporal));
-  const auto paths = s::CreatePathTables(b, b.CreateVector(a.first_move), a.max_path_frames);
+  const auto paths = s::CreatePathTables(
+      b, 0, a.max_path_frames, b.CreateVector(a.first_moves.target_rank),
+      b.CreateVector(a.first_moves.row_offsets), b.CreateVector(PackRuns(a.first_moves)),
+      std::uint8_t(a.first_moves.RunBytes()), std::uint8_t(a.first_moves.edge_bits),
+      a.first_moves.step_slack);
   const auto thresholds = s::CreateThresholds(b, a.good_threshold, a.abrupt_threshold,
                                               b.CreateString(a.threshold_rule));
   const auto asset = s::CreateAsset(
@@ -177,11 +175,13 @@ AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name)
     throw Error(name + ": corrupt .ctex asset (FlatBuffers verification failed)");
   }
   const s::Asset* asset = s::GetAsset(data);
-  if (asset->format_version() != kAssetFormatVersion) {
+  if (asset->format_version() < 1 || asset->format_version() > kAssetFormatVersion) {
     throw Error(name + ": .ctex format version " + std::to_string(asset->format_version()) +
-                ", this baker reads version " + std::to_string(kAssetFormatVersion));
+                ", this baker reads versions 1 to " + std::to_string(kAssetFormatVersion) +
+                (asset->format_version() > kAssetFormatVersion ? " (update ctex-bake)" : ""));
   }
   AssetContents a;
+  a.format_version = asset->format_version();
   const s::BakeParams* p = asset->params();
   a.metric = static_cast<Metric>(p->metric());
   a.graph_options.k = int(p->k());
@@ -196,6 +196,7 @@ AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name)
   a.load_options.working_size = int(p->working_size());
   a.load_options.key_tolerance = p->key_tolerance();
   a.canny_sigma = p->canny_sigma();
+  a.path_slack = p->path_slack();
   a.working_width = int(p->working_width());
   a.working_height = int(p->working_height());
   a.working_scale = p->working_scale();
@@ -236,7 +237,26 @@ AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name)
   a.embedding_weight = ToVector(g->embedding_weight());
   a.transition_cost = ToVector(g->transition_cost());
   a.temporal = ToVector(g->temporal());
-  a.first_move = ToVector(asset->paths()->first_move());
+  const s::PathTables* paths = asset->paths();
+  try {
+    if (a.format_version == 1) {
+      // Format 1 stored the raw N x N table; compress it as a bake would, over a checked graph.
+      a.ValidateExceptPaths();
+      const std::vector<std::uint16_t> raw = ToVector(paths->first_move());
+      a.first_moves = CompressFirstMoves(
+          a.offsets, a.neighbours, raw,
+          RankFrames(a.offsets, a.neighbours, a.embedding_weight, kDefaultFrameOrder));
+    } else {
+      a.first_moves.target_rank = ToVector(paths->target_rank());
+      a.first_moves.row_offsets = ToVector(paths->row_offsets());
+      a.first_moves.edge_bits = paths->edge_bits();
+      a.first_moves.step_slack = paths->step_slack();
+      if (!paths->runs()) throw Error("paths.runs: missing");
+      UnpackRuns(paths->runs()->data(), paths->runs()->size(), paths->run_bytes(), &a.first_moves);
+    }
+  } catch (const Error& error) {
+    throw Error(name + ": corrupt .ctex asset (" + error.what() + ")");
+  }
   a.max_path_frames = asset->paths()->max_path_frames();
   a.good_threshold = asset->thresholds()->good();
   a.abrupt_threshold = asset->thresholds()->abrupt();
@@ -254,6 +274,12 @@ AssetContents ReadAsset(const std::string& path) {
   if (!in) throw Error(path + ": cannot open");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return ParseAssetBytes(bytes, path);
+}
+
+int AssetContents::FirstMove(int from, int to) const {
+  if (from == to) return to;
+  const int edge = first_moves.Edge(from, to);
+  return edge == kNoMove ? from : int(neighbours[offsets[std::size_t(from)] + unsigned(edge)]);
 }
 
 long FindEdge(const AssetContents& contents, int u, int v) {

@@ -147,7 +147,7 @@ AssetContents BakeAsset(const FrameSet& frames, const Eigen::MatrixXf& distances
   }
   const int dims = embedding.dimension;
   const std::vector<float> weights = EmbeddingEdgeWeights(graph, embedding, dims);
-  const PathTables tables = ComputePathTables(graph, weights, progress, timings);
+  PathTables tables = ComputePathTables(graph, weights, progress, timings, options.paths);
 
   std::vector<std::pair<int, int>> ranges;
   for (const ClipInfo& clip : frames.clips) ranges.push_back({clip.first_frame, clip.frame_count});
@@ -172,6 +172,7 @@ AssetContents BakeAsset(const FrameSet& frames, const Eigen::MatrixXf& distances
   a.dims_requested = options.embedding.dims;
   a.load_options = options.load;
   a.canny_sigma = options.distance.canny.sigma;
+  a.path_slack = options.paths.slack;
   a.working_width = frames.working_width;
   a.working_height = frames.working_height;
   a.working_scale = frames.working_scale;
@@ -198,7 +199,7 @@ AssetContents BakeAsset(const FrameSet& frames, const Eigen::MatrixXf& distances
     }
   }
   a.temporal = graph.is_temporal;
-  a.first_move = tables.first_move;
+  a.first_moves = std::move(tables.moves);
   a.max_path_frames = tables.max_path_frames;
   a.good_threshold = thresholds.good;
   a.abrupt_threshold = thresholds.abrupt;

@@ -55,7 +55,9 @@ TEST(PathTables, FirstMoveWalksAreShortestPathsByFloydWarshall) {
     std::vector<float> weights;
     const int n = 40;
     const NeighbourGraph graph = RandomGraph(n, 60, seed, &weights);
-    const PathTables tables = ComputePathTables(graph, weights);
+    PathOptions exact;
+    exact.slack = 0.0f;
+    const PathTables tables = ComputePathTables(graph, weights, nullptr, nullptr, exact);
     // Brute force: Floyd-Warshall in double.
     const double inf = std::numeric_limits<double>::infinity();
     std::vector<double> d(n * n, inf);
@@ -92,6 +94,102 @@ TEST(PathTables, FirstMoveWalksAreShortestPathsByFloydWarshall) {
       }
     }
     EXPECT_EQ(tables.max_path_frames, longest);
+    EXPECT_EQ(LongestWalk(tables), longest);
+  }
+}
+
+// Floyd-Warshall distances of `graph` under `weights`, row-major N x N.
+std::vector<double> AllPairs(const NeighbourGraph& graph, const std::vector<float>& weights) {
+  const int n = graph.FrameCount();
+  std::vector<double> d(std::size_t(n) * n, std::numeric_limits<double>::infinity());
+  for (int u = 0; u < n; ++u) {
+    d[std::size_t(u) * n + u] = 0;
+    for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
+      double& uv = d[std::size_t(u) * n + graph.neighbours[e]];
+      uv = std::min<double>(uv, weights[e]);
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        d[std::size_t(i) * n + j] = std::min(d[std::size_t(i) * n + j],
+                                             d[std::size_t(i) * n + k] + d[std::size_t(k) * n + j]);
+      }
+    }
+  }
+  return d;
+}
+
+// The embedding cost of a walked path (every step must be an edge).
+double PathCost(const NeighbourGraph& graph, const std::vector<float>& weights,
+                const std::vector<int>& path) {
+  double cost = 0;
+  for (std::size_t s = 1; s < path.size(); ++s) {
+    const auto begin = graph.neighbours.begin() + graph.offsets[path[s - 1]];
+    const auto end = graph.neighbours.begin() + graph.offsets[path[s - 1] + 1];
+    const auto it = std::lower_bound(begin, end, std::uint32_t(path[s]));
+    if (it == end || *it != std::uint32_t(path[s])) {
+      ADD_FAILURE() << path[s - 1] << " -> " << path[s] << " is not an edge";
+      return std::numeric_limits<double>::infinity();
+    }
+    cost += weights[std::size_t(it - graph.neighbours.begin())];
+  }
+  return cost;
+}
+
+TEST(PathTables, SlackWalksNeverTakeMoreFramesAndStayWithinTheirBound) {
+  // Near-equal routes (many integer weights, so ties and near-ties) and a generous slack: every
+  // walk still arrives, has at most the shortest path's frames, and costs at most
+  // shortest + steps x step_slack.
+  for (unsigned seed : {4u, 5u, 6u}) {
+    std::vector<float> weights;
+    const int n = 60;
+    const NeighbourGraph graph = RandomGraph(n, 150, seed, &weights);
+    PathOptions exact_options, slack_options;
+    exact_options.slack = 0.0f;
+    slack_options.slack = 0.5f;
+    const PathTables exact = ComputePathTables(graph, weights, nullptr, nullptr, exact_options);
+    const PathTables slack = ComputePathTables(graph, weights, nullptr, nullptr, slack_options);
+    EXPECT_GT(slack.moves.step_slack, 0.0f);
+    EXPECT_LE(slack.moves.runs.size(), exact.moves.runs.size());
+    const std::vector<double> d = AllPairs(graph, weights);
+    std::size_t longest = 0;
+    int differing = 0;
+    for (int source = 0; source < n; ++source) {
+      for (int target = 0; target < n; ++target) {
+        const std::vector<int> shortest = WalkPath(exact, source, target);
+        const std::vector<int> walked = WalkPath(slack, source, target);
+        ASSERT_EQ(walked.back(), target);
+        EXPECT_LE(walked.size(), shortest.size()) << source << " -> " << target;
+        const double bound = d[std::size_t(source) * n + target] +
+                             double(walked.size() - 1) * slack.moves.step_slack + 1e-4;
+        EXPECT_LE(PathCost(graph, weights, walked), bound) << source << " -> " << target;
+        differing += walked != shortest;
+        longest = std::max(longest, walked.size());
+      }
+    }
+    EXPECT_GT(differing, 0) << "the slack changed no walk: the test shows nothing";
+    EXPECT_EQ(slack.max_path_frames, longest);
+  }
+}
+
+TEST(PathTables, EveryFrameOrderGivesTheSameExactWalks) {
+  std::vector<float> weights;
+  const int n = 50;
+  const NeighbourGraph graph = RandomGraph(n, 90, 8, &weights);
+  PathOptions options;
+  options.slack = 0.0f;
+  options.order = FrameOrder::kBake;
+  const PathTables reference = ComputePathTables(graph, weights, nullptr, nullptr, options);
+  for (FrameOrder order :
+       {FrameOrder::kDepthFirst, FrameOrder::kDepthFirstNearest, FrameOrder::kBreadthFirst,
+        FrameOrder::kShortestPathTree, FrameOrder::kSpanningTree}) {
+    options.order = order;
+    const PathTables tables = ComputePathTables(graph, weights, nullptr, nullptr, options);
+    EXPECT_NO_THROW(tables.moves.Validate(graph.offsets)) << FrameOrderName(order);
+    EXPECT_EQ(DecompressFirstMoves(tables.moves, graph.offsets, graph.neighbours),
+              DecompressFirstMoves(reference.moves, graph.offsets, graph.neighbours))
+        << FrameOrderName(order);
   }
 }
 
@@ -104,7 +202,9 @@ TEST(PathTables, DeterministicWhateverTheThreadCount) {
   omp_set_num_threads(std::max(2, threads));
   const PathTables many = ComputePathTables(graph, weights);
   omp_set_num_threads(threads);
-  EXPECT_EQ(one.first_move, many.first_move);
+  EXPECT_EQ(one.moves.target_rank, many.moves.target_rank);
+  EXPECT_EQ(one.moves.row_offsets, many.moves.row_offsets);
+  EXPECT_EQ(one.moves.runs, many.moves.runs);
   EXPECT_EQ(one.max_path_frames, many.max_path_frames);
 }
 
@@ -184,7 +284,9 @@ Baked BakeSynthetic(int frames, const BakeOptions& options, int drop_clip = -1, 
 std::vector<int> Path(const AssetContents& a, int source, int target) {
   PathTables tables;
   tables.frame_count = int(a.frames.size());
-  tables.first_move = a.first_move;
+  tables.offsets = a.offsets;
+  tables.neighbours = a.neighbours;
+  tables.moves = a.first_moves;
   return WalkPath(tables, source, target);
 }
 
@@ -283,7 +385,13 @@ TEST(Bake, AssetRoundTripsAndRebakesAreByteIdentical) {
   const AssetContents parsed = ParseAssetBytes(bytes, "memory");
   EXPECT_TRUE(BuildAssetBytes(parsed) == bytes);
   EXPECT_EQ(parsed.frames.size(), first.asset.frames.size());
-  EXPECT_EQ(parsed.first_move, first.asset.first_move);
+  EXPECT_EQ(parsed.first_moves.target_rank, first.asset.first_moves.target_rank);
+  EXPECT_EQ(parsed.first_moves.row_offsets, first.asset.first_moves.row_offsets);
+  EXPECT_EQ(parsed.first_moves.runs, first.asset.first_moves.runs);
+  EXPECT_EQ(parsed.first_moves.edge_bits, first.asset.first_moves.edge_bits);
+  EXPECT_EQ(parsed.first_moves.step_slack, first.asset.first_moves.step_slack);
+  EXPECT_EQ(parsed.path_slack, first.asset.path_slack);
+  EXPECT_EQ(parsed.format_version, kAssetFormatVersion);
   EXPECT_EQ(parsed.coordinates, first.asset.coordinates);
   EXPECT_EQ(parsed.residual_variance, first.asset.residual_variance);
   EXPECT_EQ(parsed.frames[5].centroid_x, first.asset.frames[5].centroid_x);
@@ -310,11 +418,14 @@ TEST(Bake, EverySizeInTheAssetIsChecked) {
     }
   };
   AssetContents a = b.asset;
-  a.first_move.pop_back();
-  expect_refused(a, "first_move");
+  a.first_moves.runs.pop_back();
+  expect_refused(a, "row_offsets");
   a = b.asset;
-  a.first_move[5] = std::uint16_t(a.frames.size());
-  expect_refused(a, "first_move");
+  a.first_moves.target_rank[1] = a.first_moves.target_rank[0];
+  expect_refused(a, "target_rank");
+  a = b.asset;
+  a.first_moves.edge_bits = 1;
+  expect_refused(a, "edge_bits");
   a = b.asset;
   a.neighbours[0] = std::uint32_t(a.frames.size() + 3);
   expect_refused(a, "neighbours");
@@ -327,18 +438,11 @@ TEST(Bake, EverySizeInTheAssetIsChecked) {
   a = b.asset;
   a.clips[0].frame_count += 1;
   expect_refused(a, "clips");
-  // A first move to a frame that is not a neighbour.
+  // A first move that is not one of its frame's edges.
   a = b.asset;
-  const int n = int(a.frames.size());
-  for (int target = 0; target < n; ++target) {
-    const int source = (target + 1) % n;
-    const std::uint16_t far = std::uint16_t((source + n / 2) % n);
-    if (FindEdge(a, source, far) < 0) {
-      a.first_move[std::size_t(target) * n + source] = far;
-      break;
-    }
-  }
-  expect_refused(a, "not a neighbour");
+  const std::uint32_t degree = a.offsets[1] - a.offsets[0];
+  a.first_moves.runs[a.first_moves.row_offsets[0]] = MakeRun(0, degree);
+  expect_refused(a, "not one of its");
 }
 
 TEST(Bake, BadOptionsNameTheField) {

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -38,6 +39,13 @@ CommandResult Bake(const std::string& arguments) {
   const int status = pclose(pipe);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return run;
+}
+
+// The integer after `"key": ` in a JSON text, or -1.
+long JsonInteger(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\": ");
+  if (at == std::string::npos) return -1;
+  return std::strtol(json.c_str() + at + key.size() + 4, nullptr, 10);
 }
 
 std::string Quote(const std::string& path) {
@@ -172,9 +180,15 @@ TEST(Cli, BakeInfoAndPath) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   for (const char* key :
        {"\"frames\": 96", "\"first_move_bytes\"", "\"first_move_raw_bytes\": 18432",
-        "\"residual_variance\": [", "\"good\"", "\"abrupt\"", "\"dimension\""}) {
+        "\"residual_variance\": [", "\"good\"", "\"abrupt\"", "\"dimension\"",
+        "\"format_version\": 2", "\"path_slack\": 0.100000001"}) {
     EXPECT_NE(run.output.find(key), std::string::npos) << key << "\n" << run.output;
   }
+  // The stored size is the compressed rows', and it is what the file holds.
+  const long stored = JsonInteger(run.output, "first_move_bytes");
+  EXPECT_GT(stored, 0);
+  EXPECT_LT(stored, 18432);
+  EXPECT_LT(JsonInteger(run.output, "file_bytes"), 18432 + JsonInteger(run.output, "frames") * 200);
 
   run = Bake("path " + Quote(asset) + " walk:0 wave:3 5");
   ASSERT_EQ(run.exit_code, 0) << run.output;
@@ -261,6 +275,9 @@ TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
       {"--temporal-factor 0.5", "--temporal-factor", 2},
       {"--good 5 --abrupt 1", "--good", 2},
       {"--metric cosine", "--metric", 1},
+      {"--path-slack 2", "--path-slack", 2},
+      {"--path-slack -0.1", "--path-slack", 2},
+      {"--path-order zigzag", "--path-order", 2},
   };
   for (const Case& c : cases) {
     run = Bake("bake " + frames + " " + c.arguments + " -o " + Quote(asset) + " --quiet");
@@ -270,6 +287,26 @@ TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
     EXPECT_TRUE(ReadAll(asset) == reused) << c.arguments << ": the earlier asset was touched";
   }
   EXPECT_FALSE(HasPartialFiles(dir));
+}
+
+TEST(Cli, InfoAndPathReadAFormatOneAsset) {
+  // tests/golden/sprite_v1.ctex was written by the format-1 baker; the tools still read it and
+  // say what it stores.
+  const std::string golden =
+      (fs::path(__FILE__).parent_path().parent_path() / "golden" / "sprite_v1.ctex").string();
+  ASSERT_TRUE(fs::exists(golden)) << golden;
+  CommandResult run = Bake("info " + Quote(golden) + " --json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(JsonInteger(run.output, "format_version"), 1);
+  const long frames = JsonInteger(run.output, "frames");
+  EXPECT_EQ(JsonInteger(run.output, "first_move_bytes"), frames * frames * 2);
+  EXPECT_EQ(JsonInteger(run.output, "first_move_raw_bytes"), frames * frames * 2);
+  run = Bake("info " + Quote(golden));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("re-bake to compress"), std::string::npos) << run.output;
+  run = Bake("path " + Quote(golden) + " walk:0 wave:3 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("\"frames\""), std::string::npos) << run.output;
 }
 
 TEST(Cli, RenderAndBakeAModel) {

@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "ctex/path.h"
 #include "test_assets.h"
@@ -38,55 +40,86 @@ Status OpenAndWalkAll(const Bytes& bytes, std::size_t size, Verification v) {
   return Status();
 }
 
+// The same contents in both formats the runtime reads: format 2 from the baker's writer, format 1
+// from the test builder (the raw table decompressed from the compressed one).
+struct FormatBytes {
+  std::uint32_t version;
+  std::string bytes;
+};
+std::vector<FormatBytes> BothFormats(const bake::AssetContents& c) {
+  return {{2, bake::BuildAssetBytes(c)}, {1, test::BuildUnchecked(c, 1)}};
+}
+
 TEST(AssetTest, OpensAValidAssetWithoutCopying) {
   const bake::AssetContents c = test::ChainContents({3, 2});
-  Bytes bytes(bake::BuildAssetBytes(c));
-  for (Verification v : kLevels) {
-    Asset asset;
-    ASSERT_TRUE(asset.Open(bytes.span(), v).IsOk());
-    EXPECT_TRUE(asset.IsOpen());
-    EXPECT_EQ(asset.Bytes().data(), bytes.data());
-    EXPECT_EQ(asset.FrameCount(), 5);
-    EXPECT_EQ(asset.ClipCount(), 2);
-    EXPECT_EQ(asset.SourceFileCount(), 5);
-    EXPECT_EQ(asset.FormatVersion(), 1u);
-    EXPECT_EQ(asset.MaxPathFrames(), 5);
-    EXPECT_EQ(asset.Generator().substr(0, 9), "ctex-bake");
-    EXPECT_EQ(asset.ThresholdRule(), "given");
-    EXPECT_EQ(asset.DefaultThresholds().good, 1.0f);
-    EXPECT_EQ(asset.DefaultThresholds().abrupt, 3.0f);
-    const ClipRecord clip = asset.Clip(1);
-    EXPECT_EQ(clip.name, "clip1");
-    EXPECT_EQ(clip.origin, "test/clip1");
-    EXPECT_EQ(clip.first_frame, 3);
-    EXPECT_EQ(clip.frame_count, 2);
-    EXPECT_EQ(clip.fps, 24.0f);
-    const FrameRecord f = asset.Frame(4);
-    EXPECT_EQ(f.clip, 1);
-    EXPECT_EQ(f.index_in_clip, 1);
-    EXPECT_EQ(asset.SourceFile(f.source_file), "clip1/1.png");
-    EXPECT_EQ(f.centroid.x, 104.0f);
-    EXPECT_EQ(f.velocity.x, 1.0f);
-    EXPECT_EQ(f.pixel_volume, 1000.0f);
-    EXPECT_EQ(f.bounds.x1, 110);
-    ASSERT_EQ(asset.Neighbours(2).size(), 2u);
-    EXPECT_EQ(asset.Neighbours(2)[0], 1u);
-    EXPECT_EQ(asset.Neighbours(2)[1], 3u);
-    EXPECT_EQ(asset.NeighbourCosts(2)[1], 0.5f);
-    EXPECT_EQ(asset.EdgeIndex(2, 3), 1);
-    EXPECT_EQ(asset.EdgeIndex(2, 4), -1);
-    EXPECT_EQ(asset.TransitionCost(3, 2), 0.5f);
-    EXPECT_TRUE(std::isnan(asset.TransitionCost(0, 4)));
-    EXPECT_EQ(asset.FirstMove(0, 4), 1);
-    EXPECT_EQ(asset.FirstMove(4, 0), 3);
-    EXPECT_EQ(asset.FirstMove(-1, 0), -1);
-    EXPECT_EQ(asset.EmbeddingDimension(), 2);
-    EXPECT_EQ(asset.EmbeddingCoordinates().size(), 10u);
-    // Out-of-range accessors give defaults, never read outside the bytes.
-    EXPECT_EQ(asset.Frame(5).clip, 0);
-    EXPECT_TRUE(asset.Clip(-1).name.empty());
-    EXPECT_TRUE(asset.SourceFile(99).empty());
-    EXPECT_TRUE(asset.Neighbours(5).empty());
+  for (const FormatBytes& format : BothFormats(c)) {
+    Bytes bytes(format.bytes);
+    for (Verification v : kLevels) {
+      SCOPED_TRACE("format " + std::to_string(format.version) +
+                   (v == Verification::kFull ? ", full" : ", structure"));
+      Asset asset;
+      ASSERT_TRUE(asset.Open(bytes.span(), v).IsOk());
+      EXPECT_TRUE(asset.IsOpen());
+      EXPECT_EQ(asset.Bytes().data(), bytes.data());
+      EXPECT_EQ(asset.FrameCount(), 5);
+      EXPECT_EQ(asset.ClipCount(), 2);
+      EXPECT_EQ(asset.SourceFileCount(), 5);
+      EXPECT_EQ(asset.FormatVersion(), format.version);
+      EXPECT_EQ(asset.MaxPathFrames(), 5);
+      EXPECT_EQ(asset.Generator().substr(0, 9), format.version == 2 ? "ctex-bake" : "test");
+      EXPECT_EQ(asset.ThresholdRule(), "given");
+      EXPECT_EQ(asset.DefaultThresholds().good, 1.0f);
+      EXPECT_EQ(asset.DefaultThresholds().abrupt, 3.0f);
+      const ClipRecord clip = asset.Clip(1);
+      EXPECT_EQ(clip.name, "clip1");
+      EXPECT_EQ(clip.origin, "test/clip1");
+      EXPECT_EQ(clip.first_frame, 3);
+      EXPECT_EQ(clip.frame_count, 2);
+      EXPECT_EQ(clip.fps, 24.0f);
+      const FrameRecord f = asset.Frame(4);
+      EXPECT_EQ(f.clip, 1);
+      EXPECT_EQ(f.index_in_clip, 1);
+      EXPECT_EQ(asset.SourceFile(f.source_file), "clip1/1.png");
+      EXPECT_EQ(f.centroid.x, 104.0f);
+      EXPECT_EQ(f.velocity.x, 1.0f);
+      EXPECT_EQ(f.pixel_volume, 1000.0f);
+      EXPECT_EQ(f.bounds.x1, 110);
+      ASSERT_EQ(asset.Neighbours(2).size(), 2u);
+      EXPECT_EQ(asset.Neighbours(2)[0], 1u);
+      EXPECT_EQ(asset.Neighbours(2)[1], 3u);
+      EXPECT_EQ(asset.NeighbourCosts(2)[1], 0.5f);
+      EXPECT_EQ(asset.EdgeIndex(2, 3), 1);
+      EXPECT_EQ(asset.EdgeIndex(2, 4), -1);
+      EXPECT_EQ(asset.TransitionCost(3, 2), 0.5f);
+      EXPECT_TRUE(std::isnan(asset.TransitionCost(0, 4)));
+      EXPECT_EQ(asset.FirstMove(0, 4), 1);
+      EXPECT_EQ(asset.FirstMove(4, 0), 3);
+      EXPECT_EQ(asset.FirstMove(2, 2), 2);
+      EXPECT_EQ(asset.FirstMove(-1, 0), -1);
+      EXPECT_EQ(asset.FirstMove(0, 5), -1);
+      // Every first move as the baker's own reading of its table has it.
+      for (int from = 0; from < 5; ++from) {
+        for (int to = 0; to < 5; ++to) EXPECT_EQ(asset.FirstMove(from, to), c.FirstMove(from, to));
+      }
+      EXPECT_EQ(asset.StepSlack(), 0.0f);
+      if (format.version == 2) {
+        // Format 2 runs are checked at any level; the byte count is the baker's own.
+        EXPECT_TRUE(asset.FirstMovesChecked());
+        EXPECT_EQ(asset.FirstMoveRuns(), c.first_moves.runs.size());
+        EXPECT_EQ(asset.FirstMoveBytes(), c.first_moves.Bytes());
+      } else {
+        EXPECT_EQ(asset.FirstMovesChecked(), v == Verification::kFull);
+        EXPECT_EQ(asset.FirstMoveRuns(), 0u);
+        EXPECT_EQ(asset.FirstMoveBytes(), 5u * 5u * 2u);
+      }
+      EXPECT_EQ(asset.EmbeddingDimension(), 2);
+      EXPECT_EQ(asset.EmbeddingCoordinates().size(), 10u);
+      // Out-of-range accessors give defaults, never read outside the bytes.
+      EXPECT_EQ(asset.Frame(5).clip, 0);
+      EXPECT_TRUE(asset.Clip(-1).name.empty());
+      EXPECT_TRUE(asset.SourceFile(99).empty());
+      EXPECT_TRUE(asset.Neighbours(5).empty());
+    }
   }
 }
 
@@ -113,25 +146,29 @@ TEST(AssetTest, RefusesMisalignedBytes) {
 }
 
 TEST(AssetTest, WrongIdentifier) {
-  const std::string s = test::BuildUnchecked(test::ChainContents({4}), 1, "XTEX");
-  const Status status = OpenBytes(s);
-  EXPECT_EQ(status.Code(), StatusCode::kNotAsset);
-  EXPECT_NE(std::string(status.Message()).find("CTEX"), std::string::npos);
+  for (std::uint32_t version : {1u, 2u}) {
+    const std::string s = test::BuildUnchecked(test::ChainContents({4}), version, "XTEX");
+    const Status status = OpenBytes(s);
+    EXPECT_EQ(status.Code(), StatusCode::kNotAsset);
+    EXPECT_NE(std::string(status.Message()).find("CTEX"), std::string::npos);
+  }
   // And plain garbage.
   EXPECT_EQ(OpenBytes(std::string(64, 'z')).Code(), StatusCode::kNotAsset);
 }
 
 TEST(AssetTest, NewerVersionIsRefusedClearly) {
-  const Status status = OpenBytes(test::BuildUnchecked(test::ChainContents({4}), 2));
-  EXPECT_EQ(status.Code(), StatusCode::kNewerFormat);
-  EXPECT_NE(std::string(status.Message()).find("update the runtime"), std::string::npos);
+  for (std::uint32_t version : {kFormatVersion + 1, 0xFFFFFFFFu}) {
+    const Status status = OpenBytes(test::BuildUnchecked(test::ChainContents({4}), version));
+    EXPECT_EQ(status.Code(), StatusCode::kNewerFormat) << version;
+    EXPECT_NE(std::string(status.Message()).find("update the runtime"), std::string::npos);
+  }
 }
 
 TEST(AssetTest, NewerVersionIsReportedEvenWhenTheRestDoesNotVerify) {
-  // A version-2 asset whose later fields a version-1 reader would not understand: break the
-  // graph's required offsets; the version is still read from the root table alone.
+  // A version-3 asset whose later fields this reader would not understand: the version is read
+  // from the root table alone.
   bake::AssetContents c = test::ChainContents({4});
-  Bytes bytes(test::BuildUnchecked(c, 2));
+  Bytes bytes(test::BuildUnchecked(c, kFormatVersion + 1));
   // Truncate after the root table: the tail (vectors) is gone, the root is whole.
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
   const std::uint32_t root = flatbuffers::ReadScalar<std::uint32_t>(data);
@@ -141,196 +178,481 @@ TEST(AssetTest, NewerVersionIsReportedEvenWhenTheRestDoesNotVerify) {
 }
 
 TEST(AssetTest, VersionZeroIsCorrupt) {
-  EXPECT_EQ(OpenBytes(test::BuildUnchecked(test::ChainContents({4}), 0)).Code(),
+  const bake::AssetContents c = test::ChainContents({4});
+  EXPECT_EQ(OpenBytes(test::BuildUnchecked(c, 0)).Code(), StatusCode::kCorrupt);
+  EXPECT_EQ(OpenBytes(test::BuildUnchecked(c, test::PathFieldsOf(c, 1), 0)).Code(),
             StatusCode::kCorrupt);
 }
 
 TEST(AssetTest, UncheckedBuilderMatchesTheBaker) {
-  // The test's own builder makes assets the runtime accepts, so the corruptions below are the
-  // only thing wrong with them.
-  EXPECT_TRUE(OpenBytes(test::BuildUnchecked(test::RandomContents(3, {5, 4}, 6))).IsOk());
+  // The test's own builder makes assets the runtime accepts, in both formats, with the same first
+  // moves as the baker's writer, so the corruptions below are the only thing wrong with them.
+  const bake::AssetContents c = test::RandomContents(3, {5, 4}, 6);
+  const std::vector<std::string> all = {bake::BuildAssetBytes(c), test::BuildUnchecked(c),
+                                        test::BuildUnchecked(c, 1)};
+  std::vector<Bytes> bytes;
+  std::vector<Asset> assets(all.size());
+  for (const std::string& s : all) bytes.emplace_back(s);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    ASSERT_TRUE(assets[k].Open(bytes[k].span(), Verification::kFull).IsOk()) << k;
+  }
+  EXPECT_EQ(assets[0].FormatVersion(), 2u);
+  EXPECT_EQ(assets[1].FormatVersion(), 2u);
+  EXPECT_EQ(assets[2].FormatVersion(), 1u);
+  for (int from = 0; from < 9; ++from) {
+    for (int to = 0; to < 9; ++to) {
+      EXPECT_EQ(assets[1].FirstMove(from, to), assets[0].FirstMove(from, to));
+      EXPECT_EQ(assets[2].FirstMove(from, to), assets[0].FirstMove(from, to));
+    }
+  }
+}
+
+TEST(AssetTest, FormatAndTablesMustAgree) {
+  // A version 2 asset holding only a raw table, and a version 1 asset holding only runs.
+  const bake::AssetContents c = test::ChainContents({3, 2});
+  for (Verification v : kLevels) {
+    EXPECT_EQ(OpenBytes(test::BuildUnchecked(c, test::PathFieldsOf(c, 1), 2), v).Code(),
+              StatusCode::kCorrupt);
+    EXPECT_EQ(OpenBytes(test::BuildUnchecked(c, test::PathFieldsOf(c, 2), 1), v).Code(),
+              StatusCode::kCorrupt);
+  }
+}
+
+TEST(AssetTest, FirstMovesCheckedByFormatAndLevel) {
+  const bake::AssetContents c = test::RandomContents(4, {6, 3}, 5);
+  const Bytes v2(test::BuildUnchecked(c, 2)), v1(test::BuildUnchecked(c, 1));
+  Asset asset;
+  ASSERT_TRUE(asset.Open(v2.span(), Verification::kStructure).IsOk());
+  EXPECT_TRUE(asset.FirstMovesChecked());  // every run was checked at open
+  ASSERT_TRUE(asset.Open(v1.span(), Verification::kStructure).IsOk());
+  EXPECT_FALSE(asset.FirstMovesChecked());  // N x N moves are checked as walked
+  ASSERT_TRUE(asset.Open(v1.span(), Verification::kFull).IsOk());
+  EXPECT_TRUE(asset.FirstMovesChecked());
+  asset.Close();
+  EXPECT_FALSE(asset.FirstMovesChecked());
 }
 
 TEST(AssetTest, TruncatedAtEveryLength) {
-  const std::string s = bake::BuildAssetBytes(test::ChainContents({3}));
-  Bytes bytes(s);
-  for (Verification v : kLevels) {
-    for (std::size_t n = 0; n < s.size(); ++n) {
-      Asset asset;
-      const Status status = asset.Open(bytes.span(n), v);
-      EXPECT_FALSE(status.IsOk()) << "length " << n;
-      EXPECT_FALSE(asset.IsOpen());
+  for (const FormatBytes& format : BothFormats(test::ChainContents({3}))) {
+    const std::string& s = format.bytes;
+    Bytes bytes(s);
+    for (Verification v : kLevels) {
+      for (std::size_t n = 0; n < s.size(); ++n) {
+        Asset asset;
+        const Status status = asset.Open(bytes.span(n), v);
+        EXPECT_FALSE(status.IsOk()) << "format " << format.version << ", length " << n;
+        EXPECT_FALSE(asset.IsOpen());
+      }
+      EXPECT_TRUE(OpenAndWalkAll(bytes, s.size(), v).IsOk());
     }
-    EXPECT_TRUE(OpenAndWalkAll(bytes, s.size(), v).IsOk());
   }
 }
 
 TEST(AssetTest, FlippedBytesNeverCrashOrHang) {
-  const std::string s = bake::BuildAssetBytes(test::RandomContents(7, {4, 3}, 4));
-  std::mt19937 rng(12345);
-  std::uniform_int_distribution<std::size_t> pos(0, s.size() - 1);
-  std::uniform_int_distribution<int> bit(0, 7);
-  int refused = 0, accepted = 0;
-  for (int trial = 0; trial < 3000; ++trial) {
-    Bytes bytes(s);
-    const int flips = 1 + trial % 3;
-    for (int k = 0; k < flips; ++k) bytes[pos(rng)] ^= std::uint8_t(1u << bit(rng));
-    for (Verification v : kLevels) {
-      // Whatever Open says, every query on an opened asset must return (memory-safe, bounded).
-      const Status status = OpenAndWalkAll(bytes, s.size(), v);
-      status.IsOk() ? ++accepted : ++refused;
+  for (const FormatBytes& format : BothFormats(test::RandomContents(7, {4, 3}, 4))) {
+    const std::string& s = format.bytes;
+    std::mt19937 rng(12345);
+    std::uniform_int_distribution<std::size_t> pos(0, s.size() - 1);
+    std::uniform_int_distribution<int> bit(0, 7);
+    int refused = 0, accepted = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+      Bytes bytes(s);
+      const int flips = 1 + trial % 3;
+      for (int k = 0; k < flips; ++k) bytes[pos(rng)] ^= std::uint8_t(1u << bit(rng));
+      for (Verification v : kLevels) {
+        // Whatever Open says, every query on an opened asset must return (memory-safe, bounded).
+        const Status status = OpenAndWalkAll(bytes, s.size(), v);
+        status.IsOk() ? ++accepted : ++refused;
+      }
     }
+    // Most flips land in payload floats or strings and may be harmless; many must be caught.
+    EXPECT_GT(refused, 500) << "format " << format.version;
+    EXPECT_GT(accepted, 0) << "format " << format.version;
   }
-  // Most flips land in payload floats or strings and may be harmless; many must be caught.
-  EXPECT_GT(refused, 500);
-  EXPECT_GT(accepted, 0);
 }
 
 TEST(AssetTest, EveryByteSetToEveryInterestingValue) {
   // Deterministic exhaustive pass: each byte set to 0x00, 0xff, 0x7f, 0x80.
-  const std::string s = bake::BuildAssetBytes(test::ChainContents({2, 2}));
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    for (std::uint8_t value : {0x00, 0xff, 0x7f, 0x80}) {
-      Bytes bytes(s);
-      bytes[i] = value;
-      for (Verification v : kLevels) (void)OpenAndWalkAll(bytes, s.size(), v);
+  for (const FormatBytes& format : BothFormats(test::ChainContents({2, 2}))) {
+    const std::string& s = format.bytes;
+    int refused = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      for (std::uint8_t value : {0x00, 0xff, 0x7f, 0x80}) {
+        Bytes bytes(s);
+        bytes[i] = value;
+        for (Verification v : kLevels) refused += !OpenAndWalkAll(bytes, s.size(), v).IsOk();
+      }
     }
+    EXPECT_GT(refused, 0) << "format " << format.version;
   }
 }
 
+// A corruption of the contents or of the path fields written for them, refused with `code` at
+// both levels, in the formats of `formats` (bit 1: format 1, bit 2: format 2).
 struct Corruption {
   const char* name;
-  void (*apply)(bake::AssetContents&);
+  void (*apply)(bake::AssetContents&, test::PathFields&);
   StatusCode code;
+  int formats;
 };
 
+constexpr int kFormat1 = 1, kFormat2 = 2, kBoth = 3;
+
 const Corruption kCorruptions[] = {
-    {"neighbour out of range", [](bake::AssetContents& a) { a.neighbours[1] = 99; },
-     StatusCode::kCorrupt},
-    {"neighbour is self", [](bake::AssetContents& a) { a.neighbours[0] = 0; },
-     StatusCode::kCorrupt},
+    {"neighbour out of range",
+     [](bake::AssetContents& a, test::PathFields&) { a.neighbours[1] = 99; }, StatusCode::kCorrupt,
+     kBoth},
+    {"neighbour is self", [](bake::AssetContents& a, test::PathFields&) { a.neighbours[0] = 0; },
+     StatusCode::kCorrupt, kBoth},
     {"neighbours not ascending",
-     [](bake::AssetContents& a) { std::swap(a.neighbours[1], a.neighbours[2]); },
-     StatusCode::kCorrupt},
-    {"offsets not ascending", [](bake::AssetContents& a) { a.offsets[2] = a.offsets[1] - 1; },
-     StatusCode::kCorrupt},
-    {"offsets[0] not zero", [](bake::AssetContents& a) { a.offsets[0] = 1; }, StatusCode::kCorrupt},
-    {"offsets wrong size", [](bake::AssetContents& a) { a.offsets.pop_back(); },
-     StatusCode::kCorrupt},
-    {"offsets end past neighbours", [](bake::AssetContents& a) { a.offsets.back() += 1; },
-     StatusCode::kCorrupt},
+     [](bake::AssetContents& a, test::PathFields&) { std::swap(a.neighbours[1], a.neighbours[2]); },
+     StatusCode::kCorrupt, kBoth},
+    {"offsets not ascending",
+     [](bake::AssetContents& a, test::PathFields&) { a.offsets[2] = a.offsets[1] - 1; },
+     StatusCode::kCorrupt, kBoth},
+    {"offsets[0] not zero", [](bake::AssetContents& a, test::PathFields&) { a.offsets[0] = 1; },
+     StatusCode::kCorrupt, kBoth},
+    {"offsets wrong size", [](bake::AssetContents& a, test::PathFields&) { a.offsets.pop_back(); },
+     StatusCode::kCorrupt, kBoth},
+    {"offsets end past neighbours",
+     [](bake::AssetContents& a, test::PathFields&) { a.offsets.back() += 1; }, StatusCode::kCorrupt,
+     kBoth},
     {"edge stored one way only",
-     [](bake::AssetContents& a) {
+     [](bake::AssetContents& a, test::PathFields&) {
        // Frame 0's only neighbour is 1; point it at 2 (frame 2 does not list 0).
        a.neighbours[0] = 2;
      },
-     StatusCode::kCorrupt},
-    {"asymmetric cost", [](bake::AssetContents& a) { a.transition_cost[0] = 9.0f; },
-     StatusCode::kCorrupt},
+     StatusCode::kCorrupt, kBoth},
+    {"asymmetric cost",
+     [](bake::AssetContents& a, test::PathFields&) { a.transition_cost[0] = 9.0f; },
+     StatusCode::kCorrupt, kBoth},
     {"negative cost",
-     [](bake::AssetContents& a) {
+     [](bake::AssetContents& a, test::PathFields&) {
        for (float& c : a.transition_cost) c = -1.0f;
      },
-     StatusCode::kCorrupt},
-    {"cost missing", [](bake::AssetContents& a) { a.transition_cost.clear(); },
-     StatusCode::kCorrupt},
-    {"cost wrong size", [](bake::AssetContents& a) { a.transition_cost.pop_back(); },
-     StatusCode::kCorrupt},
-    {"weight wrong size", [](bake::AssetContents& a) { a.embedding_weight.pop_back(); },
-     StatusCode::kCorrupt},
-    {"temporal wrong size", [](bake::AssetContents& a) { a.temporal.push_back(1); },
-     StatusCode::kCorrupt},
-    {"first_move wrong size", [](bake::AssetContents& a) { a.first_move.pop_back(); },
-     StatusCode::kCorrupt},
-    {"first move to self wrong", [](bake::AssetContents& a) { a.first_move[0] = 1; },
-     StatusCode::kCorrupt},
-    {"max_path_frames zero", [](bake::AssetContents& a) { a.max_path_frames = 0; },
-     StatusCode::kCorrupt},
-    {"max_path_frames above N", [](bake::AssetContents& a) { a.max_path_frames = 99; },
-     StatusCode::kCorrupt},
+     StatusCode::kCorrupt, kBoth},
+    {"cost missing", [](bake::AssetContents& a, test::PathFields&) { a.transition_cost.clear(); },
+     StatusCode::kCorrupt, kBoth},
+    {"cost wrong size",
+     [](bake::AssetContents& a, test::PathFields&) { a.transition_cost.pop_back(); },
+     StatusCode::kCorrupt, kBoth},
+    {"weight wrong size",
+     [](bake::AssetContents& a, test::PathFields&) { a.embedding_weight.pop_back(); },
+     StatusCode::kCorrupt, kBoth},
+    {"temporal wrong size",
+     [](bake::AssetContents& a, test::PathFields&) { a.temporal.push_back(1); },
+     StatusCode::kCorrupt, kBoth},
+    {"max_path_frames zero",
+     [](bake::AssetContents& a, test::PathFields&) { a.max_path_frames = 0; }, StatusCode::kCorrupt,
+     kBoth},
+    {"max_path_frames above N",
+     [](bake::AssetContents& a, test::PathFields&) { a.max_path_frames = 99; },
+     StatusCode::kCorrupt, kBoth},
     {"no frames",
-     [](bake::AssetContents& a) {
+     [](bake::AssetContents& a, test::PathFields& p) {
        a.frames.clear();
        a.offsets = {0};
        a.neighbours.clear();
        a.transition_cost.clear();
        a.embedding_weight.clear();
        a.temporal.clear();
-       a.first_move.clear();
+       p = test::PathFields();
      },
-     StatusCode::kCorrupt},
-    {"clip index out of range", [](bake::AssetContents& a) { a.frames[2].clip = 7; },
-     StatusCode::kCorrupt},
-    {"index_in_clip wrong", [](bake::AssetContents& a) { a.frames[2].index_in_clip = 0; },
-     StatusCode::kCorrupt},
-    {"clips not contiguous", [](bake::AssetContents& a) { a.clips[1].first_frame += 1; },
-     StatusCode::kCorrupt},
-    {"clips overrun frames", [](bake::AssetContents& a) { a.clips[1].frame_count += 1; },
-     StatusCode::kCorrupt},
-    {"clip of zero frames", [](bake::AssetContents& a) { a.clips[0].frame_count = 0; },
-     StatusCode::kCorrupt},
-    {"no clips", [](bake::AssetContents& a) { a.clips.clear(); }, StatusCode::kCorrupt},
-    {"fps zero", [](bake::AssetContents& a) { a.clips[0].fps = 0.0f; }, StatusCode::kCorrupt},
-    {"fps NaN", [](bake::AssetContents& a) { a.clips[0].fps = NAN; }, StatusCode::kCorrupt},
-    {"centroid NaN", [](bake::AssetContents& a) { a.frames[1].centroid_x = NAN; },
-     StatusCode::kCorrupt},
-    {"velocity infinite", [](bake::AssetContents& a) { a.frames[1].velocity_y = INFINITY; },
-     StatusCode::kCorrupt},
-    {"negative pixel volume", [](bake::AssetContents& a) { a.frames[1].pixel_volume = -1.0f; },
-     StatusCode::kCorrupt},
+     StatusCode::kCorrupt, kBoth},
+    {"clip index out of range",
+     [](bake::AssetContents& a, test::PathFields&) { a.frames[2].clip = 7; }, StatusCode::kCorrupt,
+     kBoth},
+    {"index_in_clip wrong",
+     [](bake::AssetContents& a, test::PathFields&) { a.frames[2].index_in_clip = 0; },
+     StatusCode::kCorrupt, kBoth},
+    {"clips not contiguous",
+     [](bake::AssetContents& a, test::PathFields&) { a.clips[1].first_frame += 1; },
+     StatusCode::kCorrupt, kBoth},
+    {"clips overrun frames",
+     [](bake::AssetContents& a, test::PathFields&) { a.clips[1].frame_count += 1; },
+     StatusCode::kCorrupt, kBoth},
+    {"clip of zero frames",
+     [](bake::AssetContents& a, test::PathFields&) { a.clips[0].frame_count = 0; },
+     StatusCode::kCorrupt, kBoth},
+    {"no clips", [](bake::AssetContents& a, test::PathFields&) { a.clips.clear(); },
+     StatusCode::kCorrupt, kBoth},
+    {"fps zero", [](bake::AssetContents& a, test::PathFields&) { a.clips[0].fps = 0.0f; },
+     StatusCode::kCorrupt, kBoth},
+    {"fps NaN", [](bake::AssetContents& a, test::PathFields&) { a.clips[0].fps = NAN; },
+     StatusCode::kCorrupt, kBoth},
+    {"centroid NaN",
+     [](bake::AssetContents& a, test::PathFields&) { a.frames[1].centroid_x = NAN; },
+     StatusCode::kCorrupt, kBoth},
+    {"velocity infinite",
+     [](bake::AssetContents& a, test::PathFields&) { a.frames[1].velocity_y = INFINITY; },
+     StatusCode::kCorrupt, kBoth},
+    {"negative pixel volume",
+     [](bake::AssetContents& a, test::PathFields&) { a.frames[1].pixel_volume = -1.0f; },
+     StatusCode::kCorrupt, kBoth},
     {"thresholds reversed",
-     [](bake::AssetContents& a) {
+     [](bake::AssetContents& a, test::PathFields&) {
        a.good_threshold = 5.0f;
        a.abrupt_threshold = 1.0f;
      },
-     StatusCode::kCorrupt},
-    {"threshold NaN", [](bake::AssetContents& a) { a.abrupt_threshold = NAN; },
-     StatusCode::kCorrupt},
-    {"dimension above stored", [](bake::AssetContents& a) { a.dimension = 3; },
-     StatusCode::kCorrupt},
-    {"coordinates wrong size", [](bake::AssetContents& a) { a.coordinates.pop_back(); },
-     StatusCode::kCorrupt},
+     StatusCode::kCorrupt, kBoth},
+    {"threshold NaN", [](bake::AssetContents& a, test::PathFields&) { a.abrupt_threshold = NAN; },
+     StatusCode::kCorrupt, kBoth},
+    {"dimension above stored", [](bake::AssetContents& a, test::PathFields&) { a.dimension = 3; },
+     StatusCode::kCorrupt, kBoth},
+    {"coordinates wrong size",
+     [](bake::AssetContents& a, test::PathFields&) { a.coordinates.pop_back(); },
+     StatusCode::kCorrupt, kBoth},
+    // Format 1: the raw table.
+    {"first_move wrong size",
+     [](bake::AssetContents&, test::PathFields& p) { p.first_move.pop_back(); },
+     StatusCode::kCorrupt, kFormat1},
+    {"first_move missing", [](bake::AssetContents&, test::PathFields& p) { p.first_move.clear(); },
+     StatusCode::kCorrupt, kFormat1},
+    {"first move to self wrong",
+     [](bake::AssetContents&, test::PathFields& p) { p.first_move[0] = 1; }, StatusCode::kCorrupt,
+     kFormat1},
+    // Format 2: the sizes of the compressed rows (their contents: PackedRunCorruptionsAreRefused).
+    {"target_rank missing",
+     [](bake::AssetContents&, test::PathFields& p) { p.target_rank.clear(); }, StatusCode::kCorrupt,
+     kFormat2},
+    {"row_offsets missing",
+     [](bake::AssetContents&, test::PathFields& p) { p.row_offsets.clear(); }, StatusCode::kCorrupt,
+     kFormat2},
+    {"runs missing", [](bake::AssetContents&, test::PathFields& p) { p.runs.clear(); },
+     StatusCode::kCorrupt, kFormat2},
 };
 
 TEST(AssetTest, SemanticCorruptionsAreRefused) {
   for (const Corruption& c : kCorruptions) {
-    bake::AssetContents a = test::ChainContents({3, 2});
-    c.apply(a);
+    for (int format : {1, 2}) {
+      if (!(c.formats & format)) continue;
+      bake::AssetContents a = test::ChainContents({3, 2});
+      // The path fields of the intact contents: corrupting the graph must not change them.
+      test::PathFields paths = test::PathFieldsOf(a, format);
+      c.apply(a, paths);
+      for (Verification v : kLevels) {
+        const Status status = OpenBytes(test::BuildUnchecked(a, paths, std::uint32_t(format)), v);
+        EXPECT_EQ(status.Code(), c.code)
+            << c.name << ", format " << format << ": " << status.Message();
+      }
+    }
+  }
+}
+
+// Every way the packed rows of a format 2 table can be wrong, on a graph with rows of several runs
+// and frames of different degrees: each refused at open, at both levels, never a crash.
+TEST(AssetTest, PackedRunCorruptionsAreRefused) {
+  const bake::AssetContents a = test::RandomContents(5, {6, 5, 4}, 10);
+  const test::PathFields intact = test::PathFieldsOf(a, 2);
+  const std::uint32_t n = std::uint32_t(a.frames.size());
+  const std::string intact_bytes = test::BuildUnchecked(a, intact, 2);
+  ASSERT_TRUE(OpenBytes(intact_bytes, Verification::kFull).IsOk());
+  ASSERT_EQ(intact.run_bytes, 2);
+  // The rows and frames the corruptions need, found rather than assumed.
+  int long_row = -1, narrow_frame = -1;
+  const std::uint32_t none = (1u << intact.edge_bits) - 1u;
+  for (std::uint32_t s = 0; s < n; ++s) {
+    if (long_row < 0 && intact.row_offsets[s + 1] - intact.row_offsets[s] >= 3) long_row = int(s);
+    if (narrow_frame < 0 && a.offsets[s + 1] - a.offsets[s] < none) narrow_frame = int(s);
+  }
+  ASSERT_GE(long_row, 0) << "no row of 3 runs";
+  ASSERT_GE(narrow_frame, 0) << "no frame with an unused edge index";
+  const std::size_t row = intact.row_offsets[std::size_t(long_row)];  // its first run
+  const std::size_t row_end = intact.row_offsets[std::size_t(long_row) + 1];
+
+  struct Case {
+    const char* name;
+    const char* message;  // a part of the status message: the check meant to catch it did
+    std::function<void(test::PathFields&)> apply;
+  };
+  const std::vector<Case> cases = {
+      {"run_bytes 0", "run_bytes", [](test::PathFields& p) { p.run_bytes = 0; }},
+      {"run_bytes 1", "run_bytes", [](test::PathFields& p) { p.run_bytes = 1; }},
+      {"run_bytes 5", "run_bytes", [](test::PathFields& p) { p.run_bytes = 5; }},
+      {"run_bytes 255", "run_bytes", [](test::PathFields& p) { p.run_bytes = 255; }},
+      {"run_bytes 3 over 2-byte runs", "row_offsets", [](test::PathFields& p) { p.run_bytes = 3; }},
+      {"runs not whole", "not whole runs", [](test::PathFields& p) { p.runs.push_back(0); }},
+      {"runs one short", "span",
+       [](test::PathFields& p) { p.runs.erase(p.runs.end() - 2, p.runs.end()); }},
+      {"edge_bits 0", "edge_bits", [](test::PathFields& p) { p.edge_bits = 0; }},
+      {"edge_bits 17", "edge_bits", [](test::PathFields& p) { p.edge_bits = 17; }},
+      {"edge_bits 255", "edge_bits", [](test::PathFields& p) { p.edge_bits = 255; }},
+      {"edge_bits too narrow for a frame's degree", "too narrow",
+       [&](test::PathFields& p) { test::Repack(p, 2, int(std::bit_width(none)) - 1); }},
+      // 15 frames need 4 position bits: 13 edge bits overflow 2 bytes.
+      {"positions do not fit run_bytes", "positions do not fit",
+       [](test::PathFields& p) { test::Repack(p, 2, 13); }},
+      {"row_offsets short", "row_offsets: size",
+       [](test::PathFields& p) { p.row_offsets.pop_back(); }},
+      {"row_offsets long", "row_offsets: size",
+       [](test::PathFields& p) { p.row_offsets.push_back(p.row_offsets.back()); }},
+      {"row_offsets[0] not 0", "span", [](test::PathFields& p) { p.row_offsets[0] = 1; }},
+      {"row_offsets end short of the runs", "span",
+       [](test::PathFields& p) { p.row_offsets.back() -= 1; }},
+      {"row_offsets end past the runs", "span",
+       [](test::PathFields& p) { p.row_offsets.back() += 1; }},
+      {"a row empty", "empty", [](test::PathFields& p) { p.row_offsets[2] = p.row_offsets[1]; }},
+      {"row_offsets descending", "empty or out of order",
+       [](test::PathFields& p) { p.row_offsets[2] = p.row_offsets[1] - 1; }},
+      {"row_offsets far past the runs", "empty or out of order",
+       [](test::PathFields& p) { p.row_offsets[3] = 0xFFFFFFF0u; }},
+      {"a row not starting at position 0", "position 0",
+       [&](test::PathFields& p) { test::SetRun(p, row, 1, test::PackedEdge(p, row)); }},
+      {"a row starting at a wild position", "position 0",
+       [&](test::PathFields& p) { test::SetPackedRun(p, row, 0xFFFFu); }},
+      {"runs repeat a position", "ascend",
+       [&](test::PathFields& p) { test::SetRun(p, row + 1, 0, test::PackedEdge(p, row + 1)); }},
+      {"runs descending", "ascend",
+       [&](test::PathFields& p) {
+         const std::uint32_t second = test::PackedRun(p, row + 1);
+         test::SetPackedRun(p, row + 1, test::PackedRun(p, row + 2));
+         test::SetPackedRun(p, row + 2, second);
+       }},
+      {"a run at position N", "past the last target",
+       [&](test::PathFields& p) {
+         test::SetRun(p, row_end - 1, n, test::PackedEdge(p, row_end - 1));
+       }},
+      {"a run past every position", "past the last target",
+       [&](test::PathFields& p) {
+         test::SetRun(p, row_end - 1, (1u << (16 - p.edge_bits)) - 1, 0);
+       }},
+      {"an edge index at the frame's degree", "not an edge",
+       [&](test::PathFields& p) {
+         const std::size_t r = p.row_offsets[std::size_t(narrow_frame)];
+         test::SetRun(
+             p, r, 0,
+             a.offsets[std::size_t(narrow_frame) + 1] - a.offsets[std::size_t(narrow_frame)]);
+       }},
+      {"an edge index just below no-move", "not an edge",
+       [&](test::PathFields& p) {
+         const std::size_t r = p.row_offsets[std::size_t(narrow_frame)];
+         test::SetRun(p, r, 0, none - 1);
+       }},
+      {"target_rank short", "target_rank: size",
+       [](test::PathFields& p) { p.target_rank.pop_back(); }},
+      {"target_rank long", "target_rank: size",
+       [](test::PathFields& p) { p.target_rank.push_back(0); }},
+      {"target_rank out of range", "out of range",
+       [n](test::PathFields& p) { p.target_rank[3] = std::uint16_t(n); }},
+      {"target_rank 0xFFFF", "out of range",
+       [](test::PathFields& p) { p.target_rank[0] = 0xFFFF; }},
+      {"target_rank duplicate", "permutation",
+       [](test::PathFields& p) { p.target_rank[1] = p.target_rank[0]; }},
+      {"step_slack negative", "step_slack", [](test::PathFields& p) { p.step_slack = -0.5f; }},
+      {"step_slack NaN", "step_slack", [](test::PathFields& p) { p.step_slack = NAN; }},
+      {"step_slack infinite", "step_slack", [](test::PathFields& p) { p.step_slack = INFINITY; }},
+  };
+  for (const Case& c : cases) {
+    test::PathFields p = intact;
+    c.apply(p);
+    const std::string s = test::BuildUnchecked(a, p, 2);
+    ASSERT_NE(s, intact_bytes) << c.name << " changed nothing";
+    const Bytes bytes(s);
     for (Verification v : kLevels) {
-      const Status status = OpenBytes(test::BuildUnchecked(a), v);
-      EXPECT_EQ(status.Code(), c.code) << c.name << ": " << status.Message();
+      const Status status = OpenAndWalkAll(bytes, s.size(), v);
+      EXPECT_EQ(status.Code(), StatusCode::kCorrupt) << c.name << ": " << status.Message();
+      EXPECT_NE(std::string(status.Message()).find(c.message), std::string::npos)
+          << c.name << ": " << status.Message();
+    }
+  }
+}
+
+// The format allows any run width and edge field that hold the positions and edges, not only the
+// narrowest the baker picks: the runtime (and the baker's reader) decode them all alike.
+TEST(AssetTest, AnyValidRunWidthReadsTheSameMoves) {
+  const bake::AssetContents a = test::RandomContents(5, {6, 5, 4}, 10);  // 15 frames: 4 bits
+  const int narrowest = a.first_moves.edge_bits;
+  for (const auto& [width, bits] : std::vector<std::pair<int, int>>{
+           {2, narrowest}, {2, 12}, {3, narrowest}, {3, 16}, {4, narrowest}, {4, 16}}) {
+    SCOPED_TRACE(std::to_string(width) + " bytes, " + std::to_string(bits) + " edge bits");
+    test::PathFields p = test::PathFieldsOf(a, 2);
+    test::Repack(p, width, bits);
+    const std::string s = test::BuildUnchecked(a, p, 2);
+    const bake::AssetContents parsed = bake::ParseAssetBytes(s, "repacked");
+    const Bytes bytes(s);
+    for (Verification v : kLevels) {
+      Asset asset;
+      const Status status = asset.Open(bytes.span(), v);
+      ASSERT_TRUE(status.IsOk()) << status.Message();
+      EXPECT_EQ(asset.FirstMoveRuns(), a.first_moves.runs.size());
+      for (int from = 0; from < 15; ++from) {
+        for (int to = 0; to < 15; ++to) {
+          ASSERT_EQ(asset.FirstMove(from, to), a.FirstMove(from, to)) << from << " -> " << to;
+          ASSERT_EQ(parsed.FirstMove(from, to), a.FirstMove(from, to)) << from << " -> " << to;
+        }
+      }
+    }
+  }
+}
+
+// The smallest assets the runtime opens (the baker writes 3 frames or more): one frame, two joined
+// frames, two apart; in both formats.
+TEST(AssetTest, OneAndTwoFrameAssets) {
+  struct Tiny {
+    std::vector<int> clips;
+    std::vector<test::Edge> edges;
+  };
+  for (const Tiny& tiny : {Tiny{{1}, {}}, Tiny{{2}, {{0, 1, 1, 1}}}, Tiny{{1, 1}, {}}}) {
+    const bake::AssetContents a = test::MakeContents(tiny.clips, tiny.edges);
+    const int n = int(a.frames.size());
+    for (std::uint32_t format : {1u, 2u}) {
+      const Bytes bytes(test::BuildUnchecked(a, test::PathFieldsOf(a, int(format)), format, "CTEX",
+                                             /*keep_empty_graph=*/true));
+      for (Verification v : kLevels) {
+        SCOPED_TRACE(std::to_string(n) + " frames, " + std::to_string(tiny.edges.size()) +
+                     " edges, format " + std::to_string(format));
+        Asset asset;
+        const Status status = asset.Open(bytes.span(), v);
+        ASSERT_TRUE(status.IsOk()) << status.Message();
+        EXPECT_EQ(asset.MaxPathFrames(), tiny.edges.empty() ? 1 : 2);
+        int path[2], count = 0;
+        ASSERT_TRUE(FindPath(asset, 0, 0, path, &count).IsOk());
+        EXPECT_EQ(count, 1);
+        if (n == 2) {
+          const Status walk = FindPath(asset, 1, 0, path, &count);
+          if (tiny.edges.empty()) {
+            EXPECT_EQ(walk.Code(), StatusCode::kUnreachable);
+          } else {
+            ASSERT_TRUE(walk.IsOk());
+            EXPECT_EQ(count, 2);
+            EXPECT_EQ(path[1], 0);
+          }
+        }
+      }
     }
   }
 }
 
 TEST(AssetTest, SourceFileOutOfRange) {
-  // The unchecked builder writes one source file per frame; drop the last name.
-  bake::AssetContents a = test::ChainContents({3});
-  std::string s = test::BuildUnchecked(a);
-  // Rebuild with a frame pointing past the names: easiest through the generated API object API
-  // is not available, so patch the record: frame 2's source_file field is its index 2 -> 9.
-  Bytes bytes(s);
-  Asset asset;
-  ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
-  // FrameRecord layout: clip, index_in_clip, source_file, ... (4-byte fields).
-  const auto* root = schema::GetAsset(bytes.data());
-  const auto* record = root->frames()->Get(2);
-  const std::size_t at = std::size_t(reinterpret_cast<const std::uint8_t*>(record) -
-                                     reinterpret_cast<const std::uint8_t*>(bytes.data())) +
-                         8;
-  bytes[at] = 9;
-  EXPECT_EQ(asset.Open(bytes.span()).Code(), StatusCode::kCorrupt);
+  // Frame 2's source_file field (its index 2) patched to 9, past the names.
+  for (std::uint32_t version : {1u, 2u}) {
+    bake::AssetContents a = test::ChainContents({3});
+    Bytes bytes(test::BuildUnchecked(a, version));
+    Asset asset;
+    ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
+    // FrameRecord layout: clip, index_in_clip, source_file, ... (4-byte fields).
+    const auto* root = schema::GetAsset(bytes.data());
+    const auto* record = root->frames()->Get(2);
+    const std::size_t at = std::size_t(reinterpret_cast<const std::uint8_t*>(record) -
+                                       reinterpret_cast<const std::uint8_t*>(bytes.data())) +
+                           8;
+    bytes[at] = 9;
+    EXPECT_EQ(asset.Open(bytes.span()).Code(), StatusCode::kCorrupt);
+  }
 }
 
+// Format 1 tables are N x N and checked as walked: a bad move opens at the structural level and is
+// reported by the walk, and kFull refuses it.
 TEST(AssetTest, FirstMoveOutOfRange) {
   bake::AssetContents a = test::ChainContents({4});
-  a.first_move[3 * 4 + 0] = 60000;  // from 0 toward 3
-  const std::string s = test::BuildUnchecked(a);
+  test::PathFields p = test::PathFieldsOf(a, 1);
+  p.first_move[3 * 4 + 0] = 60000;  // from 0 toward 3
+  const std::string s = test::BuildUnchecked(a, p, 1);
   EXPECT_EQ(OpenBytes(s, Verification::kFull).Code(), StatusCode::kCorrupt);
-  // The structural level opens it; the walk reports it.
   Bytes bytes(s);
   Asset asset;
   ASSERT_TRUE(asset.Open(bytes.span(), Verification::kStructure).IsOk());
+  EXPECT_FALSE(asset.FirstMovesChecked());
   int path[4], count = 0;
   EXPECT_EQ(FindPath(asset, 0, 3, path, &count).Code(), StatusCode::kCorrupt);
   EXPECT_TRUE(FindPath(asset, 1, 3, path, &count).IsOk());
@@ -338,8 +660,9 @@ TEST(AssetTest, FirstMoveOutOfRange) {
 
 TEST(AssetTest, FirstMoveNotANeighbour) {
   bake::AssetContents a = test::ChainContents({5});
-  a.first_move[4 * 5 + 0] = 3;  // 0 -> 3 skips the chain
-  const std::string s = test::BuildUnchecked(a);
+  test::PathFields p = test::PathFieldsOf(a, 1);
+  p.first_move[4 * 5 + 0] = 3;  // 0 -> 3 skips the chain
+  const std::string s = test::BuildUnchecked(a, p, 1);
   EXPECT_EQ(OpenBytes(s, Verification::kFull).Code(), StatusCode::kCorrupt);
   Bytes bytes(s);
   Asset asset;
@@ -348,54 +671,80 @@ TEST(AssetTest, FirstMoveNotANeighbour) {
   EXPECT_EQ(FindPath(asset, 0, 4, path, &count).Code(), StatusCode::kCorrupt);
 }
 
+// Toward 4: 1 -> 2 and 2 -> 1, forever (both moves point to neighbours), in either format. Each
+// move is a neighbour, so the structural level opens it; the walk's max_path_frames bound stops
+// it, and kFull refuses it.
 TEST(AssetTest, FirstMoveCycleReturnsCorruptNotAHang) {
-  // Toward 4: 1 -> 2 and 2 -> 1, forever (both moves point to neighbours).
   bake::AssetContents a = test::ChainContents({5});
-  a.first_move[4 * 5 + 2] = 1;
-  const std::string s = test::BuildUnchecked(a);
-  const Status full = OpenBytes(s, Verification::kFull);
-  EXPECT_EQ(full.Code(), StatusCode::kCorrupt);
-  EXPECT_NE(std::string(full.Message()).find("cycle"), std::string::npos) << full.Message();
-  Bytes bytes(s);
-  Asset asset;
-  ASSERT_TRUE(asset.Open(bytes.span(), Verification::kStructure).IsOk());
-  int path[5], count = 0;
-  const Status walk = FindPath(asset, 0, 4, path, &count);
-  EXPECT_EQ(walk.Code(), StatusCode::kCorrupt);
-  EXPECT_NE(std::string(walk.Message()).find("max_path_frames"), std::string::npos);
-  // Even with a big buffer: the bound is the asset's, not the buffer's.
-  std::vector<int> big(1000);
-  EXPECT_EQ(FindPath(asset, 0, 4, big, &count).Code(), StatusCode::kCorrupt);
+  std::vector<std::uint16_t> raw = test::RawFirstMoves(a);
+  raw[4 * 5 + 2] = 1;
+  test::PathFields v1;
+  v1.first_move = raw;
+  test::SetRawFirstMoves(a, raw);
+  ASSERT_EQ(a.FirstMove(2, 4), 1);  // the cycle survived compression
+  for (const std::string& s : {test::BuildUnchecked(a, v1, 1), test::BuildUnchecked(a, 2)}) {
+    const Status full = OpenBytes(s, Verification::kFull);
+    EXPECT_EQ(full.Code(), StatusCode::kCorrupt);
+    EXPECT_NE(std::string(full.Message()).find("cycle"), std::string::npos) << full.Message();
+    Bytes bytes(s);
+    Asset asset;
+    ASSERT_TRUE(asset.Open(bytes.span(), Verification::kStructure).IsOk());
+    int path[5], count = 0;
+    const Status walk = FindPath(asset, 0, 4, path, &count);
+    EXPECT_EQ(walk.Code(), StatusCode::kCorrupt) << asset.FormatVersion();
+    EXPECT_NE(std::string(walk.Message()).find("max_path_frames"), std::string::npos);
+    // Even with a big buffer: the bound is the asset's, not the buffer's.
+    std::vector<int> big(1000);
+    EXPECT_EQ(FindPath(asset, 0, 4, big, &count).Code(), StatusCode::kCorrupt);
+    // Other targets are unaffected.
+    EXPECT_TRUE(FindPath(asset, 0, 3, path, &count).IsOk());
+  }
 }
 
 TEST(AssetTest, MaxPathFramesTooSmallForAPath) {
   bake::AssetContents a = test::ChainContents({5});
   a.max_path_frames = 3;
-  const std::string s = test::BuildUnchecked(a);
-  EXPECT_EQ(OpenBytes(s, Verification::kFull).Code(), StatusCode::kCorrupt);
-  Bytes bytes(s);
-  Asset asset;
-  ASSERT_TRUE(asset.Open(bytes.span(), Verification::kStructure).IsOk());
-  int path[5], count = 0;
-  EXPECT_TRUE(FindPath(asset, 0, 2, path, &count).IsOk());
-  EXPECT_EQ(FindPath(asset, 0, 4, path, &count).Code(), StatusCode::kCorrupt);
+  for (const FormatBytes& format : BothFormats(a)) {
+    EXPECT_EQ(OpenBytes(format.bytes, Verification::kFull).Code(), StatusCode::kCorrupt);
+    Bytes bytes(format.bytes);
+    Asset asset;
+    ASSERT_TRUE(asset.Open(bytes.span(), Verification::kStructure).IsOk());
+    int path[5], count = 0;
+    EXPECT_TRUE(FindPath(asset, 0, 2, path, &count).IsOk());
+    EXPECT_EQ(FindPath(asset, 0, 4, path, &count).Code(), StatusCode::kCorrupt);
+  }
 }
 
 TEST(AssetTest, UnreachableSentinelMustBeConsistent) {
-  // Two clips with no edge between them: every cross pair is the sentinel; that is a valid
-  // (if useless) asset.
+  // Two clips with no edge between them: every cross pair is the sentinel (format 2: a run of the
+  // all-ones edge); that is a valid (if useless) asset.
   std::vector<test::Edge> edges = {{0, 1, 1, 1}, {2, 3, 1, 1}};
   bake::AssetContents a = test::MakeContents({2, 2}, edges);
-  EXPECT_TRUE(OpenBytes(test::BuildUnchecked(a), Verification::kFull).IsOk());
+  for (const FormatBytes& format : BothFormats(a)) {
+    EXPECT_TRUE(OpenBytes(format.bytes, Verification::kFull).IsOk()) << format.version;
+  }
   // A frame whose move leads into a frame that cannot reach the target is inconsistent.
   std::vector<test::Edge> chain = {{0, 1, 1, 1}, {1, 2, 1, 1}, {3, 2, 1, 1}};
   bake::AssetContents b = test::MakeContents({4}, chain);
-  b.first_move[3 * 4 + 1] = 1;  // 1 cannot reach 3, yet 0 -> 1 toward 3 remains
-  EXPECT_EQ(OpenBytes(test::BuildUnchecked(b), Verification::kFull).Code(), StatusCode::kCorrupt);
+  std::vector<std::uint16_t> raw = test::RawFirstMoves(b);
+  raw[3 * 4 + 1] = 1;  // 1 cannot reach 3, yet 0 -> 1 toward 3 remains
+  test::PathFields v1;
+  v1.first_move = raw;
+  test::SetRawFirstMoves(b, raw);
+  for (const std::string& s : {test::BuildUnchecked(b, v1, 1), test::BuildUnchecked(b, 2)}) {
+    EXPECT_EQ(OpenBytes(s, Verification::kFull).Code(), StatusCode::kCorrupt);
+    // The structural level opens it (every move is an edge or none); the walk stops, bounded.
+    Bytes bytes(s);
+    Asset asset;
+    ASSERT_TRUE(asset.Open(bytes.span(), Verification::kStructure).IsOk());
+    int path[4], count = 0;
+    EXPECT_EQ(FindPath(asset, 0, 3, path, &count).Code(), StatusCode::kUnreachable);
+  }
 }
 
 TEST(AssetTest, MappedFileAndAssetFile) {
   std::filesystem::create_directories(CTEX_TEST_TMP);
+  // A format 2 asset as the baker writes it.
   const std::string path = std::string(CTEX_TEST_TMP) + "/asset_test.ctex";
   const std::string s = bake::BuildAssetBytes(test::ChainContents({4}));
   std::ofstream(path, std::ios::binary).write(s.data(), std::streamsize(s.size()));

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The runtime on a real asset: ctex-bake synth + bake of the built-in cartoon set, opened by
-// memory-mapping with full verification, every pair's path checked against the asset's graph.
+// The runtime on a real asset: ctex-bake synth + bake of the built-in cartoon set (format 2, the
+// default path slack), opened by memory-mapping with full verification, every pair's path checked
+// against the asset's graph and against the shortest paths it may depart from only by the slack.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include "ctex/asset.h"
 #include "ctex/path.h"
 #include "ctex/player.h"
+#include "test_assets.h"
 
 namespace ctex {
 namespace {
@@ -51,6 +53,43 @@ TEST_F(BakedAsset, OpensWithFullVerificationAndEveryPathWalks) {
     }
   }
   EXPECT_EQ(longest, asset.MaxPathFrames());
+}
+
+TEST_F(BakedAsset, WalksStayWithinTheSlack) {
+  AssetFile file;
+  ASSERT_TRUE(file.Open(path_.c_str()).IsOk());
+  const Asset& asset = file.Get();
+  EXPECT_TRUE(asset.FirstMovesChecked());  // format 2: every run checked at the default level
+  EXPECT_GT(asset.StepSlack(), 0.0f);
+  EXPECT_GT(asset.FirstMoveRuns(), 0u);
+  // The baker's reading of the same bytes gives the graph, its embedding weights and the exact
+  // shortest-path trees (tie-broken as the baker does) to compare with.
+  const bake::AssetContents c = bake::ReadAsset(path_);
+  EXPECT_EQ(c.format_version, 2u);
+  EXPECT_EQ(c.first_moves.step_slack, asset.StepSlack());
+  const std::vector<double> dist = test::ShortestDistances(c);
+  bake::AssetContents exact = c;
+  test::SetRawFirstMoves(exact, test::ExactFirstMoves(c));
+  const int n = asset.FrameCount();
+  std::vector<int> path(std::size_t(asset.MaxPathFrames()));
+  for (int from = 0; from < n; ++from) {
+    for (int to = 0; to < n; ++to) {
+      int count = 0;
+      ASSERT_TRUE(FindPath(asset, from, to, path, &count).IsOk()) << from << " -> " << to;
+      int exact_frames = 1;
+      for (int at = from; at != to && exact_frames <= n; ++exact_frames) {
+        at = exact.FirstMove(at, to);
+      }
+      EXPECT_LE(count, exact_frames) << from << " -> " << to;
+      double cost = 0;
+      for (int k = 1; k < count; ++k) {
+        cost += test::EdgeWeight(c, path[std::size_t(k - 1)], path[std::size_t(k)]);
+      }
+      const double shortest = dist[std::size_t(from) * std::size_t(n) + std::size_t(to)];
+      EXPECT_LE(cost, shortest + (count - 1) * double(asset.StepSlack()) + 1e-4)
+          << from << " -> " << to;
+    }
+  }
 }
 
 TEST_F(BakedAsset, PlayerTours) {

@@ -1,9 +1,15 @@
 // SPDX-License-Identifier: MIT
-// FindPath and FindPathThrough against brute force (Floyd-Warshall over the same graph).
+// FindPath and FindPathThrough against brute force (Floyd-Warshall or Dijkstra over the same
+// graph) and against the baker's own reading of its tables, in both formats, for all three packed
+// run widths, and with slack (walks near the shortest, within the documented bounds).
 #include "ctex/path.h"
 
 #include <gtest/gtest.h>
 
+#include <queue>
+#include <tuple>
+
+#include "ctex/bake/paths.h"
 #include "test_assets.h"
 
 namespace ctex {
@@ -34,25 +40,45 @@ double Weight(const bake::AssetContents& a, int from, int to) {
   return std::numeric_limits<double>::infinity();
 }
 
-class PathTest : public ::testing::TestWithParam<std::uint32_t> {};
+// The frames of the walk over the baker's own reading of its table (AssetContents::FirstMove),
+// both ends included; empty when it does not arrive within N frames.
+std::vector<int> BakerWalk(const bake::AssetContents& a, int from, int to) {
+  std::vector<int> walk = {from};
+  while (walk.back() != to && walk.size() <= a.frames.size()) {
+    const int next = a.FirstMove(walk.back(), to);
+    if (next == walk.back()) return {};
+    walk.push_back(next);
+  }
+  return walk.back() == to ? walk : std::vector<int>();
+}
 
-TEST_P(PathTest, EveryPairIsAShortestPath) {
-  const std::uint32_t seed = GetParam();
-  const std::vector<int> clips = {int(5 + seed % 7), int(3 + seed % 5), int(8 + seed % 3)};
-  const bake::AssetContents a = test::RandomContents(seed, clips, int(4 + seed % 10));
-  test::Bytes bytes(bake::BuildAssetBytes(a));
+// The run width the asset stores, read from its bytes.
+int StoredRunBytes(const test::Bytes& bytes) {
+  return schema::GetAsset(bytes.data())->paths()->run_bytes();
+}
+
+// Every pair of `a` (exact tables) through FindPath on `bytes`: the walk the baker's reading of
+// the table gives, a shortest path by `dist` (Floyd-Warshall or Dijkstra, N x N, source-major),
+// and the longest is MaxPathFrames. `targets` limits the pairs to those targets (all when empty).
+void ExpectExactWalks(const bake::AssetContents& a, const test::Bytes& bytes,
+                      const std::vector<double>& dist, const std::vector<int>& targets = {}) {
   Asset asset;
   ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
-  const std::vector<double> dist = FloydWarshall(a);
   const int n = asset.FrameCount();
   std::vector<int> path(std::size_t(asset.MaxPathFrames()));
+  std::vector<int> all(targets);
+  if (all.empty()) {
+    for (int t = 0; t < n; ++t) all.push_back(t);
+  }
   int longest = 0;
-  for (int from = 0; from < n; ++from) {
-    for (int to = 0; to < n; ++to) {
+  for (int to : all) {
+    for (int from = 0; from < n; ++from) {
+      ASSERT_EQ(asset.FirstMove(from, to), a.FirstMove(from, to)) << from << " -> " << to;
       int count = -1;
       ASSERT_TRUE(FindPath(asset, from, to, path, &count).IsOk()) << from << " -> " << to;
       ASSERT_GE(count, 1);
       ASSERT_LE(count, asset.MaxPathFrames());
+      EXPECT_EQ(std::vector<int>(path.begin(), path.begin() + count), BakerWalk(a, from, to));
       EXPECT_EQ(path[0], from);
       EXPECT_EQ(path[std::size_t(count - 1)], to);
       double total = 0;
@@ -61,15 +87,163 @@ TEST_P(PathTest, EveryPairIsAShortestPath) {
         ASSERT_TRUE(std::isfinite(w)) << "step is not an edge";
         total += w;
       }
-      EXPECT_NEAR(total, dist[std::size_t(from) * std::size_t(n) + std::size_t(to)],
-                  1e-4 * (1 + total));
+      ASSERT_NEAR(total, dist[std::size_t(from) * std::size_t(n) + std::size_t(to)],
+                  1e-4 * (1 + total))
+          << from << " -> " << to;
       longest = std::max(longest, count);
     }
   }
-  EXPECT_EQ(longest, asset.MaxPathFrames());
+  if (targets.empty()) {
+    EXPECT_EQ(longest, asset.MaxPathFrames());
+  } else {
+    EXPECT_LE(longest, asset.MaxPathFrames());
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, PathTest, ::testing::Range(1u, 13u));
+// Shortest distances from every frame to each of `targets` by Dijkstra over the embedding weights
+// (the graph is undirected), laid out as FloydWarshall's (N x N, source-major; other targets
+// infinite).
+std::vector<double> DijkstraTo(const bake::AssetContents& a, const std::vector<int>& targets) {
+  const std::size_t n = a.frames.size();
+  std::vector<double> d(n * n, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, std::uint32_t>;
+  for (int t : targets) {
+    std::vector<double> best(n, std::numeric_limits<double>::infinity());
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    best[std::size_t(t)] = 0;
+    queue.push({0.0, std::uint32_t(t)});
+    while (!queue.empty()) {
+      const auto [du, u] = queue.top();
+      queue.pop();
+      if (du > best[u]) continue;
+      for (std::uint32_t e = a.offsets[u]; e < a.offsets[u + 1]; ++e) {
+        const std::uint32_t v = a.neighbours[e];
+        if (du + a.embedding_weight[e] < best[v]) {
+          best[v] = du + a.embedding_weight[e];
+          queue.push({best[v], v});
+        }
+      }
+    }
+    for (std::size_t s = 0; s < n; ++s) d[s * n + std::size_t(t)] = best[s];
+  }
+  return d;
+}
+
+// Seeds x format: random graphs with exact tables, in format 2 (the baker's writer) and format 1
+// (the raw table), 2-byte runs.
+class PathTest : public ::testing::TestWithParam<std::tuple<std::uint32_t, std::uint32_t>> {};
+
+TEST_P(PathTest, EveryPairIsTheBakersWalkAndAShortestPath) {
+  const auto [seed, format] = GetParam();
+  const std::vector<int> clips = {int(5 + seed % 7), int(3 + seed % 5), int(8 + seed % 3)};
+  const bake::AssetContents a = test::RandomContents(seed, clips, int(4 + seed % 10));
+  test::Bytes bytes(format == 2 ? bake::BuildAssetBytes(a) : test::BuildUnchecked(a, 1));
+  if (format == 2) {
+    EXPECT_EQ(StoredRunBytes(bytes), 2);
+  }
+  ExpectExactWalks(a, bytes, FloydWarshall(a));
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, PathTest,
+                         ::testing::Combine(::testing::Range(1u, 13u), ::testing::Values(1u, 2u)));
+
+// A frame of 280 neighbours needs 9 edge bits: with 300 frames (9 position bits) runs take 3 bytes.
+TEST(WidePathTest, ThreeByteRuns) {
+  const bake::AssetContents a = test::StarContents(17, 300, 280);
+  ASSERT_EQ(a.first_moves.edge_bits, 9);
+  test::Bytes bytes(bake::BuildAssetBytes(a));
+  ASSERT_EQ(StoredRunBytes(bytes), 3);
+  ExpectExactWalks(a, bytes, FloydWarshall(a));
+}
+
+// The smallest graph of 4-byte runs: 4097 frames (13 position bits) and a frame joined to all the
+// others (13 edge bits). All N^2 first moves against the baker's; full walks toward a sample of
+// targets against Dijkstra (Floyd-Warshall would be N^3).
+TEST(WidePathTest, FourByteRuns) {
+  const int n = 4097;
+  const bake::AssetContents a = test::StarContents(23, n, n - 1);
+  ASSERT_EQ(a.first_moves.edge_bits, 13);
+  test::Bytes bytes(bake::BuildAssetBytes(a));
+  ASSERT_EQ(StoredRunBytes(bytes), 4);
+  Asset asset;
+  ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
+  long mismatches = 0;
+  for (int to = 0; to < n; ++to) {
+    for (int from = 0; from < n; ++from)
+      mismatches += asset.FirstMove(from, to) != a.FirstMove(from, to);
+  }
+  EXPECT_EQ(mismatches, 0);
+  std::vector<int> targets = {0, 1, 2, n / 2, n - 2, n - 1};
+  std::mt19937 rng(5);
+  for (int k = 0; k < 10; ++k) targets.push_back(std::uniform_int_distribution<int>(0, n - 1)(rng));
+  ExpectExactWalks(a, bytes, DijkstraTo(a, targets), targets);
+}
+
+// Tables with slack (ComputePathTables as the baker makes them): walks may leave the shortest path,
+// but within the documented bounds.
+class SlackPathTest : public ::testing::TestWithParam<std::uint32_t> {};
+
+TEST_P(SlackPathTest, WalksStayWithinTheSlack) {
+  const std::uint32_t seed = GetParam();
+  const std::vector<int> clips = {int(9 + seed % 7), int(6 + seed % 5), int(11 + seed % 3)};
+  const bake::AssetContents exact = test::RandomContents(seed, clips, int(10 + seed % 10));
+  const std::vector<double> dist = FloydWarshall(exact);
+  bake::NeighbourGraph graph;
+  graph.offsets = exact.offsets;
+  graph.neighbours = exact.neighbours;
+  graph.frame_distance = exact.transition_cost;
+  graph.graph_weight = exact.embedding_weight;
+  graph.is_temporal = exact.temporal;
+  const int n = int(exact.frames.size());
+  int off_shortest = 0;
+  for (float slack : {0.1f, 1.0f}) {
+    SCOPED_TRACE("slack " + std::to_string(slack));
+    bake::PathOptions options;
+    options.slack = slack;
+    const bake::PathTables tables =
+        bake::ComputePathTables(graph, exact.embedding_weight, nullptr, nullptr, options);
+    bake::AssetContents a = exact;
+    a.first_moves = tables.moves;
+    a.max_path_frames = tables.max_path_frames;
+    a.path_slack = slack;
+    ASSERT_GT(a.first_moves.step_slack, 0.0f);
+    // The greedy rows keep one move for as many targets as they can, and the exact move is
+    // always allowed: never more runs than the exact table in the same order.
+    EXPECT_LE(a.first_moves.runs.size(), exact.first_moves.runs.size());
+    test::Bytes bytes(bake::BuildAssetBytes(a));
+    Asset asset;
+    ASSERT_TRUE(asset.Open(bytes.span(), Verification::kFull).IsOk());
+    EXPECT_EQ(asset.StepSlack(), a.first_moves.step_slack);
+    EXPECT_TRUE(asset.FirstMovesChecked());
+    std::vector<int> path(std::size_t(asset.MaxPathFrames()));
+    int longest = 0;
+    for (int from = 0; from < n; ++from) {
+      for (int to = 0; to < n; ++to) {
+        int count = 0;
+        ASSERT_TRUE(FindPath(asset, from, to, path, &count).IsOk()) << from << " -> " << to;
+        ASSERT_EQ(path[std::size_t(count - 1)], to);
+        EXPECT_EQ(std::vector<int>(path.begin(), path.begin() + count), BakerWalk(a, from, to));
+        // At most the frames of the exact walk (the shortest-path tree's).
+        const std::size_t exact_frames = BakerWalk(exact, from, to).size();
+        EXPECT_LE(std::size_t(count), exact_frames) << from << " -> " << to;
+        double total = 0;
+        for (int k = 1; k < count; ++k) {
+          total += Weight(a, path[std::size_t(k - 1)], path[std::size_t(k)]);
+        }
+        const double shortest = dist[std::size_t(from) * std::size_t(n) + std::size_t(to)];
+        EXPECT_LE(total, shortest + (count - 1) * double(asset.StepSlack()) + 1e-4 * (1 + total))
+            << from << " -> " << to;
+        off_shortest += total > shortest + 1e-4 * (1 + total);
+        longest = std::max(longest, count);
+      }
+    }
+    EXPECT_EQ(longest, asset.MaxPathFrames());
+  }
+  // The slack is used: some walk is not a shortest path (else these bounds test nothing).
+  EXPECT_GT(off_shortest, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, SlackPathTest, ::testing::Range(1u, 7u));
 
 class PathFixture : public ::testing::Test {
  protected:
@@ -172,15 +346,22 @@ TEST_F(PathFixture, ThroughKeyframesBufferTooSmall) {
 
 TEST(PathUnreachable, DisconnectedClipsAreUnreachableNotATeleport) {
   const std::vector<test::Edge> edges = {{0, 1, 1, 1}, {1, 2, 1, 1}, {3, 4, 1, 1}};
-  test::Bytes bytes(test::BuildUnchecked(test::MakeContents({3, 2}, edges)));
-  Asset asset;
-  ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
-  int path[5], count = 7;
-  EXPECT_EQ(FindPath(asset, 0, 4, path, &count).Code(), StatusCode::kUnreachable);
-  EXPECT_EQ(count, 0);
-  EXPECT_TRUE(FindPath(asset, 0, 2, path, &count).IsOk());
-  const int keys[] = {0, 2, 3};
-  EXPECT_EQ(FindPathThrough(asset, keys, path, &count).Code(), StatusCode::kUnreachable);
+  const bake::AssetContents a = test::MakeContents({3, 2}, edges);
+  for (std::uint32_t format : {1u, 2u}) {
+    test::Bytes bytes(test::BuildUnchecked(a, format));
+    for (Verification v : {Verification::kStructure, Verification::kFull}) {
+      Asset asset;
+      ASSERT_TRUE(asset.Open(bytes.span(), v).IsOk());
+      EXPECT_EQ(asset.FirstMove(0, 4), 0);  // the sentinel: the frame itself
+      EXPECT_EQ(asset.FirstMove(4, 1), 4);
+      int path[5], count = 7;
+      EXPECT_EQ(FindPath(asset, 0, 4, path, &count).Code(), StatusCode::kUnreachable);
+      EXPECT_EQ(count, 0);
+      EXPECT_TRUE(FindPath(asset, 0, 2, path, &count).IsOk());
+      const int keys[] = {0, 2, 3};
+      EXPECT_EQ(FindPathThrough(asset, keys, path, &count).Code(), StatusCode::kUnreachable);
+    }
+  }
 }
 
 }  // namespace

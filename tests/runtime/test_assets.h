@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Fixture assets for the runtime tests: small hand-made and random graphs with first moves from a
-// brute-force Dijkstra, built with the baker's BuildAssetBytes (valid) or with the generated
-// FlatBuffers API directly (anything, including invalid).
+// brute-force Dijkstra (compressed as the baker compresses them, format 2), built with the baker's
+// BuildAssetBytes (valid) or with the generated FlatBuffers API directly (anything, including
+// invalid, in format 1 or 2).
 #pragma once
 
 #include <flatbuffers/flatbuffers.h>
@@ -18,6 +19,7 @@
 
 #include "ctex/asset.h"
 #include "ctex/bake/asset.h"
+#include "ctex/bake/first_moves.h"
 #include "ctex/ctex_generated.h"
 
 namespace ctex::test {
@@ -53,9 +55,106 @@ class Bytes {
   std::size_t size_ = 0;
 };
 
+/// The exact first moves over the graph of `a` (offsets, neighbours, embedding_weight) as a raw
+/// target-major table, raw[t * N + s]: Dijkstra from every target t, s's move is its parent in t's
+/// tree (ties by (distance, index), as the baker breaks them), s itself when t is unreachable, t
+/// when s == t. `*max_frames` (if given) gets the frames of the longest tree path, both ends
+/// included.
+inline std::vector<std::uint16_t> ExactFirstMoves(const bake::AssetContents& a,
+                                                  std::uint32_t* max_frames = nullptr) {
+  const std::size_t n = a.offsets.size() - 1;
+  std::vector<std::uint16_t> raw(n * n);
+  std::vector<double> dist(n);
+  std::vector<int> parent(n), depth(n);
+  std::vector<char> done(n);
+  std::uint32_t longest = 1;
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (std::size_t t = 0; t < n; ++t) {
+    std::fill(dist.begin(), dist.end(), std::numeric_limits<double>::infinity());
+    std::fill(parent.begin(), parent.end(), -1);
+    std::fill(done.begin(), done.end(), 0);
+    dist[t] = 0;
+    depth[t] = 1;
+    queue.push({0.0, int(t)});
+    while (!queue.empty()) {
+      const auto [d, u] = queue.top();
+      queue.pop();
+      if (done[std::size_t(u)]) continue;
+      done[std::size_t(u)] = 1;
+      longest = std::max(longest, std::uint32_t(depth[std::size_t(u)]));
+      for (std::uint32_t e = a.offsets[std::size_t(u)]; e < a.offsets[std::size_t(u) + 1]; ++e) {
+        const std::size_t v = a.neighbours[e];
+        const double nd = d + a.embedding_weight[e];
+        if (nd < dist[v]) {
+          dist[v] = nd;
+          parent[v] = u;
+          depth[v] = depth[std::size_t(u)] + 1;
+          queue.push({nd, int(v)});
+        }
+      }
+    }
+    for (std::size_t s = 0; s < n; ++s) {
+      const int move = s == t ? int(t) : (parent[s] < 0 ? int(s) : parent[s]);
+      raw[t * n + s] = std::uint16_t(move);
+    }
+  }
+  if (max_frames) *max_frames = longest;
+  return raw;
+}
+
+/// Shortest distances over the graph of `a` (embedding weights) between every pair, by Dijkstra
+/// from every frame: d[from * N + to], infinite when unreachable.
+inline std::vector<double> ShortestDistances(const bake::AssetContents& a) {
+  const std::size_t n = a.offsets.size() - 1;
+  std::vector<double> d(n * n, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (std::size_t from = 0; from < n; ++from) {
+    double* best = d.data() + from * n;
+    best[from] = 0;
+    queue.push({0.0, std::uint32_t(from)});
+    while (!queue.empty()) {
+      const auto [du, u] = queue.top();
+      queue.pop();
+      if (du > best[u]) continue;
+      for (std::uint32_t e = a.offsets[u]; e < a.offsets[u + 1]; ++e) {
+        const std::uint32_t v = a.neighbours[e];
+        if (du + a.embedding_weight[e] < best[v]) {
+          best[v] = du + a.embedding_weight[e];
+          queue.push({best[v], v});
+        }
+      }
+    }
+  }
+  return d;
+}
+
+/// The embedding weight of the edge from -> to of `a`; infinite when they are not joined.
+inline double EdgeWeight(const bake::AssetContents& a, int from, int to) {
+  const long e = bake::FindEdge(a, from, to);
+  return e < 0 ? std::numeric_limits<double>::infinity()
+               : double(a.embedding_weight[std::size_t(e)]);
+}
+
+/// The raw target-major table of a's compressed first moves (a.first_moves must fit a's graph).
+inline std::vector<std::uint16_t> RawFirstMoves(const bake::AssetContents& a) {
+  return bake::DecompressFirstMoves(a.first_moves, a.offsets, a.neighbours);
+}
+
+/// Replaces a's first moves by `raw` (target-major, every move a neighbour, the source itself or,
+/// toward itself, the target), compressed as the baker does: default frame order, no slack.
+/// max_path_frames is left alone. Throws bake::Error when a move is not a neighbour.
+inline void SetRawFirstMoves(bake::AssetContents& a, const std::vector<std::uint16_t>& raw) {
+  a.first_moves = bake::CompressFirstMoves(
+      a.offsets, a.neighbours, raw,
+      bake::RankFrames(a.offsets, a.neighbours, a.embedding_weight, bake::kDefaultFrameOrder));
+}
+
 /// Contents with `clip_sizes` clips (fps 24), frames at centroid (100 + i, 50), velocity (1, 0),
 /// pixel volume 1000, the given edges (made symmetric, sorted) and first moves from Dijkstra over
-/// the weights. Thresholds good 1, abrupt 3.
+/// the weights (ExactFirstMoves, compressed in the default frame order). Thresholds good 1,
+/// abrupt 3.
 inline bake::AssetContents MakeContents(const std::vector<int>& clip_sizes,
                                         const std::vector<Edge>& edges) {
   bake::AssetContents a;
@@ -114,40 +213,8 @@ inline bake::AssetContents MakeContents(const std::vector<int>& clip_sizes,
     a.offsets.push_back(std::uint32_t(a.neighbours.size()));
   }
 
-  // First moves: Dijkstra from every target; the first move of s toward t is s's parent in t's
-  // tree. Unreachable pairs get the sentinel (s itself).
-  a.first_move.assign(std::size_t(n) * std::size_t(n), 0);
-  std::uint32_t max_frames = 1;
-  for (int t = 0; t < n; ++t) {
-    std::vector<double> dist(std::size_t(n), std::numeric_limits<double>::infinity());
-    std::vector<int> parent(std::size_t(n), -1), depth(std::size_t(n), 0);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-    dist[std::size_t(t)] = 0;
-    queue.push({0.0, t});
-    while (!queue.empty()) {
-      auto [d, u] = queue.top();
-      queue.pop();
-      if (d > dist[std::size_t(u)]) continue;
-      for (auto& [v, e] : adj[std::size_t(u)]) {
-        const double nd = d + e.weight;
-        if (nd < dist[std::size_t(v)]) {
-          dist[std::size_t(v)] = nd;
-          parent[std::size_t(v)] = u;
-          depth[std::size_t(v)] = depth[std::size_t(u)] + 1;
-          queue.push({nd, v});
-        }
-      }
-    }
-    for (int s = 0; s < n; ++s) {
-      const int move = s == t ? t : (parent[std::size_t(s)] < 0 ? s : parent[std::size_t(s)]);
-      a.first_move[std::size_t(t) * std::size_t(n) + std::size_t(s)] = std::uint16_t(move);
-      if (parent[std::size_t(s)] >= 0) {
-        max_frames = std::max(max_frames, std::uint32_t(depth[std::size_t(s)] + 1));
-      }
-    }
-  }
-  a.max_path_frames = max_frames;
+  // Exact first moves (Dijkstra from every target), compressed without slack.
+  SetRawFirstMoves(a, ExactFirstMoves(a, &a.max_path_frames));
   a.good_threshold = 1.0f;
   a.abrupt_threshold = 3.0f;
   a.threshold_rule = "given";
@@ -189,10 +256,101 @@ inline bake::AssetContents RandomContents(std::uint32_t seed, const std::vector<
   return MakeContents(clip_sizes, edges);
 }
 
-/// Serialises `a` with the generated API and no validation, so tests can write anything;
-/// `format_version` is written as given. Optional vectors are omitted when empty.
-inline std::string BuildUnchecked(const bake::AssetContents& a, std::uint32_t format_version = 1,
-                                  const char* identifier = "CTEX") {
+/// A chain 0 - 1 - ... - (n-1) in one clip plus a hub: frame 0 also joined to frames
+/// 2..hub_degree, so frame 0 has `hub_degree` neighbours (in [1, n - 1]). Chain weights in
+/// [0.1, 4), spokes in [0.5, 6), so shortest paths mix both; costs in [0.1, 4). Wide degrees make
+/// wide packed runs: edge_bits = bit_width(hub_degree).
+inline bake::AssetContents StarContents(std::uint32_t seed, int n, int hub_degree) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> chain(0.1f, 4.0f), spoke(0.5f, 6.0f), cost(0.1f, 4.0f);
+  std::vector<Edge> edges;
+  for (int i = 0; i + 1 < n; ++i) edges.push_back({i, i + 1, chain(rng), cost(rng)});
+  for (int j = 2; j <= hub_degree; ++j) edges.push_back({0, j, spoke(rng), cost(rng)});
+  return MakeContents({n}, edges);
+}
+
+/// The path-table fields of an asset as BuildUnchecked writes them, free to be set to anything.
+/// Empty vectors are omitted from the asset (absent fields).
+struct PathFields {
+  std::vector<std::uint16_t> first_move;   ///< format 1: raw N x N, target-major
+  std::vector<std::uint16_t> target_rank;  ///< format 2 from here on
+  std::vector<std::uint32_t> row_offsets;
+  std::vector<std::uint8_t> runs;  ///< packed, run_bytes each
+  int run_bytes = 0;
+  int edge_bits = 0;
+  float step_slack = 0.0f;
+};
+
+/// The fields a format `format` (1 or 2) asset of `a` holds: format 1 the raw table decompressed
+/// from a.first_moves, format 2 its rank, row offsets, bake::PackRuns runs, run width, edge bits
+/// and step slack. a.first_moves must fit a's graph.
+inline PathFields PathFieldsOf(const bake::AssetContents& a, int format) {
+  PathFields p;
+  if (format == 1) {
+    p.first_move = RawFirstMoves(a);
+    return p;
+  }
+  p.target_rank = a.first_moves.target_rank;
+  p.row_offsets = a.first_moves.row_offsets;
+  p.runs = bake::PackRuns(a.first_moves);
+  p.run_bytes = a.first_moves.RunBytes();
+  p.edge_bits = a.first_moves.edge_bits;
+  p.step_slack = a.first_moves.step_slack;
+  return p;
+}
+
+/// Packed run `r` of `p` as an integer of p.run_bytes little-endian bytes (in [2, 4]).
+inline std::uint32_t PackedRun(const PathFields& p, std::size_t r) {
+  std::uint32_t value = 0;
+  for (int b = 0; b < p.run_bytes; ++b) {
+    value |= std::uint32_t(p.runs[r * std::size_t(p.run_bytes) + std::size_t(b)]) << (8 * b);
+  }
+  return value;
+}
+
+/// Writes packed run `r` of `p` (its low p.run_bytes bytes).
+inline void SetPackedRun(PathFields& p, std::size_t r, std::uint32_t value) {
+  for (int b = 0; b < p.run_bytes; ++b) {
+    p.runs[r * std::size_t(p.run_bytes) + std::size_t(b)] = std::uint8_t(value >> (8 * b));
+  }
+}
+
+/// Packed run `r` of `p` rewritten as (position << edge_bits) | edge.
+inline void SetRun(PathFields& p, std::size_t r, std::uint32_t position, std::uint32_t edge) {
+  SetPackedRun(p, r, position << p.edge_bits | edge);
+}
+/// The position and the edge field of packed run `r` of `p`.
+inline std::uint32_t PackedPosition(const PathFields& p, std::size_t r) {
+  return PackedRun(p, r) >> p.edge_bits;
+}
+inline std::uint32_t PackedEdge(const PathFields& p, std::size_t r) {
+  return PackedRun(p, r) & ((1u << p.edge_bits) - 1u);
+}
+
+/// Repacks every run of `p` into `run_bytes` bytes with an `edge_bits` edge field, keeping each
+/// position and edge (an all-ones "no move" edge stays all ones). Bits that do not fit are lost.
+inline void Repack(PathFields& p, int run_bytes, int edge_bits) {
+  const std::size_t count = p.runs.size() / std::size_t(p.run_bytes);
+  const std::uint32_t old_none = (1u << p.edge_bits) - 1u, new_none = (1u << edge_bits) - 1u;
+  std::vector<std::uint32_t> runs(count);
+  for (std::size_t r = 0; r < count; ++r) runs[r] = PackedRun(p, r);
+  const int old_bits = p.edge_bits;
+  p.run_bytes = run_bytes;
+  p.edge_bits = edge_bits;
+  p.runs.assign(count * std::size_t(run_bytes), 0);
+  for (std::size_t r = 0; r < count; ++r) {
+    const std::uint32_t edge = runs[r] & old_none;
+    SetRun(p, r, runs[r] >> old_bits, edge == old_none ? new_none : edge);
+  }
+}
+
+/// Serialises `a` with the generated API and no validation, so tests can write anything: the
+/// path tables are `paths` as given, `format_version` is written as given. Empty optional vectors
+/// (and empty graph weights, costs and temporal flags, unless `keep_empty_graph`: a graph without
+/// edges has them empty) are omitted.
+inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields& paths,
+                                  std::uint32_t format_version, const char* identifier = "CTEX",
+                                  bool keep_empty_graph = false) {
   namespace s = ctex::schema;
   flatbuffers::FlatBufferBuilder b(1024);
   b.ForceDefaults(true);
@@ -216,19 +374,35 @@ inline std::string BuildUnchecked(const bake::AssetContents& a, std::uint32_t fo
   const auto params = s::CreateBakeParams(b);
   const auto embedding = s::CreateEmbedding(
       b, std::uint32_t(a.dimension), std::uint32_t(a.stored_dims), b.CreateVector(a.coordinates));
-  const auto graph =
-      s::CreateGraph(b, b.CreateVector(a.offsets), b.CreateVector(a.neighbours),
-                     a.embedding_weight.empty() ? 0 : b.CreateVector(a.embedding_weight),
-                     a.transition_cost.empty() ? 0 : b.CreateVector(a.transition_cost),
-                     a.temporal.empty() ? 0 : b.CreateVector(a.temporal));
-  const auto paths = s::CreatePathTables(b, b.CreateVector(a.first_move), a.max_path_frames);
+  const auto graph = s::CreateGraph(
+      b, b.CreateVector(a.offsets), b.CreateVector(a.neighbours),
+      a.embedding_weight.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.embedding_weight),
+      a.transition_cost.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.transition_cost),
+      a.temporal.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.temporal));
+  const auto paths_table = s::CreatePathTables(
+      b, paths.first_move.empty() ? 0 : b.CreateVector(paths.first_move), a.max_path_frames,
+      paths.target_rank.empty() ? 0 : b.CreateVector(paths.target_rank),
+      paths.row_offsets.empty() ? 0 : b.CreateVector(paths.row_offsets),
+      paths.runs.empty() ? 0 : b.CreateVector(paths.runs), std::uint8_t(paths.run_bytes),
+      std::uint8_t(paths.edge_bits), paths.step_slack);
   const auto thresholds = s::CreateThresholds(b, a.good_threshold, a.abrupt_threshold,
                                               b.CreateString(a.threshold_rule));
-  const auto root = s::CreateAsset(b, format_version, b.CreateString("test"), params,
-                                   b.CreateVector(clips), b.CreateVectorOfStructs(records),
-                                   b.CreateVector(files), embedding, graph, paths, thresholds);
+  const auto root =
+      s::CreateAsset(b, format_version, b.CreateString("test"), params, b.CreateVector(clips),
+                     b.CreateVectorOfStructs(records), b.CreateVector(files), embedding, graph,
+                     paths_table, thresholds);
   b.Finish(root, identifier);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
+}
+
+/// BuildUnchecked with the path tables of `a` in format 1 when `format_version` is 1 (the raw
+/// table decompressed from a.first_moves) and in format 2 otherwise (so a version 0 or 3 asset
+/// carries format 2 tables). a.first_moves must fit a's graph.
+inline std::string BuildUnchecked(const bake::AssetContents& a,
+                                  std::uint32_t format_version = kFormatVersion,
+                                  const char* identifier = "CTEX") {
+  return BuildUnchecked(a, PathFieldsOf(a, format_version == 1 ? 1 : 2), format_version,
+                        identifier);
 }
 
 }  // namespace ctex::test

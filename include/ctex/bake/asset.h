@@ -7,12 +7,14 @@
 
 #include "ctex/bake/distances.h"
 #include "ctex/bake/embedding.h"
+#include "ctex/bake/first_moves.h"
 #include "ctex/bake/frameset.h"
 
 namespace ctex::bake {
 
-/// The .ctex format version this baker writes (schemas/ctex.fbs, docs/FORMAT.md).
-inline constexpr std::uint32_t kAssetFormatVersion = 1;
+/// The .ctex format version this baker writes (schemas/ctex.fbs, docs/FORMAT.md). Format 2
+/// compresses the first moves; ParseAssetBytes still reads format 1.
+inline constexpr std::uint32_t kAssetFormatVersion = 2;
 
 /// Everything a .ctex asset holds, as plain data (raw -> builder -> bytes). Sizes are tied to
 /// N = frames.size(); Validate() checks every one of them.
@@ -26,6 +28,7 @@ struct AssetContents {
   int dims_requested = 0;  ///< 0 = knee
   LoadOptions load_options;
   float canny_sigma = 1.0f;
+  float path_slack = 0.0f;  ///< PathOptions::slack the tables were made with
   int working_width = 0, working_height = 0;
   float working_scale = 1.0f;
 
@@ -47,17 +50,27 @@ struct AssetContents {
   std::vector<float> transition_cost;
   std::vector<std::uint8_t> temporal;
 
-  // first_move[target * N + source]; max_path_frames bounds every path.
-  std::vector<std::uint16_t> first_move;
+  // Compressed first moves over the graph above; max_path_frames bounds every path.
+  FirstMoveTable first_moves;
   std::uint32_t max_path_frames = 0;
 
   float good_threshold = 0.0f;
   float abrupt_threshold = 0.0f;
   std::string threshold_rule;
 
+  /// The format version of the file it was read from (ParseAssetBytes); BuildAssetBytes always
+  /// writes kAssetFormatVersion.
+  std::uint32_t format_version = kAssetFormatVersion;
+
+  /// The next frame from `from` toward `to` (both in range): `to` when equal, `from` when `to`
+  /// cannot be reached.
+  int FirstMove(int from, int to) const;
+
   /// Throws Error naming the first field whose size or values are inconsistent (N > 65535
   /// frames is refused: first moves are 16-bit).
   void Validate() const;
+  /// Validate's checks of everything but the path tables and thresholds.
+  void ValidateExceptPaths() const;
 };
 
 /// Serialises `contents` (after Validate) into .ctex bytes. Deterministic: the same contents give
@@ -68,7 +81,8 @@ std::string BuildAssetBytes(const AssetContents& contents);
 void WriteAsset(const std::string& path, const AssetContents& contents);
 
 /// Parses .ctex bytes back into contents (for tools: info, path, report; the game-side reader is
-/// the runtime's). Checks the identifier, refuses other format versions, runs the FlatBuffers
+/// the runtime's). Checks the identifier, refuses format versions other than 1 and 2 (a format 1
+/// table is compressed on reading, in the default frame order), runs the FlatBuffers
 /// verifier and AssetContents::Validate. Throws Error prefixed with `name` on any problem.
 AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name);
 

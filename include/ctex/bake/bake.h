@@ -26,6 +26,7 @@ struct BakeOptions {
   bool isomap_curve = true;
   std::optional<float> good;    ///< overrides the derived good threshold
   std::optional<float> abrupt;  ///< overrides the derived abrupt threshold
+  PathOptions paths;            ///< slack and frame order of the first-move tables
 };
 
 /// What the bake found besides the asset, for the CLI to report.

@@ -7,28 +7,59 @@
 #include <vector>
 
 #include "ctex/bake/embedding.h"
+#include "ctex/bake/first_moves.h"
 #include "ctex/bake/progress.h"
 
 namespace ctex::bake {
 
-/// All-pairs shortest paths over a graph, as first moves (paper 3.5).
+/// All-pairs shortest paths over a graph, as compressed first moves (paper 3.5, docs/FORMAT.md).
 struct PathTables {
   int frame_count = 0;
-  /// first_move[target * N + source]: the next frame from `source` on its shortest path to
-  /// `target`; `target` itself when source == target.
-  std::vector<std::uint16_t> first_move;
+  /// The graph the moves index into (CSR, as given to ComputePathTables).
+  std::vector<std::uint32_t> offsets;
+  std::vector<std::uint32_t> neighbours;
+  /// For each source, the out-edge toward every target, run-length encoded.
+  FirstMoveTable moves;
   /// Frames on the longest of all shortest paths, both ends included.
   std::uint32_t max_path_frames = 1;
+
+  /// The next frame from `source` on its shortest path to `target` (both in range); `target`
+  /// when source == target.
+  int Next(int source, int target) const;
+};
+
+/// How the path tables are made.
+struct PathOptions {
+  /// How far a walked path may be from the shortest, as a fraction of the median edge weight of
+  /// the traversal graph: each step toward a target may cost up to slack x median more than the
+  /// best step, so a walk of h steps costs at most the shortest + h x slack x median. 0 keeps
+  /// exactly shortest paths. Near-equal routes are common in cartoon data (repeated cycles give
+  /// nearly identical frames), and letting one first move serve them all is what makes the rows
+  /// compress: docs/FORMAT.md has the measurements behind the default. In [0, 1].
+  float slack = 0.1f;
+  /// The target order of the compressed rows.
+  FrameOrder order = kDefaultFrameOrder;
 };
 
 /// Runs Dijkstra from every target over `graph` with edge weights `weights` (CSR order, finite,
-/// >= 0), in parallel, and keeps each source's parent in the target's shortest-path tree. Ties are
-/// broken deterministically: nodes leave the queue in (distance, index) order and a parent only
-/// changes on a strictly shorter distance, so the result does not depend on thread count. Throws
-/// Error when the graph has more than 65535 frames, is not connected, or the weights are bad.
+/// >= 0), in parallel. Targets go in blocks, in `options.order`'s rank order, into the compressed
+/// rows as they come, so memory stays O(N x block + runs), not N^2. A source's first move toward
+/// a target is the parent in the target's shortest-path tree, or, within options.slack, any
+/// neighbour closer to the target whose step costs at most the slack more; each row keeps one move
+/// for as many consecutive targets as it can (FirstMoveRowBuilder). Every walk strictly
+/// approaches its target (by distance, then by tree depth), so none can cycle; all N^2 walks are
+/// then measured for max_path_frames, which also proves each reaches its target. Deterministic:
+/// ties go by (distance, index) and nothing depends on thread count. Throws Error when the graph
+/// has more than 65535 frames, is not connected or not symmetric, or weights or options are bad.
 PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<float>& weights,
                              ProgressSink* progress = nullptr,
-                             std::vector<StageTiming>* timings = nullptr);
+                             std::vector<StageTiming>* timings = nullptr,
+                             const PathOptions& options = {});
+
+/// Frames on the longest walk in `tables` (both ends included), walking every pair once with
+/// memoisation (O(N^2) lookups, parallel). Throws Error when a walk does not reach its target
+/// within N frames or an unreachable mark is inconsistent (a corrupt table).
+std::uint32_t LongestWalk(const PathTables& tables);
 
 /// Walks first moves from `source` to `target`; the frames visited, both ends included. Throws
 /// Error if the walk does not arrive within frame_count steps (a corrupt table).
