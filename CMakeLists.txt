@@ -8,6 +8,7 @@ option(CTEX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CTEX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CTEX_NATIVE_ARCH "Compile the baker for this machine's CPU (-march=native)" ON)
 option(CTEX_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+option(CTEX_BUILD_FUZZERS "Build the libFuzzer targets (Clang, with CTEX_SANITIZE)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

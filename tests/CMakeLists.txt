@@ -45,3 +45,6 @@ if(CTEX_BUILD_BAKER)
   add_test(NAME c_api_test COMMAND c_api_test ${CTEX_C_API_ASSET})
   set_tests_properties(c_api_test PROPERTIES FIXTURES_REQUIRED ctex_c_api_asset TIMEOUT 120)
 endif()
+
+# The asset fuzz target and its corpus replay (docs/FUZZING.md).
+add_subdirectory(fuzz)
