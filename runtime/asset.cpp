@@ -116,6 +116,31 @@ Status VerifyFirstMoves(const Asset& asset) {
   return Status();
 }
 
+// One row of `count` runs of `Width` bytes: ascending from position 0, positions below n, edges
+// below `degree` or all ones. The message of the first problem, or null.
+template <int Width>
+const char* CheckRow(const std::uint8_t* row, std::uint32_t count, std::uint32_t n,
+                     std::uint32_t edge_bits, std::uint32_t degree) {
+  const std::uint32_t mask = (1u << edge_bits) - 1u;
+  std::uint32_t previous = 0;
+  for (std::uint32_t r = 0; r < count; ++r) {
+    const std::uint8_t* p = row + std::size_t(r) * Width;
+    std::uint32_t run = std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8;
+    if constexpr (Width >= 3) run |= std::uint32_t(p[2]) << 16;
+    if constexpr (Width == 4) run |= std::uint32_t(p[3]) << 24;
+    const std::uint32_t position = run >> edge_bits, edge = run & mask;
+    if (r == 0 ? position != 0 : position <= previous) {
+      return "paths.runs: a row does not ascend from position 0";
+    }
+    if (position >= n) return "paths.runs: a run starts past the last target";
+    if (edge >= degree && edge != mask) {
+      return "paths.runs: a first move is not an edge of its frame";
+    }
+    previous = position;
+  }
+  return nullptr;
+}
+
 // Format 2: target_rank is a permutation, and every row is a non-empty run list from position 0,
 // strictly ascending, each run naming an edge of its source (or no move). After this every
 // FirstMove is a neighbour or the source itself, whatever the bytes were.
@@ -156,22 +181,12 @@ Status VerifyRuns(const Asset& asset, const fbs::PathTables* paths) {
     const std::uint32_t degree = std::uint32_t(asset.Neighbours(int(s)).size());
     // Edges 0..degree-1 must all differ from the all-ones "no move".
     if (degree > mask) return Corrupt("paths.edge_bits: too narrow for a frame's edges");
-    std::uint32_t previous = 0;
-    for (std::uint32_t r = begin; r < end; ++r) {
-      const std::uint8_t* p = runs + std::size_t(r) * width;
-      std::uint32_t run = std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8;
-      if (width >= 3) run |= std::uint32_t(p[2]) << 16;
-      if (width == 4) run |= std::uint32_t(p[3]) << 24;
-      const std::uint32_t position = run >> edge_bits, edge = run & mask;
-      if (r == begin ? position != 0 : position <= previous) {
-        return Corrupt("paths.runs: a row does not ascend from position 0");
-      }
-      if (position >= n) return Corrupt("paths.runs: a run starts past the last target");
-      if (edge >= degree && edge != mask) {
-        return Corrupt("paths.runs: a first move is not an edge of its frame");
-      }
-      previous = position;
-    }
+    const std::uint8_t* row = runs + std::size_t(begin) * width;
+    const std::uint32_t count = end - begin;
+    const char* problem = width == 2   ? CheckRow<2>(row, count, n, edge_bits, degree)
+                          : width == 3 ? CheckRow<3>(row, count, n, edge_bits, degree)
+                                       : CheckRow<4>(row, count, n, edge_bits, degree);
+    if (problem) return Corrupt(problem);
   }
   return Status();
 }
@@ -373,6 +388,11 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   view.format_version_ = version;
   view.thresholds_ = {thresholds->good(), thresholds->abrupt()};
 
+  // Every edge needs its mirror (an edge only one way round would make EdgeIndex and
+  // TransitionCost disagree by direction). Each upward edge i -> j (i < j) is looked up in j's
+  // row, so the upward edges have that many distinct mirrors among the downward ones; when the
+  // two directions are equally many, every downward edge is one of those mirrors.
+  std::size_t upward = 0, downward = 0;
   for (int i = 0; i < int(n); ++i) {
     const auto row = view.Neighbours(i);
     const auto row_costs = view.NeighbourCosts(i);
@@ -384,17 +404,20 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
       if (!Finite(row_costs[e]) || row_costs[e] < 0.0f) {
         return Corrupt("graph.transition_cost: negative or not finite");
       }
-      // Every edge needs its mirror (an edge only one way round would make EdgeIndex and
-      // TransitionCost disagree by direction); costs are compared once, from the lower end.
+      if (std::uint32_t(i) > j) {
+        ++downward;
+        continue;
+      }
+      ++upward;
       // EdgeIndex only compares values, so j's row need not be checked yet.
       const int back = view.EdgeIndex(int(j), i);
       if (back < 0) return Corrupt("graph: an edge is not stored in both directions");
-      if (std::uint32_t(i) < j &&
-          view.NeighbourCosts(int(j))[std::size_t(back)] != row_costs[e]) {
+      if (view.NeighbourCosts(int(j))[std::size_t(back)] != row_costs[e]) {
         return Corrupt("graph.transition_cost: the two directions of an edge differ");
       }
     }
   }
+  if (upward != downward) return Corrupt("graph: an edge is not stored in both directions");
   if (version == 1) {
     for (int t = 0; t < int(n); ++t) {
       if (view.FirstMove(t, t) != t) return Corrupt("paths.first_move: a frame's move to itself");
