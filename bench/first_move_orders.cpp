@@ -15,9 +15,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: first_move_orders sprite.ctex [more.ctex ...]\n");
     return 2;
   }
-  constexpr FrameOrder kOrders[] = {
-      FrameOrder::kBake,         FrameOrder::kDepthFirst,       FrameOrder::kDepthFirstNearest,
-      FrameOrder::kBreadthFirst, FrameOrder::kShortestPathTree, FrameOrder::kSpanningTree};
   std::printf("%-40s %6s %-12s %10s %8s %12s %8s\n", "asset", "frames", "order", "runs", "per row",
               "bytes", "ratio");
   try {
@@ -42,7 +39,7 @@ int main(int argc, char** argv) {
       std::printf("%-40s %6zu %-12s %10zu %8.1f %12zu %7.1fx\n", argv[i], n, "(floor)", distinct,
                   double(distinct) / double(n), distinct * 4 + n * 6 + 4,
                   double(n * n * 2) / double(distinct * 4 + n * 6 + 4));
-      for (FrameOrder order : kOrders) {
+      for (FrameOrder order : kAllFrameOrders) {
         const FirstMoveTable table =
             CompressFirstMoves(a.offsets, a.neighbours, raw,
                                RankFrames(a.offsets, a.neighbours, a.embedding_weight, order));

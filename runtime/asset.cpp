@@ -85,7 +85,9 @@ Status VerifyFirstMoves(const Asset& asset) {
           depth[cur] = kUnreachable;
           break;
         }
-        if (next < 0 || next >= n || asset.EdgeIndex(cur, next) < 0) {
+        // Format 2 moves were all checked to be edges already (VerifyRuns).
+        if (next < 0 || next >= n ||
+            (!asset.FirstMovesChecked() && asset.EdgeIndex(cur, next) < 0)) {
           return Corrupt("paths.first_move: a first move is not a neighbour of its frame");
         }
         depth[cur] = kOnStack;
@@ -124,10 +126,7 @@ const char* CheckRow(const std::uint8_t* row, std::uint32_t count, std::uint32_t
   const std::uint32_t mask = (1u << edge_bits) - 1u;
   std::uint32_t previous = 0;
   for (std::uint32_t r = 0; r < count; ++r) {
-    const std::uint8_t* p = row + std::size_t(r) * Width;
-    std::uint32_t run = std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8;
-    if constexpr (Width >= 3) run |= std::uint32_t(p[2]) << 16;
-    if constexpr (Width == 4) run |= std::uint32_t(p[3]) << 24;
+    const std::uint32_t run = detail::LoadRun<Width>(row, r);
     const std::uint32_t position = run >> edge_bits, edge = run & mask;
     if (r == 0 ? position != 0 : position <= previous) {
       return "paths.runs: a row does not ascend from position 0";

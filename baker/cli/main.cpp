@@ -304,15 +304,13 @@ int RunBake(Args& args) {
   if (auto v = args.Float("--path-slack", 0.0f, 1.0f)) options.paths.slack = *v;
   if (auto v = args.String("--path-order")) {
     bool known = false;
-    for (FrameOrder order :
-         {FrameOrder::kBake, FrameOrder::kDepthFirst, FrameOrder::kDepthFirstNearest,
-          FrameOrder::kBreadthFirst, FrameOrder::kShortestPathTree, FrameOrder::kSpanningTree}) {
+    std::string names;
+    for (FrameOrder order : kAllFrameOrders) {
       if (*v == FrameOrderName(order)) options.paths.order = order, known = true;
+      names += (names.empty() ? "" : ", ") + std::string(FrameOrderName(order));
     }
-    if (!known) {
-      throw UsageError("bake: --path-order expects bake, dfs, dfs-nearest, bfs, spt or mst, got '" +
-                       *v + "'");
-    }
+    if (!known)
+      throw UsageError("bake: --path-order expects one of " + names + ", got '" + *v + "'");
   }
   RenderOptions render = ParseRenderOptions(args, /*with_fps=*/false);
   const auto distances_path = args.String("--distances");

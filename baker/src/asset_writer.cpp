@@ -277,9 +277,7 @@ AssetContents ReadAsset(const std::string& path) {
 }
 
 int AssetContents::FirstMove(int from, int to) const {
-  if (from == to) return to;
-  const int edge = first_moves.Edge(from, to);
-  return edge == kNoMove ? from : int(neighbours[offsets[std::size_t(from)] + unsigned(edge)]);
+  return first_moves.Next(offsets, neighbours, from, to);
 }
 
 long FindEdge(const AssetContents& contents, int u, int v) {

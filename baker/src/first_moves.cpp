@@ -28,6 +28,13 @@ int FirstMoveTable::RunBytes() const {
   return std::max(2, (position_bits + edge_bits + 7) / 8);
 }
 
+int FirstMoveTable::Next(const std::vector<std::uint32_t>& offsets,
+                         const std::vector<std::uint32_t>& neighbours, int from, int to) const {
+  if (from == to) return to;
+  const int edge = Edge(from, to);
+  return edge == kNoMove ? from : int(neighbours[offsets[std::size_t(from)] + unsigned(edge)]);
+}
+
 std::size_t FirstMoveTable::Bytes() const {
   return target_rank.size() * sizeof(std::uint16_t) + row_offsets.size() * sizeof(std::uint32_t) +
          runs.size() * std::size_t(RunBytes());
@@ -381,12 +388,8 @@ std::vector<std::uint16_t> DecompressFirstMoves(const FirstMoveTable& table,
   std::vector<std::uint16_t> raw(n * n);
   for (std::size_t target = 0; target < n; ++target) {
     for (std::size_t source = 0; source < n; ++source) {
-      std::uint16_t next = std::uint16_t(source == target ? target : source);
-      if (source != target) {
-        const int edge = table.Edge(int(source), int(target));
-        if (edge != kNoMove) next = std::uint16_t(neighbours[offsets[source] + unsigned(edge)]);
-      }
-      raw[target * n + source] = next;
+      raw[target * n + source] =
+          std::uint16_t(table.Next(offsets, neighbours, int(source), int(target)));
     }
   }
   return raw;

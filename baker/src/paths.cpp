@@ -215,9 +215,7 @@ std::uint32_t LongestWalk(const PathTables& tables) {
 }
 
 int PathTables::Next(int source, int target) const {
-  if (source == target) return target;
-  const int edge = moves.Edge(source, target);
-  return edge == kNoMove ? source : int(neighbours[offsets[std::size_t(source)] + unsigned(edge)]);
+  return moves.Next(offsets, neighbours, source, target);
 }
 
 std::vector<int> WalkPath(const PathTables& tables, int source, int target) {

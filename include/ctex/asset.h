@@ -99,6 +99,19 @@ struct FrameRecord {
   PixelBox bounds;            ///< bounding box of the mask
 };
 
+namespace detail {
+/// Run `index` of a format-2 first-move row of `Width`-byte little-endian runs (Asset::Open's
+/// checks and Asset::FirstMove's search both read them so).
+template <int Width>
+inline std::uint32_t LoadRun(const std::uint8_t* row, std::uint32_t index) {
+  const std::uint8_t* p = row + std::size_t(index) * Width;
+  std::uint32_t value = std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8;
+  if constexpr (Width >= 3) value |= std::uint32_t(p[2]) << 16;
+  if constexpr (Width == 4) value |= std::uint32_t(p[3]) << 24;
+  return value;
+}
+}  // namespace detail
+
 /// A read-only, verified view of .ctex bytes. It never copies: the bytes stay owned by the caller
 /// (loaded or memory-mapped by the engine) and must outlive the Asset and everything built on it
 /// (paths, players). Cheap to copy (a handful of pointers). Every const member may be called from
@@ -216,25 +229,16 @@ class Asset {
   }
 
  private:
-  // Run `index` of a row of `Width`-byte little-endian runs.
-  template <int Width>
-  static std::uint32_t LoadRun(const std::uint8_t* row, std::uint32_t index) {
-    const std::uint8_t* p = row + std::size_t(index) * Width;
-    std::uint32_t value = std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8;
-    if constexpr (Width >= 3) value |= std::uint32_t(p[2]) << 16;
-    if constexpr (Width == 4) value |= std::uint32_t(p[3]) << 24;
-    return value;
-  }
   // The last run <= key in a row of `length` >= 1 runs whose first is <= key.
   template <int Width>
   static std::uint32_t SearchRow(const std::uint8_t* row, std::uint32_t length, std::uint32_t key) {
     std::uint32_t base = 0;
     while (length > 1) {
       const std::uint32_t half = length / 2;
-      base = LoadRun<Width>(row, base + half) <= key ? base + half : base;
+      base = detail::LoadRun<Width>(row, base + half) <= key ? base + half : base;
       length -= half;
     }
-    return LoadRun<Width>(row, base);
+    return detail::LoadRun<Width>(row, base);
   }
 
   const std::byte* bytes_ = nullptr;

@@ -50,54 +50,6 @@ NeighbourGraph RandomGraph(int n, int extra, unsigned seed, std::vector<float>* 
   return graph;
 }
 
-TEST(PathTables, FirstMoveWalksAreShortestPathsByFloydWarshall) {
-  for (unsigned seed : {1u, 2u, 3u}) {
-    std::vector<float> weights;
-    const int n = 40;
-    const NeighbourGraph graph = RandomGraph(n, 60, seed, &weights);
-    PathOptions exact;
-    exact.slack = 0.0f;
-    const PathTables tables = ComputePathTables(graph, weights, nullptr, nullptr, exact);
-    // Brute force: Floyd-Warshall in double.
-    const double inf = std::numeric_limits<double>::infinity();
-    std::vector<double> d(n * n, inf);
-    for (int u = 0; u < n; ++u) {
-      d[u * n + u] = 0;
-      for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
-        d[u * n + graph.neighbours[e]] =
-            std::min<double>(d[u * n + graph.neighbours[e]], weights[e]);
-      }
-    }
-    for (int k = 0; k < n; ++k) {
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j)
-          d[i * n + j] = std::min(d[i * n + j], d[i * n + k] + d[k * n + j]);
-      }
-    }
-    std::size_t longest = 0;
-    for (int source = 0; source < n; ++source) {
-      for (int target = 0; target < n; ++target) {
-        const std::vector<int> path = WalkPath(tables, source, target);
-        ASSERT_EQ(path.front(), source);
-        ASSERT_EQ(path.back(), target);
-        double length = 0;
-        for (std::size_t s = 1; s < path.size(); ++s) {
-          bool found = false;
-          for (std::uint32_t e = graph.offsets[path[s - 1]]; e < graph.offsets[path[s - 1] + 1];
-               ++e) {
-            if (int(graph.neighbours[e]) == path[s]) length += weights[e], found = true;
-          }
-          ASSERT_TRUE(found) << "a first move is not an edge";
-        }
-        EXPECT_NEAR(length, d[source * n + target], 1e-4) << source << " -> " << target;
-        longest = std::max(longest, path.size());
-      }
-    }
-    EXPECT_EQ(tables.max_path_frames, longest);
-    EXPECT_EQ(LongestWalk(tables), longest);
-  }
-}
-
 // Floyd-Warshall distances of `graph` under `weights`, row-major N x N.
 std::vector<double> AllPairs(const NeighbourGraph& graph, const std::vector<float>& weights) {
   const int n = graph.FrameCount();
@@ -135,6 +87,31 @@ double PathCost(const NeighbourGraph& graph, const std::vector<float>& weights,
     cost += weights[std::size_t(it - graph.neighbours.begin())];
   }
   return cost;
+}
+
+TEST(PathTables, FirstMoveWalksAreShortestPathsByFloydWarshall) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    std::vector<float> weights;
+    const int n = 40;
+    const NeighbourGraph graph = RandomGraph(n, 60, seed, &weights);
+    PathOptions exact;
+    exact.slack = 0.0f;
+    const PathTables tables = ComputePathTables(graph, weights, nullptr, nullptr, exact);
+    const std::vector<double> d = AllPairs(graph, weights);  // brute force
+    std::size_t longest = 0;
+    for (int source = 0; source < n; ++source) {
+      for (int target = 0; target < n; ++target) {
+        const std::vector<int> path = WalkPath(tables, source, target);
+        ASSERT_EQ(path.front(), source);
+        ASSERT_EQ(path.back(), target);
+        const double length = PathCost(graph, weights, path);  // fails on a step that is no edge
+        EXPECT_NEAR(length, d[source * n + target], 1e-4) << source << " -> " << target;
+        longest = std::max(longest, path.size());
+      }
+    }
+    EXPECT_EQ(tables.max_path_frames, longest);
+    EXPECT_EQ(LongestWalk(tables), longest);
+  }
 }
 
 TEST(PathTables, SlackWalksNeverTakeMoreFramesAndStayWithinTheirBound) {
@@ -181,9 +158,7 @@ TEST(PathTables, EveryFrameOrderGivesTheSameExactWalks) {
   options.slack = 0.0f;
   options.order = FrameOrder::kBake;
   const PathTables reference = ComputePathTables(graph, weights, nullptr, nullptr, options);
-  for (FrameOrder order :
-       {FrameOrder::kDepthFirst, FrameOrder::kDepthFirstNearest, FrameOrder::kBreadthFirst,
-        FrameOrder::kShortestPathTree, FrameOrder::kSpanningTree}) {
+  for (FrameOrder order : kAllFrameOrders) {
     options.order = order;
     const PathTables tables = ComputePathTables(graph, weights, nullptr, nullptr, options);
     EXPECT_NO_THROW(tables.moves.Validate(graph.offsets)) << FrameOrderName(order);

@@ -79,14 +79,10 @@ std::vector<std::uint16_t> RandomRaw(const Csr& g, unsigned seed) {
   return raw;
 }
 
-constexpr FrameOrder kAllOrders[] = {
-    FrameOrder::kBake,         FrameOrder::kDepthFirst,       FrameOrder::kDepthFirstNearest,
-    FrameOrder::kBreadthFirst, FrameOrder::kShortestPathTree, FrameOrder::kSpanningTree};
-
 TEST(FirstMoves, EveryOrderIsAPermutationEvenOfADisconnectedGraph) {
   // Two components and an isolated frame.
   const Csr g = MakeCsr(7, {{0, 1, 1.0f}, {1, 2, 2.0f}, {0, 2, 0.5f}, {4, 5, 1.0f}, {5, 6, 1.0f}});
-  for (FrameOrder order : kAllOrders) {
+  for (FrameOrder order : kAllFrameOrders) {
     std::vector<std::uint16_t> rank = RankFrames(g.offsets, g.neighbours, g.weights, order);
     ASSERT_EQ(rank.size(), 7u) << FrameOrderName(order);
     std::sort(rank.begin(), rank.end());
@@ -114,7 +110,7 @@ TEST(FirstMoves, CompressionRoundTripsInEveryOrder) {
   for (unsigned seed : {1u, 2u, 3u}) {
     const Csr g = RandomCsr(70, 120, seed);
     const std::vector<std::uint16_t> raw = RandomRaw(g, seed);
-    for (FrameOrder order : kAllOrders) {
+    for (FrameOrder order : kAllFrameOrders) {
       const FirstMoveTable table = CompressFirstMoves(
           g.offsets, g.neighbours, raw, RankFrames(g.offsets, g.neighbours, g.weights, order));
       EXPECT_NO_THROW(table.Validate(g.offsets)) << FrameOrderName(order);

@@ -33,13 +33,6 @@ std::vector<double> FloydWarshall(const bake::AssetContents& a) {
   return d;
 }
 
-double Weight(const bake::AssetContents& a, int from, int to) {
-  for (std::uint32_t e = a.offsets[std::size_t(from)]; e < a.offsets[std::size_t(from) + 1]; ++e) {
-    if (int(a.neighbours[e]) == to) return a.embedding_weight[e];
-  }
-  return std::numeric_limits<double>::infinity();
-}
-
 // The frames of the walk over the baker's own reading of its table (AssetContents::FirstMove),
 // both ends included; empty when it does not arrive within N frames.
 std::vector<int> BakerWalk(const bake::AssetContents& a, int from, int to) {
@@ -83,7 +76,7 @@ void ExpectExactWalks(const bake::AssetContents& a, const test::Bytes& bytes,
       EXPECT_EQ(path[std::size_t(count - 1)], to);
       double total = 0;
       for (int k = 1; k < count; ++k) {
-        const double w = Weight(a, path[std::size_t(k - 1)], path[std::size_t(k)]);
+        const double w = test::EdgeWeight(a, path[std::size_t(k - 1)], path[std::size_t(k)]);
         ASSERT_TRUE(std::isfinite(w)) << "step is not an edge";
         total += w;
       }
@@ -98,35 +91,6 @@ void ExpectExactWalks(const bake::AssetContents& a, const test::Bytes& bytes,
   } else {
     EXPECT_LE(longest, asset.MaxPathFrames());
   }
-}
-
-// Shortest distances from every frame to each of `targets` by Dijkstra over the embedding weights
-// (the graph is undirected), laid out as FloydWarshall's (N x N, source-major; other targets
-// infinite).
-std::vector<double> DijkstraTo(const bake::AssetContents& a, const std::vector<int>& targets) {
-  const std::size_t n = a.frames.size();
-  std::vector<double> d(n * n, std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, std::uint32_t>;
-  for (int t : targets) {
-    std::vector<double> best(n, std::numeric_limits<double>::infinity());
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-    best[std::size_t(t)] = 0;
-    queue.push({0.0, std::uint32_t(t)});
-    while (!queue.empty()) {
-      const auto [du, u] = queue.top();
-      queue.pop();
-      if (du > best[u]) continue;
-      for (std::uint32_t e = a.offsets[u]; e < a.offsets[u + 1]; ++e) {
-        const std::uint32_t v = a.neighbours[e];
-        if (du + a.embedding_weight[e] < best[v]) {
-          best[v] = du + a.embedding_weight[e];
-          queue.push({best[v], v});
-        }
-      }
-    }
-    for (std::size_t s = 0; s < n; ++s) d[s * n + std::size_t(t)] = best[s];
-  }
-  return d;
 }
 
 // Seeds x format: random graphs with exact tables, in format 2 (the baker's writer) and format 1
@@ -176,7 +140,7 @@ TEST(WidePathTest, FourByteRuns) {
   std::vector<int> targets = {0, 1, 2, n / 2, n - 2, n - 1};
   std::mt19937 rng(5);
   for (int k = 0; k < 10; ++k) targets.push_back(std::uniform_int_distribution<int>(0, n - 1)(rng));
-  ExpectExactWalks(a, bytes, DijkstraTo(a, targets), targets);
+  ExpectExactWalks(a, bytes, test::ShortestDistances(a, targets), targets);
 }
 
 // Tables with slack (ComputePathTables as the baker makes them): walks may leave the shortest path,
@@ -228,7 +192,7 @@ TEST_P(SlackPathTest, WalksStayWithinTheSlack) {
         EXPECT_LE(std::size_t(count), exact_frames) << from << " -> " << to;
         double total = 0;
         for (int k = 1; k < count; ++k) {
-          total += Weight(a, path[std::size_t(k - 1)], path[std::size_t(k)]);
+          total += test::EdgeWeight(a, path[std::size_t(k - 1)], path[std::size_t(k)]);
         }
         const double shortest = dist[std::size_t(from) * std::size_t(n) + std::size_t(to)];
         EXPECT_LE(total, shortest + (count - 1) * double(asset.StepSlack()) + 1e-4 * (1 + total))
@@ -322,7 +286,7 @@ TEST_F(PathFixture, ThroughSixAndSevenKeyframes) {
     EXPECT_EQ(legs.back(), count - 1);
     double total = 0;
     for (int k = 1; k < count; ++k)
-      total += Weight(contents_, path[std::size_t(k - 1)], path[std::size_t(k)]);
+      total += test::EdgeWeight(contents_, path[std::size_t(k - 1)], path[std::size_t(k)]);
     EXPECT_NEAR(total, cost, 1e-4 * (1 + cost));
   }
 }

@@ -103,17 +103,24 @@ inline std::vector<std::uint16_t> ExactFirstMoves(const bake::AssetContents& a,
   return raw;
 }
 
-/// Shortest distances over the graph of `a` (embedding weights) between every pair, by Dijkstra
-/// from every frame: d[from * N + to], infinite when unreachable.
-inline std::vector<double> ShortestDistances(const bake::AssetContents& a) {
+/// Shortest distances over the graph of `a` (embedding weights, undirected) from every frame to
+/// each of `targets` (every frame when empty), by Dijkstra from each target:
+/// d[from * N + to], infinite when unreachable or when `to` is not among the targets.
+inline std::vector<double> ShortestDistances(const bake::AssetContents& a,
+                                             const std::vector<int>& targets = {}) {
   const std::size_t n = a.offsets.size() - 1;
   std::vector<double> d(n * n, std::numeric_limits<double>::infinity());
+  std::vector<int> all(targets);
+  if (all.empty()) {
+    for (std::size_t t = 0; t < n; ++t) all.push_back(int(t));
+  }
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (std::size_t from = 0; from < n; ++from) {
-    double* best = d.data() + from * n;
-    best[from] = 0;
-    queue.push({0.0, std::uint32_t(from)});
+  std::vector<double> best(n);
+  for (int t : all) {
+    std::fill(best.begin(), best.end(), std::numeric_limits<double>::infinity());
+    best[std::size_t(t)] = 0;
+    queue.push({0.0, std::uint32_t(t)});
     while (!queue.empty()) {
       const auto [du, u] = queue.top();
       queue.pop();
@@ -126,6 +133,7 @@ inline std::vector<double> ShortestDistances(const bake::AssetContents& a) {
         }
       }
     }
+    for (std::size_t from = 0; from < n; ++from) d[from * n + std::size_t(t)] = best[from];
   }
   return d;
 }

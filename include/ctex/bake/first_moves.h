@@ -41,6 +41,10 @@ struct FirstMoveTable {
   /// The out-edge index of the first move from `from` toward `to` (both in range, different):
   /// the run covering rank[to] in row `from`, found by binary search; kNoMove when unreachable.
   int Edge(int from, int to) const;
+  /// The next frame from `from` toward `to` (both in range) over the CSR graph the table was made
+  /// for: `to` when they are equal, `from` itself when `to` cannot be reached.
+  int Next(const std::vector<std::uint32_t>& offsets, const std::vector<std::uint32_t>& neighbours,
+           int from, int to) const;
   /// Bytes of one packed run: enough for (N - 1) << edge_bits | edge, at least 2.
   int RunBytes() const;
   /// Bytes the three arrays take in an asset (2 N + 4 (N + 1) + RunBytes() runs).
@@ -74,6 +78,11 @@ enum class FrameOrder {
                        ///< first
   kSpanningTree,  ///< preorder of the minimum spanning tree (weights) from frame 0, nearest first
 };
+
+/// Every order, for tools and tests that try them all.
+inline constexpr FrameOrder kAllFrameOrders[] = {
+    FrameOrder::kBake,         FrameOrder::kDepthFirst,       FrameOrder::kDepthFirstNearest,
+    FrameOrder::kBreadthFirst, FrameOrder::kShortestPathTree, FrameOrder::kSpanningTree};
 
 /// The order used by the baker (chosen by the measurements in docs/FORMAT.md).
 inline constexpr FrameOrder kDefaultFrameOrder = FrameOrder::kDepthFirstNearest;
