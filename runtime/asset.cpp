@@ -140,23 +140,13 @@ const char* CheckRow(const std::uint8_t* row, std::uint32_t count, std::uint32_t
   return nullptr;
 }
 
-// Format 2: target_rank is a permutation, and every row is a non-empty run list from position 0,
-// strictly ascending, each run naming an edge of its source (or no move). After this every
-// FirstMove is a neighbour or the source itself, whatever the bytes were.
-Status VerifyRuns(const Asset& asset, const fbs::PathTables* paths) {
+// Formats 2 and 3: edge_bits in [1, 16], step_slack finite and >= 0, target_rank a permutation.
+Status VerifyRankAndFields(const Asset& asset, const fbs::PathTables* paths) {
   const std::uint32_t n = std::uint32_t(asset.FrameCount());
   const std::uint16_t* rank = paths->target_rank()->data();
-  const std::uint32_t* row_offsets = paths->row_offsets()->data();
-  const std::uint8_t* runs = paths->runs()->data();
-  const std::uint32_t width = paths->run_bytes(), edge_bits = paths->edge_bits();
-  if (width < 2 || width > 4) return Corrupt("paths.run_bytes: not 2, 3 or 4");
-  if (edge_bits < 1 || edge_bits > 16) return Corrupt("paths.edge_bits: outside [1, 16]");
-  if (std::uint64_t(n - 1) << edge_bits >> (8 * width) != 0) {
-    return Corrupt("paths.edge_bits: positions do not fit run_bytes");
+  if (paths->edge_bits() < 1 || paths->edge_bits() > 16) {
+    return Corrupt("paths.edge_bits: outside [1, 16]");
   }
-  if (paths->runs()->size() % width != 0) return Corrupt("paths.runs: not whole runs");
-  const std::uint32_t run_count = paths->runs()->size() / width;
-  const std::uint32_t mask = (1u << edge_bits) - 1u;
   if (!std::isfinite(paths->step_slack()) || paths->step_slack() < 0.0f) {
     return Corrupt("paths.step_slack: negative or not finite");
   }
@@ -169,6 +159,65 @@ Status VerifyRuns(const Asset& asset, const fbs::PathTables* paths) {
     }
     seen[r / 64] |= std::uint64_t(1) << (r % 64);
   }
+  return Status();
+}
+
+// Format 3: the rank and fields as above, row_starts spanning the rows (and their padding), and
+// every row well-formed (first_move_rows.h's DecodeRow) with each run naming an edge of its
+// source or no move. After this every FirstMove is a neighbour or the source itself. Counts the
+// runs into *run_count.
+Status VerifyRows(const Asset& asset, const fbs::PathTables* paths, std::size_t* run_count) {
+  if (Status s = VerifyRankAndFields(asset, paths); !s.IsOk()) return s;
+  const std::uint32_t n = std::uint32_t(asset.FrameCount());
+  const std::uint32_t* starts = paths->row_starts()->data();
+  const std::uint8_t* rows = paths->rows()->data();
+  const std::uint32_t edge_bits = paths->edge_bits();
+  const std::uint32_t none = (1u << edge_bits) - 1u;
+  const std::size_t size = paths->rows()->size();
+  if (starts[0] != 0 || size < detail::kRowPaddingBytes ||
+      starts[n] != size - detail::kRowPaddingBytes) {
+    return Corrupt("paths.row_starts: do not span the rows and their padding");
+  }
+  *run_count = 0;
+  for (std::uint32_t s = 0; s < n; ++s) {
+    // Bounded by starts[n] too: a later descent would otherwise let this row run past the end.
+    if (starts[s + 1] < starts[s] || starts[s + 1] > starts[n]) {
+      return Corrupt("paths.row_starts: not ascending");
+    }
+    const std::uint32_t degree = std::uint32_t(asset.Neighbours(int(s)).size());
+    // Edges 0..degree-1 must all differ from the all-ones "no move".
+    if (degree > none) return Corrupt("paths.edge_bits: too narrow for a frame's edges");
+    std::size_t runs = 0;
+    const char* problem =
+        detail::DecodeRow(rows + starts[s], starts[s + 1] - starts[s], n, edge_bits,
+                          [&](std::uint32_t, std::uint32_t edge) -> const char* {
+                            ++runs;
+                            return edge < degree || edge == none
+                                       ? nullptr
+                                       : "paths.rows: a first move is not an edge of its frame";
+                          });
+    if (problem) return Corrupt(problem);
+    *run_count += runs;
+  }
+  return Status();
+}
+
+// Format 2: the rank and fields as above, and every row a non-empty run list from position 0,
+// strictly ascending, each run naming an edge of its source (or no move). After this every
+// FirstMove is a neighbour or the source itself, whatever the bytes were.
+Status VerifyRuns(const Asset& asset, const fbs::PathTables* paths) {
+  if (Status s = VerifyRankAndFields(asset, paths); !s.IsOk()) return s;
+  const std::uint32_t n = std::uint32_t(asset.FrameCount());
+  const std::uint32_t* row_offsets = paths->row_offsets()->data();
+  const std::uint8_t* runs = paths->runs()->data();
+  const std::uint32_t width = paths->run_bytes(), edge_bits = paths->edge_bits();
+  if (width < 2 || width > 4) return Corrupt("paths.run_bytes: not 2, 3 or 4");
+  if (std::uint64_t(n - 1) << edge_bits >> (8 * width) != 0) {
+    return Corrupt("paths.edge_bits: positions do not fit run_bytes");
+  }
+  if (paths->runs()->size() % width != 0) return Corrupt("paths.runs: not whole runs");
+  const std::uint32_t run_count = paths->runs()->size() / width;
+  const std::uint32_t mask = (1u << edge_bits) - 1u;
   if (row_offsets[0] != 0 || row_offsets[n] != run_count) {
     return Corrupt("paths.row_offsets: do not span the runs");
   }
@@ -248,9 +297,10 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   }
   std::uint32_t version = 0;
   if (Status s = ReadFormatVersion(data, size, &version); !s.IsOk()) return s;
+  static_assert(kFormatVersion == 3, "the message below names the version");
   if (version > kFormatVersion) {
     return Status(StatusCode::kNewerFormat,
-                  "asset format is newer than this runtime reads (version 2); update the runtime");
+                  "asset format is newer than this runtime reads (version 3); update the runtime");
   }
   if (version == 0) return Corrupt("format_version is 0 or missing");
   {
@@ -324,12 +374,16 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   const fbs::PathTables* paths = root->paths();
   if (version == 1) {
     if (!SizeIs(paths->first_move(), n * n)) return Corrupt("paths.first_move: size is not N x N");
-  } else {
-    if (!SizeIs(paths->target_rank(), n)) return Corrupt("paths.target_rank: size is not N");
+  } else if (!SizeIs(paths->target_rank(), n)) {
+    return Corrupt("paths.target_rank: size is not N");
+  } else if (version == 2) {
     if (!SizeIs(paths->row_offsets(), n + 1)) {
       return Corrupt("paths.row_offsets: size is not N + 1");
     }
     if (!paths->runs()) return Corrupt("paths.runs: missing");
+  } else {
+    if (!SizeIs(paths->row_starts(), n + 1)) return Corrupt("paths.row_starts: size is not N + 1");
+    if (!paths->rows()) return Corrupt("paths.rows: missing");
   }
   if (paths->max_path_frames() < 1 || paths->max_path_frames() > n) {
     return Corrupt("paths.max_path_frames: outside [1, N]");
@@ -365,15 +419,22 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
     view.first_move_bytes_ = n * n * sizeof(std::uint16_t);
   } else {
     view.target_rank_ = paths->target_rank()->data();
-    view.row_offsets_ = paths->row_offsets()->data();
-    view.runs_ = paths->runs()->data();
-    view.run_bytes_ = paths->run_bytes();
     view.edge_bits_ = paths->edge_bits();
     view.edge_mask_ = (1u << std::min<std::uint32_t>(view.edge_bits_, 16)) - 1u;
-    view.run_count_ = view.run_bytes_ ? paths->runs()->size() / view.run_bytes_ : 0;
     view.step_slack_ = paths->step_slack();
-    view.first_move_bytes_ =
-        n * sizeof(std::uint16_t) + (n + 1) * sizeof(std::uint32_t) + paths->runs()->size();
+    if (version == 2) {
+      view.row_offsets_ = paths->row_offsets()->data();
+      view.runs_ = paths->runs()->data();
+      view.run_bytes_ = paths->run_bytes();
+      view.run_count_ = view.run_bytes_ ? paths->runs()->size() / view.run_bytes_ : 0;
+      view.first_move_bytes_ =
+          n * sizeof(std::uint16_t) + (n + 1) * sizeof(std::uint32_t) + paths->runs()->size();
+    } else {
+      // rows_ stays null until the rows are checked: FirstMove reads them only then.
+      view.row_starts_ = paths->row_starts()->data();
+      view.first_move_bytes_ =
+          n * sizeof(std::uint16_t) + (n + 1) * sizeof(std::uint32_t) + paths->rows()->size();
+    }
   }
   view.coordinates_ = embedding->coordinates() && embedding->coordinates()->size() != 0
                           ? embedding->coordinates()->data()
@@ -421,8 +482,12 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
     for (int t = 0; t < int(n); ++t) {
       if (view.FirstMove(t, t) != t) return Corrupt("paths.first_move: a frame's move to itself");
     }
-  } else {
+  } else if (version == 2) {
     if (Status s = VerifyRuns(view, paths); !s.IsOk()) return s;
+    view.first_moves_checked_ = true;
+  } else {
+    if (Status s = VerifyRows(view, paths, &view.run_count_); !s.IsOk()) return s;
+    view.rows_ = paths->rows()->data();
     view.first_moves_checked_ = true;
   }
   if (verification == Verification::kFull) {

@@ -428,10 +428,12 @@ int RunInfo(Args& args) {
     const char* name;
     std::size_t bytes;
   };
-  // What the file stores: format 1 kept the raw N x N uint16 table, format 2 the runs.
+  // What the file stores: format 1 kept the raw N x N uint16 table, format 2 fixed-width runs,
+  // format 3 Elias-Fano coded rows.
   const std::size_t raw_first_move_bytes = n * n * sizeof(std::uint16_t);
-  const std::size_t first_move_bytes =
-      a.format_version == 1 ? raw_first_move_bytes : a.first_moves.Bytes();
+  const std::size_t first_move_bytes = a.format_version == 1   ? raw_first_move_bytes
+                                       : a.format_version == 2 ? a.first_moves.FormatTwoBytes()
+                                                               : a.first_moves.Bytes();
   const std::vector<Table> tables = {
       {"first_move", first_move_bytes},
       {"graph", (a.offsets.size() + a.neighbours.size()) * 4 + edges * (4 + 4 + 1)},
@@ -525,7 +527,9 @@ int RunInfo(Args& args) {
               FormatBytes(first_move_bytes).c_str(), FormatBytes(raw_first_move_bytes).c_str(),
               double(raw_first_move_bytes) / double(first_move_bytes), a.first_moves.runs.size(),
               double(a.first_moves.runs.size()) / double(n),
-              a.format_version == 1 ? " (format 1 stores them raw: re-bake to compress)" : "");
+              a.format_version == 1   ? " (format 1 stores them raw: re-bake to compress)"
+              : a.format_version == 2 ? " (format 2: re-bake for format 3's smaller rows)"
+                                      : "");
   std::printf("tables:\n");
   for (const Table& t : tables) std::printf("  %-12s %s\n", t.name, FormatBytes(t.bytes).c_str());
   return 0;

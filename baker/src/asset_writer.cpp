@@ -132,11 +132,11 @@ std::string BuildAssetBytes(const AssetContents& a) {
   const auto graph = s::CreateGraph(b, b.CreateVector(a.offsets), b.CreateVector(a.neighbours),
                                     b.CreateVector(a.embedding_weight),
                                     b.CreateVector(a.transition_cost), b.CreateVector(a.temporal));
-  const auto paths = s::CreatePathTables(
-      b, 0, a.max_path_frames, b.CreateVector(a.first_moves.target_rank),
-      b.CreateVector(a.first_moves.row_offsets), b.CreateVector(PackRuns(a.first_moves)),
-      std::uint8_t(a.first_moves.RunBytes()), std::uint8_t(a.first_moves.edge_bits),
-      a.first_moves.step_slack);
+  const PackedRows rows = PackRows(a.first_moves);
+  const auto paths =
+      s::CreatePathTables(b, 0, a.max_path_frames, b.CreateVector(a.first_moves.target_rank), 0, 0,
+                          0, std::uint8_t(a.first_moves.edge_bits), a.first_moves.step_slack,
+                          b.CreateVector(rows.starts), b.CreateVector(rows.bytes));
   const auto thresholds = s::CreateThresholds(b, a.good_threshold, a.abrupt_threshold,
                                               b.CreateString(a.threshold_rule));
   const auto asset = s::CreateAsset(
@@ -248,11 +248,18 @@ AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name)
           RankFrames(a.offsets, a.neighbours, a.embedding_weight, kDefaultFrameOrder));
     } else {
       a.first_moves.target_rank = ToVector(paths->target_rank());
-      a.first_moves.row_offsets = ToVector(paths->row_offsets());
       a.first_moves.edge_bits = paths->edge_bits();
       a.first_moves.step_slack = paths->step_slack();
-      if (!paths->runs()) throw Error("paths.runs: missing");
-      UnpackRuns(paths->runs()->data(), paths->runs()->size(), paths->run_bytes(), &a.first_moves);
+      if (a.format_version == 2) {
+        a.first_moves.row_offsets = ToVector(paths->row_offsets());
+        if (!paths->runs()) throw Error("paths.runs: missing");
+        UnpackRuns(paths->runs()->data(), paths->runs()->size(), paths->run_bytes(),
+                   &a.first_moves);
+      } else {
+        if (!paths->rows()) throw Error("paths.rows: missing");
+        UnpackRows(ToVector(paths->row_starts()), paths->rows()->data(), paths->rows()->size(),
+                   &a.first_moves);
+      }
     }
   } catch (const Error& error) {
     throw Error(name + ": corrupt .ctex asset (" + error.what() + ")");

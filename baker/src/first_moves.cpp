@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "ctex/bake/error.h"
+#include "ctex/first_move_rows.h"
 
 namespace ctex::bake {
 
@@ -35,9 +36,118 @@ int FirstMoveTable::Next(const std::vector<std::uint32_t>& offsets,
   return edge == kNoMove ? from : int(neighbours[offsets[std::size_t(from)] + unsigned(edge)]);
 }
 
+namespace {
+
+// The low_bits that makes a row of `runs` runs smallest (ties: the larger, whose lookups skip
+// fewer buckets).
+std::uint32_t RowLowBits(std::uint32_t runs, std::uint32_t targets, std::uint32_t edge_bits) {
+  std::uint32_t best = 0;
+  const std::uint32_t most =
+      std::min<std::uint32_t>(detail::kMaxLowBits, std::uint32_t(std::bit_width(targets - 1)));
+  for (std::uint32_t low_bits = 1; low_bits <= most; ++low_bits) {
+    if (detail::RowBytes(runs, targets, low_bits, edge_bits) <=
+        detail::RowBytes(runs, targets, best, edge_bits)) {
+      best = low_bits;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::size_t FirstMoveTable::RowBytes(int source) const {
+  const std::uint32_t targets = std::uint32_t(target_rank.size());
+  const std::uint32_t count =
+      row_offsets[std::size_t(source) + 1] - row_offsets[std::size_t(source)];
+  return detail::RowBytes(count, targets, RowLowBits(count, targets, std::uint32_t(edge_bits)),
+                          std::uint32_t(edge_bits));
+}
+
 std::size_t FirstMoveTable::Bytes() const {
+  std::size_t rows = detail::kRowPaddingBytes;
+  for (int s = 0; s < FrameCount(); ++s) rows += RowBytes(s);
+  return target_rank.size() * sizeof(std::uint16_t) + row_offsets.size() * sizeof(std::uint32_t) +
+         rows;
+}
+
+std::size_t FirstMoveTable::FormatTwoBytes() const {
   return target_rank.size() * sizeof(std::uint16_t) + row_offsets.size() * sizeof(std::uint32_t) +
          runs.size() * std::size_t(RunBytes());
+}
+
+PackedRows PackRows(const FirstMoveTable& table) {
+  const std::uint32_t targets = std::uint32_t(table.target_rank.size());
+  const std::uint32_t edge_bits = std::uint32_t(table.edge_bits);
+  const std::uint32_t none = (1u << edge_bits) - 1u;
+  PackedRows packed;
+  packed.starts.reserve(targets + 1u);
+  packed.starts.push_back(0);
+  for (std::uint32_t s = 0; s < targets; ++s) {
+    const std::size_t start = packed.bytes.size();
+    const std::uint32_t first = table.row_offsets[s], count = table.row_offsets[s + 1] - first;
+    if (count == 0 || count > 0xFFFFu)
+      throw Error("paths: first-move row " + std::to_string(s) + " has " + std::to_string(count) +
+                  " runs");
+    const std::uint32_t low_bits = RowLowBits(count, targets, edge_bits);
+    const std::size_t size = detail::RowBytes(count, targets, low_bits, edge_bits);
+    if (start + size > 0xFFFFFFFFu - detail::kRowPaddingBytes) {
+      throw Error("paths: the first-move rows exceed 4 GiB");
+    }
+    packed.bytes.resize(start + size, 0);
+    std::uint8_t* row = packed.bytes.data() + start;
+    row[0] = std::uint8_t(count), row[1] = std::uint8_t(count >> 8),
+    row[2] = std::uint8_t(low_bits);
+    std::uint8_t* upper = row + detail::kRowHeaderBytes;
+    std::uint8_t* fields = upper + (detail::RowUpperBits(count, targets, low_bits) + 7) / 8;
+    const std::uint32_t field_bits = low_bits + edge_bits;
+    for (std::uint32_t r = 0; r < count; ++r) {
+      const std::uint32_t run = table.runs[first + r];
+      const std::uint32_t position = RunPosition(run);
+      const std::uint32_t edge = RunEdge(run) == kNoMove ? none : RunEdge(run);
+      const std::uint64_t one = (position >> low_bits) + std::uint64_t(r);
+      upper[one / 8] |= std::uint8_t(1u << (one % 8));
+      const std::uint64_t field =
+          (std::uint64_t(edge) << low_bits | (position & ((1u << low_bits) - 1u)));
+      for (std::uint32_t b = 0; b < field_bits; ++b) {
+        const std::uint64_t at = std::uint64_t(r) * field_bits + b;
+        if (field >> b & 1u) fields[at / 8] |= std::uint8_t(1u << (at % 8));
+      }
+    }
+    packed.starts.push_back(std::uint32_t(start + size));
+  }
+  packed.bytes.resize(packed.bytes.size() + detail::kRowPaddingBytes, 0);
+  return packed;
+}
+
+void UnpackRows(const std::vector<std::uint32_t>& starts, const std::uint8_t* bytes,
+                std::size_t size, FirstMoveTable* table) {
+  const std::size_t n = table->target_rank.size();
+  if (table->edge_bits < 1 || table->edge_bits > 16) {
+    throw Error("paths: edge_bits " + std::to_string(table->edge_bits) + " out of range");
+  }
+  if (n == 0 || starts.size() != n + 1) {
+    throw Error("paths: row_starts has " + std::to_string(starts.size()) + " entries for " +
+                std::to_string(n) + " frames");
+  }
+  if (starts[0] != 0 || std::size_t(starts[n]) + detail::kRowPaddingBytes != size) {
+    throw Error("paths: row_starts do not span the " + std::to_string(size) + " row bytes (with " +
+                std::to_string(detail::kRowPaddingBytes) + " of padding)");
+  }
+  const std::uint32_t none = (1u << table->edge_bits) - 1u;
+  table->runs.clear();
+  table->row_offsets.assign(1, 0);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (starts[s + 1] < starts[s] || starts[s + 1] > starts[n])
+      throw Error("paths: row_starts are not ascending");
+    const char* problem = detail::DecodeRow(
+        bytes + starts[s], starts[s + 1] - starts[s], std::uint32_t(n),
+        std::uint32_t(table->edge_bits), [&](std::uint32_t position, std::uint32_t edge) {
+          table->runs.push_back(MakeRun(position, edge == none ? kNoMove : edge));
+          return static_cast<const char*>(nullptr);
+        });
+    if (problem) throw Error("paths: first-move row " + std::to_string(s) + ": " + problem);
+    table->row_offsets.push_back(std::uint32_t(table->runs.size()));
+  }
 }
 
 int EdgeBitsFor(const std::vector<std::uint32_t>& offsets) {

@@ -9,24 +9,26 @@
 #include <span>
 #include <string_view>
 
+#include "ctex/first_move_rows.h"
 #include "ctex/status.h"
 
 namespace ctex {
 
 /// The newest .ctex format version this runtime reads (schemas/ctex.fbs, docs/FORMAT.md). Assets
-/// of a newer version are refused with StatusCode::kNewerFormat. Format 1 (raw N x N first moves)
-/// is still read; format 2 run-length encodes them.
-inline constexpr std::uint32_t kFormatVersion = 2;
+/// of a newer version are refused with StatusCode::kNewerFormat. Formats 1 (raw N x N first moves)
+/// and 2 (run-length encoded, fixed-width runs) are still read; format 3 codes the runs'
+/// positions Elias-Fano style (ctex/first_move_rows.h).
+inline constexpr std::uint32_t kFormatVersion = 3;
 
 /// How much Asset::Open checks. Both levels make every later query memory-safe and bounded; they
 /// differ in how much of the first-move table is vouched for at load.
 enum class Verification : std::uint8_t {
   /// Identifier, version, FlatBuffers verifier and every semantic check linear in the asset's size:
   /// indices in range, CSR consistent and symmetric, clips contiguous, finite measures, table
-  /// sizes. For format 2 that includes every run of the compressed first moves (each names an
-  /// edge of its source: O(N + E + runs)). A format 1 table is N x N and is instead checked as it
-  /// is walked: each step of FindPath checks range and neighbourhood. Walks are always bounded by
-  /// max_path_frames.
+  /// sizes. For formats 2 and 3 that includes every run of the compressed first moves (each
+  /// names an edge of its source: O(N + E + runs)). A format 1 table is N x N and is instead
+  /// checked as it is walked: each step of FindPath checks range and neighbourhood. Walks are
+  /// always bounded by max_path_frames.
   kStructure,
   /// kStructure plus every one of the N x N first moves walked: each points to a neighbour of its
   /// source, and every walk reaches its target within max_path_frames (no cycles, no dead ends).
@@ -180,11 +182,18 @@ class Asset {
   /// The transition cost of the edge from `from` to `to`; NaN when they are not joined.
   float TransitionCost(int from, int to) const;
   /// The first move: the next frame from `from` toward `to` as baked; `to` when they are equal,
-  /// `from` itself when `to` cannot be reached, -1 when an index is out of range. O(log runs of
-  /// the row) for format 2, one load for format 1. Unless FirstMovesChecked(), the result may not
-  /// be a neighbour of `from` (a corrupt table): FindPath checks; callers walking it must too.
+  /// `from` itself when `to` cannot be reached, -1 when an index is out of range. For format 3
+  /// O(target's bucket / 64 + runs in the bucket) (about 20 ns at 20000 frames), O(log runs of the
+  /// row) for format 2, one load for format 1. Unless FirstMovesChecked(), the result may not be
+  /// a neighbour of `from` (a corrupt table): FindPath checks; callers walking it must too.
   int FirstMove(int from, int to) const {
     if (from < 0 || from >= frame_count_ || to < 0 || to >= frame_count_) return -1;
+    if (rows_ != nullptr) {
+      if (from == to) return to;
+      const std::uint32_t edge =
+          detail::RowEdge(rows_ + row_starts_[from], frame_count_, edge_bits_, target_rank_[to]);
+      return edge >= edge_mask_ ? from : int(neighbours_[offsets_[from] + edge]);
+    }
     if (runs_ == nullptr) {
       return first_move_[std::size_t(to) * std::size_t(frame_count_) + std::size_t(from)];
     }
@@ -209,11 +218,11 @@ class Asset {
     const std::uint32_t edge = run & edge_mask_;
     return edge == edge_mask_ ? from : int(neighbours_[offsets_[from] + edge]);
   }
-  /// True when every first move is known to name a neighbour of its frame: always for format 2
-  /// (Open checks every run), for format 1 after a kFull verification.
+  /// True when every first move is known to name a neighbour of its frame: always for formats 2
+  /// and 3 (Open checks every run), for format 1 after a kFull verification.
   bool FirstMovesChecked() const { return first_moves_checked_; }
-  /// Bytes of the first-move tables as stored (the runs, ranks and row offsets for format 2; the
-  /// N x N table for format 1), and the number of runs (0 for format 1).
+  /// Bytes of the first-move tables as stored (ranks, row offsets or starts and the rows for
+  /// formats 2 and 3; the N x N table for format 1), and the number of runs (0 for format 1).
   std::size_t FirstMoveBytes() const { return first_move_bytes_; }
   std::size_t FirstMoveRuns() const { return run_count_; }
   /// The most a walked step may cost above the shortest, in embedding units (0: every walk is a
@@ -249,9 +258,11 @@ class Asset {
   const std::uint32_t* neighbours_ = nullptr;
   const float* costs_ = nullptr;
   const std::uint16_t* first_move_ = nullptr;   // format 1
-  const std::uint16_t* target_rank_ = nullptr;  // format 2
+  const std::uint16_t* target_rank_ = nullptr;  // formats 2 and 3
   const std::uint32_t* row_offsets_ = nullptr;  // format 2
   const std::uint8_t* runs_ = nullptr;          // format 2, run_bytes_ each
+  const std::uint32_t* row_starts_ = nullptr;   // format 3
+  const std::uint8_t* rows_ = nullptr;          // format 3
   std::uint32_t run_bytes_ = 0;
   std::uint32_t edge_bits_ = 0;
   std::uint32_t edge_mask_ = 0;  // also the "no move" edge

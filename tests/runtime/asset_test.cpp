@@ -40,19 +40,21 @@ Status OpenAndWalkAll(const Bytes& bytes, std::size_t size, Verification v) {
   return Status();
 }
 
-// The same contents in both formats the runtime reads: format 2 from the baker's writer, format 1
-// from the test builder (the raw table decompressed from the compressed one).
+// The same contents in every format the runtime reads: format 3 from the baker's writer, formats
+// 2 and 1 from the test builder (runs packed as format 2 did; the raw table decompressed).
 struct FormatBytes {
   std::uint32_t version;
   std::string bytes;
 };
-std::vector<FormatBytes> BothFormats(const bake::AssetContents& c) {
-  return {{2, bake::BuildAssetBytes(c)}, {1, test::BuildUnchecked(c, 1)}};
+std::vector<FormatBytes> AllFormats(const bake::AssetContents& c) {
+  return {{3, bake::BuildAssetBytes(c)},
+          {2, test::BuildUnchecked(c, 2)},
+          {1, test::BuildUnchecked(c, 1)}};
 }
 
 TEST(AssetTest, OpensAValidAssetWithoutCopying) {
   const bake::AssetContents c = test::ChainContents({3, 2});
-  for (const FormatBytes& format : BothFormats(c)) {
+  for (const FormatBytes& format : AllFormats(c)) {
     Bytes bytes(format.bytes);
     for (Verification v : kLevels) {
       SCOPED_TRACE("format " + std::to_string(format.version) +
@@ -66,7 +68,7 @@ TEST(AssetTest, OpensAValidAssetWithoutCopying) {
       EXPECT_EQ(asset.SourceFileCount(), 5);
       EXPECT_EQ(asset.FormatVersion(), format.version);
       EXPECT_EQ(asset.MaxPathFrames(), 5);
-      EXPECT_EQ(asset.Generator().substr(0, 9), format.version == 2 ? "ctex-bake" : "test");
+      EXPECT_EQ(asset.Generator().substr(0, 9), format.version == 3 ? "ctex-bake" : "test");
       EXPECT_EQ(asset.ThresholdRule(), "given");
       EXPECT_EQ(asset.DefaultThresholds().good, 1.0f);
       EXPECT_EQ(asset.DefaultThresholds().abrupt, 3.0f);
@@ -102,11 +104,12 @@ TEST(AssetTest, OpensAValidAssetWithoutCopying) {
         for (int to = 0; to < 5; ++to) EXPECT_EQ(asset.FirstMove(from, to), c.FirstMove(from, to));
       }
       EXPECT_EQ(asset.StepSlack(), 0.0f);
-      if (format.version == 2) {
-        // Format 2 runs are checked at any level; the byte count is the baker's own.
+      if (format.version >= 2) {
+        // Format 2 and 3 runs are checked at any level; the byte count is the baker's own.
         EXPECT_TRUE(asset.FirstMovesChecked());
         EXPECT_EQ(asset.FirstMoveRuns(), c.first_moves.runs.size());
-        EXPECT_EQ(asset.FirstMoveBytes(), c.first_moves.Bytes());
+        EXPECT_EQ(asset.FirstMoveBytes(),
+                  format.version == 3 ? c.first_moves.Bytes() : c.first_moves.FormatTwoBytes());
       } else {
         EXPECT_EQ(asset.FirstMovesChecked(), v == Verification::kFull);
         EXPECT_EQ(asset.FirstMoveRuns(), 0u);
@@ -189,41 +192,51 @@ TEST(AssetTest, UncheckedBuilderMatchesTheBaker) {
   // moves as the baker's writer, so the corruptions below are the only thing wrong with them.
   const bake::AssetContents c = test::RandomContents(3, {5, 4}, 6);
   const std::vector<std::string> all = {bake::BuildAssetBytes(c), test::BuildUnchecked(c),
-                                        test::BuildUnchecked(c, 1)};
+                                        test::BuildUnchecked(c, 2), test::BuildUnchecked(c, 1)};
   std::vector<Bytes> bytes;
   std::vector<Asset> assets(all.size());
   for (const std::string& s : all) bytes.emplace_back(s);
   for (std::size_t k = 0; k < all.size(); ++k) {
     ASSERT_TRUE(assets[k].Open(bytes[k].span(), Verification::kFull).IsOk()) << k;
   }
-  EXPECT_EQ(assets[0].FormatVersion(), 2u);
-  EXPECT_EQ(assets[1].FormatVersion(), 2u);
-  EXPECT_EQ(assets[2].FormatVersion(), 1u);
+  EXPECT_EQ(assets[0].FormatVersion(), 3u);
+  EXPECT_EQ(assets[1].FormatVersion(), 3u);
+  EXPECT_EQ(assets[2].FormatVersion(), 2u);
+  EXPECT_EQ(assets[3].FormatVersion(), 1u);
   for (int from = 0; from < 9; ++from) {
     for (int to = 0; to < 9; ++to) {
-      EXPECT_EQ(assets[1].FirstMove(from, to), assets[0].FirstMove(from, to));
-      EXPECT_EQ(assets[2].FirstMove(from, to), assets[0].FirstMove(from, to));
+      for (std::size_t k = 1; k < all.size(); ++k) {
+        EXPECT_EQ(assets[k].FirstMove(from, to), assets[0].FirstMove(from, to)) << k;
+      }
     }
   }
 }
 
 TEST(AssetTest, FormatAndTablesMustAgree) {
-  // A version 2 asset holding only a raw table, and a version 1 asset holding only runs.
+  // Each version holding another version's tables only.
   const bake::AssetContents c = test::ChainContents({3, 2});
   for (Verification v : kLevels) {
-    EXPECT_EQ(OpenBytes(test::BuildUnchecked(c, test::PathFieldsOf(c, 1), 2), v).Code(),
-              StatusCode::kCorrupt);
-    EXPECT_EQ(OpenBytes(test::BuildUnchecked(c, test::PathFieldsOf(c, 2), 1), v).Code(),
-              StatusCode::kCorrupt);
+    for (int tables = 1; tables <= 3; ++tables) {
+      for (std::uint32_t version = 1; version <= 3; ++version) {
+        if (int(version) == tables) continue;
+        EXPECT_EQ(
+            OpenBytes(test::BuildUnchecked(c, test::PathFieldsOf(c, tables), version), v).Code(),
+            StatusCode::kCorrupt)
+            << "version " << version << " with format " << tables << " tables";
+      }
+    }
   }
 }
 
 TEST(AssetTest, FirstMovesCheckedByFormatAndLevel) {
   const bake::AssetContents c = test::RandomContents(4, {6, 3}, 5);
-  const Bytes v2(test::BuildUnchecked(c, 2)), v1(test::BuildUnchecked(c, 1));
+  const Bytes v3(test::BuildUnchecked(c, 3)), v2(test::BuildUnchecked(c, 2)),
+      v1(test::BuildUnchecked(c, 1));
   Asset asset;
-  ASSERT_TRUE(asset.Open(v2.span(), Verification::kStructure).IsOk());
+  ASSERT_TRUE(asset.Open(v3.span(), Verification::kStructure).IsOk());
   EXPECT_TRUE(asset.FirstMovesChecked());  // every run was checked at open
+  ASSERT_TRUE(asset.Open(v2.span(), Verification::kStructure).IsOk());
+  EXPECT_TRUE(asset.FirstMovesChecked());
   ASSERT_TRUE(asset.Open(v1.span(), Verification::kStructure).IsOk());
   EXPECT_FALSE(asset.FirstMovesChecked());  // N x N moves are checked as walked
   ASSERT_TRUE(asset.Open(v1.span(), Verification::kFull).IsOk());
@@ -233,7 +246,7 @@ TEST(AssetTest, FirstMovesCheckedByFormatAndLevel) {
 }
 
 TEST(AssetTest, TruncatedAtEveryLength) {
-  for (const FormatBytes& format : BothFormats(test::ChainContents({3}))) {
+  for (const FormatBytes& format : AllFormats(test::ChainContents({3}))) {
     const std::string& s = format.bytes;
     Bytes bytes(s);
     for (Verification v : kLevels) {
@@ -249,7 +262,7 @@ TEST(AssetTest, TruncatedAtEveryLength) {
 }
 
 TEST(AssetTest, FlippedBytesNeverCrashOrHang) {
-  for (const FormatBytes& format : BothFormats(test::RandomContents(7, {4, 3}, 4))) {
+  for (const FormatBytes& format : AllFormats(test::RandomContents(7, {4, 3}, 4))) {
     const std::string& s = format.bytes;
     std::mt19937 rng(12345);
     std::uniform_int_distribution<std::size_t> pos(0, s.size() - 1);
@@ -273,7 +286,7 @@ TEST(AssetTest, FlippedBytesNeverCrashOrHang) {
 
 TEST(AssetTest, EveryByteSetToEveryInterestingValue) {
   // Deterministic exhaustive pass: each byte set to 0x00, 0xff, 0x7f, 0x80.
-  for (const FormatBytes& format : BothFormats(test::ChainContents({2, 2}))) {
+  for (const FormatBytes& format : AllFormats(test::ChainContents({2, 2}))) {
     const std::string& s = format.bytes;
     int refused = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -288,7 +301,7 @@ TEST(AssetTest, EveryByteSetToEveryInterestingValue) {
 }
 
 // A corruption of the contents or of the path fields written for them, refused with `code` at
-// both levels, in the formats of `formats` (bit 1: format 1, bit 2: format 2).
+// both levels, in the formats of `formats` (bit 1: format 1, bit 2: format 2, bit 4: format 3).
 struct Corruption {
   const char* name;
   void (*apply)(bake::AssetContents&, test::PathFields&);
@@ -296,7 +309,7 @@ struct Corruption {
   int formats;
 };
 
-constexpr int kFormat1 = 1, kFormat2 = 2, kBoth = 3;
+constexpr int kFormat1 = 1, kFormat2 = 2, kFormat3 = 4, kBoth = 7;  // kBoth: every format
 
 const Corruption kCorruptions[] = {
     {"neighbour out of range",
@@ -420,12 +433,22 @@ const Corruption kCorruptions[] = {
      kFormat2},
     {"runs missing", [](bake::AssetContents&, test::PathFields& p) { p.runs.clear(); },
      StatusCode::kCorrupt, kFormat2},
+    // Format 3: the sizes of the rows (their contents: RowCorruptionsAreRefused).
+    {"format 3 target_rank missing",
+     [](bake::AssetContents&, test::PathFields& p) { p.target_rank.clear(); }, StatusCode::kCorrupt,
+     kFormat3},
+    {"row_starts missing", [](bake::AssetContents&, test::PathFields& p) { p.row_starts.clear(); },
+     StatusCode::kCorrupt, kFormat3},
+    {"row_starts short", [](bake::AssetContents&, test::PathFields& p) { p.row_starts.pop_back(); },
+     StatusCode::kCorrupt, kFormat3},
+    {"rows missing", [](bake::AssetContents&, test::PathFields& p) { p.rows.clear(); },
+     StatusCode::kCorrupt, kFormat3},
 };
 
 TEST(AssetTest, SemanticCorruptionsAreRefused) {
   for (const Corruption& c : kCorruptions) {
-    for (int format : {1, 2}) {
-      if (!(c.formats & format)) continue;
+    for (int format : {1, 2, 3}) {
+      if (!(c.formats & (1 << (format - 1)))) continue;
       bake::AssetContents a = test::ChainContents({3, 2});
       // The path fields of the intact contents: corrupting the graph must not change them.
       test::PathFields paths = test::PathFieldsOf(a, format);
@@ -595,7 +618,7 @@ TEST(AssetTest, OneAndTwoFrameAssets) {
   for (const Tiny& tiny : {Tiny{{1}, {}}, Tiny{{2}, {{0, 1, 1, 1}}}, Tiny{{1, 1}, {}}}) {
     const bake::AssetContents a = test::MakeContents(tiny.clips, tiny.edges);
     const int n = int(a.frames.size());
-    for (std::uint32_t format : {1u, 2u}) {
+    for (std::uint32_t format : {1u, 2u, 3u}) {
       const Bytes bytes(test::BuildUnchecked(a, test::PathFieldsOf(a, int(format)), format, "CTEX",
                                              /*keep_empty_graph=*/true));
       for (Verification v : kLevels) {
@@ -625,7 +648,7 @@ TEST(AssetTest, OneAndTwoFrameAssets) {
 
 TEST(AssetTest, SourceFileOutOfRange) {
   // Frame 2's source_file field (its index 2) patched to 9, past the names.
-  for (std::uint32_t version : {1u, 2u}) {
+  for (std::uint32_t version : {1u, 2u, 3u}) {
     bake::AssetContents a = test::ChainContents({3});
     Bytes bytes(test::BuildUnchecked(a, version));
     Asset asset;
@@ -682,7 +705,8 @@ TEST(AssetTest, FirstMoveCycleReturnsCorruptNotAHang) {
   v1.first_move = raw;
   test::SetRawFirstMoves(a, raw);
   ASSERT_EQ(a.FirstMove(2, 4), 1);  // the cycle survived compression
-  for (const std::string& s : {test::BuildUnchecked(a, v1, 1), test::BuildUnchecked(a, 2)}) {
+  for (const std::string& s :
+       {test::BuildUnchecked(a, v1, 1), test::BuildUnchecked(a, 2), test::BuildUnchecked(a, 3)}) {
     const Status full = OpenBytes(s, Verification::kFull);
     EXPECT_EQ(full.Code(), StatusCode::kCorrupt);
     EXPECT_NE(std::string(full.Message()).find("cycle"), std::string::npos) << full.Message();
@@ -704,7 +728,7 @@ TEST(AssetTest, FirstMoveCycleReturnsCorruptNotAHang) {
 TEST(AssetTest, MaxPathFramesTooSmallForAPath) {
   bake::AssetContents a = test::ChainContents({5});
   a.max_path_frames = 3;
-  for (const FormatBytes& format : BothFormats(a)) {
+  for (const FormatBytes& format : AllFormats(a)) {
     EXPECT_EQ(OpenBytes(format.bytes, Verification::kFull).Code(), StatusCode::kCorrupt);
     Bytes bytes(format.bytes);
     Asset asset;
@@ -720,7 +744,7 @@ TEST(AssetTest, UnreachableSentinelMustBeConsistent) {
   // all-ones edge); that is a valid (if useless) asset.
   std::vector<test::Edge> edges = {{0, 1, 1, 1}, {2, 3, 1, 1}};
   bake::AssetContents a = test::MakeContents({2, 2}, edges);
-  for (const FormatBytes& format : BothFormats(a)) {
+  for (const FormatBytes& format : AllFormats(a)) {
     EXPECT_TRUE(OpenBytes(format.bytes, Verification::kFull).IsOk()) << format.version;
   }
   // A frame whose move leads into a frame that cannot reach the target is inconsistent.
@@ -731,7 +755,8 @@ TEST(AssetTest, UnreachableSentinelMustBeConsistent) {
   test::PathFields v1;
   v1.first_move = raw;
   test::SetRawFirstMoves(b, raw);
-  for (const std::string& s : {test::BuildUnchecked(b, v1, 1), test::BuildUnchecked(b, 2)}) {
+  for (const std::string& s :
+       {test::BuildUnchecked(b, v1, 1), test::BuildUnchecked(b, 2), test::BuildUnchecked(b, 3)}) {
     EXPECT_EQ(OpenBytes(s, Verification::kFull).Code(), StatusCode::kCorrupt);
     // The structural level opens it (every move is an edge or none); the walk stops, bounded.
     Bytes bytes(s);

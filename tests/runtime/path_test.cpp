@@ -93,15 +93,15 @@ void ExpectExactWalks(const bake::AssetContents& a, const test::Bytes& bytes,
   }
 }
 
-// Seeds x format: random graphs with exact tables, in format 2 (the baker's writer) and format 1
-// (the raw table), 2-byte runs.
+// Seeds x format: random graphs with exact tables, in format 3 (the baker's writer), format 2
+// (2-byte runs) and format 1 (the raw table).
 class PathTest : public ::testing::TestWithParam<std::tuple<std::uint32_t, std::uint32_t>> {};
 
 TEST_P(PathTest, EveryPairIsTheBakersWalkAndAShortestPath) {
   const auto [seed, format] = GetParam();
   const std::vector<int> clips = {int(5 + seed % 7), int(3 + seed % 5), int(8 + seed % 3)};
   const bake::AssetContents a = test::RandomContents(seed, clips, int(4 + seed % 10));
-  test::Bytes bytes(format == 2 ? bake::BuildAssetBytes(a) : test::BuildUnchecked(a, 1));
+  test::Bytes bytes(format == 3 ? bake::BuildAssetBytes(a) : test::BuildUnchecked(a, format));
   if (format == 2) {
     EXPECT_EQ(StoredRunBytes(bytes), 2);
   }
@@ -109,38 +109,44 @@ TEST_P(PathTest, EveryPairIsTheBakersWalkAndAShortestPath) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, PathTest,
-                         ::testing::Combine(::testing::Range(1u, 13u), ::testing::Values(1u, 2u)));
+                         ::testing::Combine(::testing::Range(1u, 13u),
+                                            ::testing::Values(1u, 2u, 3u)));
 
-// A frame of 280 neighbours needs 9 edge bits: with 300 frames (9 position bits) runs take 3 bytes.
+// A frame of 280 neighbours needs 9 edge bits: with 300 frames (9 position bits) format 2 runs
+// take 3 bytes; format 3 fields low_bits + 9 bits.
 TEST(WidePathTest, ThreeByteRuns) {
   const bake::AssetContents a = test::StarContents(17, 300, 280);
   ASSERT_EQ(a.first_moves.edge_bits, 9);
-  test::Bytes bytes(bake::BuildAssetBytes(a));
+  test::Bytes bytes(test::BuildUnchecked(a, 2));
   ASSERT_EQ(StoredRunBytes(bytes), 3);
   ExpectExactWalks(a, bytes, FloydWarshall(a));
+  ExpectExactWalks(a, test::Bytes(bake::BuildAssetBytes(a)), FloydWarshall(a));
 }
 
-// The smallest graph of 4-byte runs: 4097 frames (13 position bits) and a frame joined to all the
-// others (13 edge bits). All N^2 first moves against the baker's; full walks toward a sample of
-// targets against Dijkstra (Floyd-Warshall would be N^3).
+// The smallest graph of 4-byte format 2 runs: 4097 frames (13 position bits) and a frame joined
+// to all the others (13 edge bits); format 3 of the same. All N^2 first moves against the baker's;
+// full walks toward a sample of targets against Dijkstra (Floyd-Warshall would be N^3).
 TEST(WidePathTest, FourByteRuns) {
   const int n = 4097;
   const bake::AssetContents a = test::StarContents(23, n, n - 1);
   ASSERT_EQ(a.first_moves.edge_bits, 13);
-  test::Bytes bytes(bake::BuildAssetBytes(a));
-  ASSERT_EQ(StoredRunBytes(bytes), 4);
-  Asset asset;
-  ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
-  long mismatches = 0;
-  for (int to = 0; to < n; ++to) {
-    for (int from = 0; from < n; ++from)
-      mismatches += asset.FirstMove(from, to) != a.FirstMove(from, to);
-  }
-  EXPECT_EQ(mismatches, 0);
+  const test::Bytes format2(test::BuildUnchecked(a, 2)), format3(bake::BuildAssetBytes(a));
+  ASSERT_EQ(StoredRunBytes(format2), 4);
   std::vector<int> targets = {0, 1, 2, n / 2, n - 2, n - 1};
   std::mt19937 rng(5);
   for (int k = 0; k < 10; ++k) targets.push_back(std::uniform_int_distribution<int>(0, n - 1)(rng));
-  ExpectExactWalks(a, bytes, test::ShortestDistances(a, targets), targets);
+  const std::vector<double> dist = test::ShortestDistances(a, targets);
+  for (const test::Bytes* bytes : {&format2, &format3}) {
+    Asset asset;
+    ASSERT_TRUE(asset.Open(bytes->span()).IsOk());
+    long mismatches = 0;
+    for (int to = 0; to < n; ++to) {
+      for (int from = 0; from < n; ++from)
+        mismatches += asset.FirstMove(from, to) != a.FirstMove(from, to);
+    }
+    EXPECT_EQ(mismatches, 0) << "format " << asset.FormatVersion();
+    ExpectExactWalks(a, *bytes, dist, targets);
+  }
 }
 
 // Tables with slack (ComputePathTables as the baker makes them): walks may leave the shortest path,

@@ -283,14 +283,17 @@ struct PathFields {
   std::vector<std::uint16_t> first_move;   ///< format 1: raw N x N, target-major
   std::vector<std::uint16_t> target_rank;  ///< format 2 from here on
   std::vector<std::uint32_t> row_offsets;
-  std::vector<std::uint8_t> runs;  ///< packed, run_bytes each
-  int run_bytes = 0;
+  std::vector<std::uint8_t> runs;  ///< format 2: packed, run_bytes each
+  int run_bytes = 0;               ///< format 2
   int edge_bits = 0;
   float step_slack = 0.0f;
+  std::vector<std::uint32_t> row_starts;  ///< format 3: byte offsets of the rows
+  std::vector<std::uint8_t> rows;         ///< format 3: bake::PackRows bytes, padding included
 };
 
-/// The fields a format `format` (1 or 2) asset of `a` holds: format 1 the raw table decompressed
-/// from a.first_moves, format 2 its rank, row offsets, bake::PackRuns runs, run width, edge bits
+/// The fields a format `format` (1, 2 or 3) asset of `a` holds: format 1 the raw table
+/// decompressed from a.first_moves; format 2 its rank, row offsets, bake::PackRuns runs, run
+/// width, edge bits and step slack; format 3 its rank, bake::PackRows rows and starts, edge bits
 /// and step slack. a.first_moves must fit a's graph.
 inline PathFields PathFieldsOf(const bake::AssetContents& a, int format) {
   PathFields p;
@@ -299,11 +302,17 @@ inline PathFields PathFieldsOf(const bake::AssetContents& a, int format) {
     return p;
   }
   p.target_rank = a.first_moves.target_rank;
-  p.row_offsets = a.first_moves.row_offsets;
-  p.runs = bake::PackRuns(a.first_moves);
-  p.run_bytes = a.first_moves.RunBytes();
   p.edge_bits = a.first_moves.edge_bits;
   p.step_slack = a.first_moves.step_slack;
+  if (format == 2) {
+    p.row_offsets = a.first_moves.row_offsets;
+    p.runs = bake::PackRuns(a.first_moves);
+    p.run_bytes = a.first_moves.RunBytes();
+  } else {
+    bake::PackedRows rows = bake::PackRows(a.first_moves);
+    p.row_starts = std::move(rows.starts);
+    p.rows = std::move(rows.bytes);
+  }
   return p;
 }
 
@@ -392,7 +401,9 @@ inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields
       paths.target_rank.empty() ? 0 : b.CreateVector(paths.target_rank),
       paths.row_offsets.empty() ? 0 : b.CreateVector(paths.row_offsets),
       paths.runs.empty() ? 0 : b.CreateVector(paths.runs), std::uint8_t(paths.run_bytes),
-      std::uint8_t(paths.edge_bits), paths.step_slack);
+      std::uint8_t(paths.edge_bits), paths.step_slack,
+      paths.row_starts.empty() ? 0 : b.CreateVector(paths.row_starts),
+      paths.rows.empty() ? 0 : b.CreateVector(paths.rows));
   const auto thresholds = s::CreateThresholds(b, a.good_threshold, a.abrupt_threshold,
                                               b.CreateString(a.threshold_rule));
   const auto root =
@@ -403,14 +414,15 @@ inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }
 
-/// BuildUnchecked with the path tables of `a` in format 1 when `format_version` is 1 (the raw
-/// table decompressed from a.first_moves) and in format 2 otherwise (so a version 0 or 3 asset
-/// carries format 2 tables). a.first_moves must fit a's graph.
+/// BuildUnchecked with the path tables of `a` in format 1 or 2 when `format_version` is 1 or 2
+/// and in format 3 otherwise (so a version 0 or 4 asset carries format 3 tables). a.first_moves
+/// must fit a's graph.
 inline std::string BuildUnchecked(const bake::AssetContents& a,
                                   std::uint32_t format_version = kFormatVersion,
                                   const char* identifier = "CTEX") {
-  return BuildUnchecked(a, PathFieldsOf(a, format_version == 1 ? 1 : 2), format_version,
-                        identifier);
+  return BuildUnchecked(
+      a, PathFieldsOf(a, format_version == 1 || format_version == 2 ? int(format_version) : 3),
+      format_version, identifier);
 }
 
 }  // namespace ctex::test

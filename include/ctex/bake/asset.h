@@ -12,9 +12,10 @@
 
 namespace ctex::bake {
 
-/// The .ctex format version this baker writes (schemas/ctex.fbs, docs/FORMAT.md). Format 2
-/// compresses the first moves; ParseAssetBytes still reads format 1.
-inline constexpr std::uint32_t kAssetFormatVersion = 2;
+/// The .ctex format version this baker writes (schemas/ctex.fbs, docs/FORMAT.md). Format 3 stores
+/// the first-move rows Elias-Fano coded; ParseAssetBytes still reads formats 1 (raw) and 2 (runs
+/// of 2-4 bytes).
+inline constexpr std::uint32_t kAssetFormatVersion = 3;
 
 /// Everything a .ctex asset holds, as plain data (raw -> builder -> bytes). Sizes are tied to
 /// N = frames.size(); Validate() checks every one of them.
@@ -81,7 +82,7 @@ std::string BuildAssetBytes(const AssetContents& contents);
 void WriteAsset(const std::string& path, const AssetContents& contents);
 
 /// Parses .ctex bytes back into contents (for tools: info, path, report; the game-side reader is
-/// the runtime's). Checks the identifier, refuses format versions other than 1 and 2 (a format 1
+/// the runtime's). Checks the identifier, refuses format versions other than 1 to 3 (a format 1
 /// table is compressed on reading, in the default frame order), runs the FlatBuffers
 /// verifier and AssetContents::Validate. Throws Error prefixed with `name` on any problem.
 AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name);

@@ -24,12 +24,12 @@ constexpr std::uint32_t RunEdge(std::uint32_t run) {
   return run & 0xFFFFu;
 }
 
-/// All-pairs first moves, compressed (format 2, docs/FORMAT.md "Path tables"): one row per source
+/// All-pairs first moves, compressed (docs/FORMAT.md "Path tables"): one row per source
 /// frame listing, for every target in target_rank order, the out-edge the source's path toward it
 /// starts with, run-length encoded. A row's first run is at position 0; the entry of the source
 /// itself is a wildcard (the move to oneself is never looked up), so it never breaks a run.
-/// In memory a run is MakeRun(position, edge) with a 16-bit edge field; in the asset it is packed
-/// into RunBytes() bytes with an edge field of edge_bits (PackRuns).
+/// In memory a run is MakeRun(position, edge) with a 16-bit edge field; a format-3 asset stores
+/// the rows Elias-Fano coded (PackRows), format 2 stored each run in RunBytes() bytes (PackRuns).
 struct FirstMoveTable {
   std::vector<std::uint16_t> target_rank;  ///< N: position of target t in every row
   std::vector<std::uint32_t> row_offsets;  ///< N + 1: row s is runs[row_offsets[s], [s + 1])
@@ -45,10 +45,15 @@ struct FirstMoveTable {
   /// for: `to` when they are equal, `from` itself when `to` cannot be reached.
   int Next(const std::vector<std::uint32_t>& offsets, const std::vector<std::uint32_t>& neighbours,
            int from, int to) const;
-  /// Bytes of one packed run: enough for (N - 1) << edge_bits | edge, at least 2.
+  /// Format 2: bytes of one packed run, enough for (N - 1) << edge_bits | edge, at least 2.
   int RunBytes() const;
-  /// Bytes the three arrays take in an asset (2 N + 4 (N + 1) + RunBytes() runs).
+  /// Bytes the first-move arrays take in a format-3 asset: 2 N ranks, 4 (N + 1) row starts and
+  /// the rows as PackRows writes them.
   std::size_t Bytes() const;
+  /// Bytes of row `source` in format 3 (header, upper bits, fields; first_move_rows.h).
+  std::size_t RowBytes(int source) const;
+  /// Bytes the arrays took in a format-2 asset (2 N + 4 (N + 1) + RunBytes() per run).
+  std::size_t FormatTwoBytes() const;
   /// Throws Error naming the first inconsistency against a CSR graph with `offsets` (N + 1):
   /// sizes, a permutation for target_rank, rows ascending and non-empty from position 0,
   /// positions below N, edges below the source's degree or kNoMove, edge_bits wide enough.
@@ -65,6 +70,23 @@ std::vector<std::uint8_t> PackRuns(const FirstMoveTable& table);
 /// The inverse of PackRuns into table.runs (edge_bits and run_bytes as stored); throws Error when
 /// the sizes do not fit.
 void UnpackRuns(const std::uint8_t* bytes, std::size_t size, int run_bytes, FirstMoveTable* table);
+
+/// The rows as a format-3 asset stores them (ctex/first_move_rows.h): row s is
+/// bytes[starts[s], starts[s + 1]), each with the low_bits that makes it smallest, and the bytes
+/// end with detail::kRowPaddingBytes zeros.
+struct PackedRows {
+  std::vector<std::uint32_t> starts;  ///< N + 1 byte offsets, starts[0] = 0
+  std::vector<std::uint8_t> bytes;
+};
+/// Packs table.runs into rows; throws Error when a row has no run or more than 65535, or the rows
+/// exceed 4 GiB.
+PackedRows PackRows(const FirstMoveTable& table);
+/// The inverse of PackRows into table->runs and row_offsets (target_rank and edge_bits already
+/// set): `size` bytes at `bytes` with the row `starts`. Throws Error naming the row and the
+/// problem (first_move_rows.h's DecodeRow) when they are not well-formed; edges are not checked
+/// against a graph here (Validate does that).
+void UnpackRows(const std::vector<std::uint32_t>& starts, const std::uint8_t* bytes,
+                std::size_t size, FirstMoveTable* table);
 
 /// Orders frames for the rows' target axis. The compression depends on it: targets reached
 /// through the same first edge should be neighbours in the order (docs/FORMAT.md has the
