@@ -187,17 +187,16 @@ Status VerifyRows(const Asset& asset, const fbs::PathTables* paths, std::size_t*
     const std::uint32_t degree = std::uint32_t(asset.Neighbours(int(s)).size());
     // Edges 0..degree-1 must all differ from the all-ones "no move".
     if (degree > none) return Corrupt("paths.edge_bits: too narrow for a frame's edges");
-    std::size_t runs = 0;
+    const std::uint8_t* row = rows + starts[s];
     const char* problem =
-        detail::DecodeRow(rows + starts[s], starts[s + 1] - starts[s], n, edge_bits,
-                          [&](std::uint32_t, std::uint32_t edge) -> const char* {
-                            ++runs;
+        detail::DecodeRow(row, starts[s + 1] - starts[s], n, edge_bits,
+                          [degree, none](std::uint32_t, std::uint32_t edge) -> const char* {
                             return edge < degree || edge == none
                                        ? nullptr
                                        : "paths.rows: a first move is not an edge of its frame";
                           });
     if (problem) return Corrupt(problem);
-    *run_count += runs;
+    *run_count += detail::ReadRowHeader(row).runs;
   }
   return Status();
 }

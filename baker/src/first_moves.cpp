@@ -138,7 +138,7 @@ void UnpackRows(const std::vector<std::uint32_t>& starts, const std::uint8_t* by
   table->row_offsets.assign(1, 0);
   for (std::size_t s = 0; s < n; ++s) {
     if (starts[s + 1] < starts[s] || starts[s + 1] > starts[n])
-      throw Error("paths: row_starts are not ascending");
+      throw Error("paths: first-move row " + std::to_string(s) + ": row_starts are not ascending");
     const char* problem = detail::DecodeRow(
         bytes + starts[s], starts[s + 1] - starts[s], std::uint32_t(n),
         std::uint32_t(table->edge_bits), [&](std::uint32_t position, std::uint32_t edge) {

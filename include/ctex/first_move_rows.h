@@ -131,7 +131,8 @@ inline std::uint32_t RowEdge(const std::uint8_t* row, std::uint32_t targets,
 /// order. The row must have a header, 1..targets runs, low_bits <= kMaxLowBits, exactly the size
 /// RowBytes gives, exactly R ones in its upper bits, and positions strictly ascending from 0 and
 /// below `targets`. Returns null when it does and every visit returned null; otherwise the first
-/// problem (a static string naming paths.rows) or what visit returned.
+/// problem found (a static string naming paths.rows) or what visit returned. Visits may already
+/// have been made when a problem is returned (the bound on the last position is checked last).
 template <typename Visit>
 const char* DecodeRow(const std::uint8_t* row, std::size_t size, std::uint32_t targets,
                       std::uint32_t edge_bits, Visit&& visit) {
@@ -147,29 +148,34 @@ const char* DecodeRow(const std::uint8_t* row, std::size_t size, std::uint32_t t
   const std::uint64_t upper_bits = RowUpperBits(header.runs, targets, header.low_bits);
   const std::uint8_t* fields = upper + (upper_bits + 7) / 8;
   const std::uint32_t field_bits = header.low_bits + edge_bits;
+  const std::uint32_t low_mask = (1u << header.low_bits) - 1u;
+  // Positions must ascend strictly from 0: the first run is bucket 0's first with a low part of 0
+  // (checked here), every later one is above its predecessor, and only the last can reach N.
+  if ((upper[0] & 1u) == 0 || (LoadBits(fields, 0, field_bits) & low_mask) != 0) {
+    return "paths.rows: a row does not ascend from position 0";
+  }
   std::uint32_t run = 0;
-  std::uint64_t previous = 0;
+  std::int64_t previous = -1;
+  std::uint64_t field_at = 0;
   for (std::uint64_t word_bit = 0; word_bit < upper_bits; word_bit += 64) {
     std::uint64_t ones = LoadLittle64(upper + word_bit / 8);
     if (upper_bits - word_bit < 64) ones &= (std::uint64_t(1) << (upper_bits - word_bit)) - 1;
-    for (; ones != 0; ones &= ones - 1) {
-      if (run == header.runs) return "paths.rows: a row's upper bits have more ones than runs";
+    // Counted per word so that no field past the row's R is read.
+    if (std::uint32_t(std::popcount(ones)) > header.runs - run) {
+      return "paths.rows: a row's upper bits have more ones than runs";
+    }
+    for (; ones != 0; ones &= ones - 1, field_at += field_bits, ++run) {
       const std::uint64_t bucket = word_bit + std::uint64_t(std::countr_zero(ones)) - run;
-      const std::uint64_t field = std::uint64_t(run) * field_bits;
-      const std::uint64_t position =
-          bucket << header.low_bits | LoadBits(fields, field, header.low_bits);
-      if (run == 0 ? position != 0 : position <= previous) {
-        return "paths.rows: a row does not ascend from position 0";
-      }
-      if (position >= targets) return "paths.rows: a run starts past the last target";
-      if (const char* problem = visit(std::uint32_t(position),
-                                      LoadBits(fields, field + header.low_bits, edge_bits))) {
+      const std::uint32_t field = LoadBits(fields, field_at, field_bits);
+      const std::int64_t position = std::int64_t(bucket << header.low_bits | (field & low_mask));
+      if (position <= previous) return "paths.rows: a row does not ascend from position 0";
+      if (const char* problem = visit(std::uint32_t(position), field >> header.low_bits)) {
         return problem;
       }
       previous = position;
-      ++run;
     }
   }
+  if (previous >= std::int64_t(targets)) return "paths.rows: a run starts past the last target";
   if (run != header.runs) return "paths.rows: a row's upper bits have fewer ones than runs";
   return nullptr;
 }

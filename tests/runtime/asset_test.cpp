@@ -608,6 +608,226 @@ TEST(AssetTest, AnyValidRunWidthReadsTheSameMoves) {
   }
 }
 
+// Every way the rows of a format 3 table can be wrong (VerifyRows and first_move_rows.h's
+// DecodeRow, each check reached by a case), on a graph with rows of several runs and frames of
+// different degrees: each refused at open, at both levels, with the message of the check meant to
+// catch it, never a crash.
+TEST(AssetTest, RowCorruptionsAreRefused) {
+  const bake::AssetContents a = test::RandomContents(5, {6, 5, 4}, 10);
+  const test::PathFields intact = test::PathFieldsOf(a, 3);
+  const std::uint32_t n = std::uint32_t(a.frames.size());
+  const std::string intact_bytes = test::BuildUnchecked(a, intact, 3);
+  ASSERT_TRUE(OpenBytes(intact_bytes, Verification::kFull).IsOk());
+  ASSERT_EQ(test::RowTargets(intact), n);
+  // The rows and frames the corruptions need, found rather than assumed: the last ones, so that
+  // the rows before them are decoded and pass first.
+  int long_row = -1, narrow_frame = -1;
+  const std::uint32_t none = (1u << intact.edge_bits) - 1u;
+  for (std::uint32_t s = 0; s < n; ++s) {
+    if (test::RowRuns(intact, s).size() >= 3) long_row = int(s);
+    if (a.offsets[s + 1] - a.offsets[s] < none) narrow_frame = int(s);
+  }
+  ASSERT_GE(long_row, 0) << "no row of 3 runs";
+  ASSERT_GE(narrow_frame, 0) << "no frame with an unused edge index";
+  ASSERT_GE(intact.edge_bits, 2) << "edge_bits cannot be made narrower";
+  const std::size_t row = std::size_t(long_row);
+  const std::vector<test::RowRun> runs = test::RowRuns(intact, row);
+  const detail::RowHeader header =
+      detail::ReadRowHeader(intact.rows.data() + intact.row_starts[row]);
+  ASSERT_EQ(header.runs, runs.size());
+  const std::uint64_t upper_bits = detail::RowUpperBits(header.runs, n, header.low_bits);
+  const std::uint64_t last_one = (runs.back().position >> header.low_bits) + runs.size() - 1;
+  const std::vector<std::uint8_t> row_bytes(intact.rows.begin() + intact.row_starts[row],
+                                            intact.rows.begin() + intact.row_starts[row + 1]);
+  // Row `r` of `p` coded again from `changed` runs, with `low_bits` (kKeep: the row's own).
+  constexpr std::uint32_t kKeep = 0xFFFFFFFFu;
+  auto recode = [&](test::PathFields& p, std::size_t r, const std::vector<test::RowRun>& changed,
+                    std::uint32_t low_bits) {
+    const std::uint32_t own = detail::ReadRowHeader(test::RowAt(p, r)).low_bits;
+    test::ReplaceRow(p, r,
+                     test::EncodeRow(changed, n, low_bits == kKeep ? own : low_bits,
+                                     std::uint32_t(p.edge_bits)));
+  };
+  const std::size_t narrow = std::size_t(narrow_frame);
+  const std::uint32_t narrow_degree = a.offsets[narrow + 1] - a.offsets[narrow];
+
+  struct Case {
+    const char* name;
+    const char* message;  // a part of the status message: the check meant to catch it did
+    std::function<void(test::PathFields&)> apply;
+  };
+  const std::vector<Case> cases = {
+      // Sizes (Open) and the span of row_starts (VerifyRows).
+      {"row_starts short", "row_starts: size",
+       [](test::PathFields& p) { p.row_starts.pop_back(); }},
+      {"row_starts long", "row_starts: size",
+       [](test::PathFields& p) { p.row_starts.push_back(p.row_starts.back()); }},
+      {"rows missing", "rows: missing", [](test::PathFields& p) { p.rows.clear(); }},
+      {"row_starts[0] not 0", "span", [](test::PathFields& p) { p.row_starts[0] = 1; }},
+      {"padding one byte short", "span", [](test::PathFields& p) { p.rows.pop_back(); }},
+      {"padding one byte long", "span", [](test::PathFields& p) { p.rows.push_back(0); }},
+      {"rows shorter than the padding", "span", [](test::PathFields& p) { p.rows.resize(5); }},
+      {"row_starts end past the rows", "span",
+       [](test::PathFields& p) { p.row_starts.back() += 1; }},
+      {"row_starts descending", "not ascending",
+       [](test::PathFields& p) { p.row_starts[3] = p.row_starts[2] - 1; }},
+      {"row_starts far past the end", "not ascending",
+       [](test::PathFields& p) { p.row_starts[4] = 0xFFFFFFF0u; }},
+      {"a row boundary moved", "size does not match",
+       [](test::PathFields& p) { p.row_starts[2] += 1; }},
+      // Headers.
+      {"an empty row", "shorter than its header",
+       [](test::PathFields& p) { p.row_starts[2] = p.row_starts[1]; }},
+      {"a row of two bytes", "shorter than its header",
+       [](test::PathFields& p) { p.row_starts[1] = 2; }},
+      {"run count 0", "run count is 0 or above N",
+       [&](test::PathFields& p) { test::SetRowHeader(p, row, 0, header.low_bits); }},
+      {"run count N + 1", "run count is 0 or above N",
+       [&](test::PathFields& p) { test::SetRowHeader(p, row, n + 1, header.low_bits); }},
+      {"run count 0xFFFF", "run count is 0 or above N",
+       [&](test::PathFields& p) { test::SetRowHeader(p, row, 0xFFFF, header.low_bits); }},
+      {"low_bits 16", "low_bits is above 15",
+       [&](test::PathFields& p) { test::SetRowHeader(p, row, header.runs, 16); }},
+      {"low_bits 255", "low_bits is above 15",
+       [&](test::PathFields& p) { test::SetRowHeader(p, row, header.runs, 255); }},
+      {"a row one byte long", "size does not match",
+       [&](test::PathFields& p) {
+         std::vector<std::uint8_t> longer = row_bytes;
+         longer.push_back(0);
+         test::ReplaceRow(p, row, longer);
+       }},
+      {"a row one byte short", "size does not match",
+       [&](test::PathFields& p) {
+         test::ReplaceRow(p, row, {row_bytes.begin(), row_bytes.end() - 1});
+       }},
+      // Upper bits: one per run.
+      {"upper bits with a one too many", "more ones than runs",
+       [&](test::PathFields& p) { test::SetUpperBit(p, row, upper_bits - 1, true); }},
+      {"upper bits with a one too few", "fewer ones than runs",
+       [&](test::PathFields& p) { test::SetUpperBit(p, row, last_one, false); }},
+      // Positions.
+      {"a row not starting at position 0", "ascend from position 0",
+       [&](test::PathFields& p) {
+         std::vector<test::RowRun> changed = runs;
+         changed[0].position = 1;
+         recode(p, row, changed, kKeep);
+       }},
+      {"a row starting in bucket 1", "ascend from position 0",
+       [&](test::PathFields& p) {
+         // Its first one at upper bit 1 (or later), its low part 0: upper bit 0 is a zero.
+         std::vector<test::RowRun> changed = runs;
+         changed[0].position = 1u << header.low_bits;
+         recode(p, row, changed, kKeep);
+       }},
+      {"a position repeated", "ascend from position 0",
+       [&](test::PathFields& p) {
+         std::vector<test::RowRun> changed = runs;
+         changed[2].position = changed[1].position;
+         recode(p, row, changed, kKeep);
+       }},
+      {"positions descending", "ascend from position 0",
+       [&](test::PathFields& p) {
+         // In one bucket (15 low bits), so the upper bits cannot keep them in order.
+         std::vector<test::RowRun> changed = runs;
+         std::swap(changed[1].position, changed[2].position);
+         recode(p, row, changed, detail::kMaxLowBits);
+       }},
+      {"a run at position N", "past the last target",
+       [&](test::PathFields& p) {
+         std::vector<test::RowRun> changed = runs;
+         changed.back().position = n;
+         recode(p, row, changed, kKeep);
+       }},
+      {"a run past every position", "past the last target",
+       [&](test::PathFields& p) {
+         std::vector<test::RowRun> changed = runs;
+         changed.back().position = 0x7FFF;
+         recode(p, row, changed, detail::kMaxLowBits);
+       }},
+      // Edges.
+      {"an edge index at the frame's degree", "not an edge",
+       [&](test::PathFields& p) {
+         std::vector<test::RowRun> changed = test::RowRuns(p, narrow);
+         changed[0].edge = narrow_degree;
+         recode(p, narrow, changed, kKeep);
+       }},
+      {"an edge index just below no-move", "not an edge",
+       [&](test::PathFields& p) {
+         std::vector<test::RowRun> changed = test::RowRuns(p, narrow);
+         changed.back().edge = none - 1;
+         recode(p, narrow, changed, kKeep);
+       }},
+      {"edge_bits 0", "edge_bits", [](test::PathFields& p) { p.edge_bits = 0; }},
+      {"edge_bits 17", "edge_bits", [](test::PathFields& p) { p.edge_bits = 17; }},
+      {"edge_bits 255", "edge_bits", [](test::PathFields& p) { p.edge_bits = 255; }},
+      {"edge_bits too narrow for a frame's degree", "too narrow",
+       [&](test::PathFields& p) { test::RecodeRows(p, 2, int(std::bit_width(none)) - 1); }},
+      // The rank and the slack.
+      {"target_rank short", "target_rank: size",
+       [](test::PathFields& p) { p.target_rank.pop_back(); }},
+      {"target_rank long", "target_rank: size",
+       [](test::PathFields& p) { p.target_rank.push_back(0); }},
+      {"target_rank out of range", "out of range",
+       [n](test::PathFields& p) { p.target_rank[3] = std::uint16_t(n); }},
+      {"target_rank 0xFFFF", "out of range",
+       [](test::PathFields& p) { p.target_rank[0] = 0xFFFF; }},
+      {"target_rank duplicate", "permutation",
+       [](test::PathFields& p) { p.target_rank[1] = p.target_rank[0]; }},
+      {"step_slack negative", "step_slack", [](test::PathFields& p) { p.step_slack = -0.5f; }},
+      {"step_slack NaN", "step_slack", [](test::PathFields& p) { p.step_slack = NAN; }},
+      {"step_slack infinite", "step_slack", [](test::PathFields& p) { p.step_slack = INFINITY; }},
+  };
+  for (const Case& c : cases) {
+    test::PathFields p = intact;
+    c.apply(p);
+    const std::string s = test::BuildUnchecked(a, p, 3);
+    ASSERT_NE(s, intact_bytes) << c.name << " changed nothing";
+    const Bytes bytes(s);
+    for (Verification v : kLevels) {
+      const Status status = OpenAndWalkAll(bytes, s.size(), v);
+      EXPECT_EQ(status.Code(), StatusCode::kCorrupt) << c.name << ": " << status.Message();
+      EXPECT_NE(std::string(status.Message()).find(c.message), std::string::npos)
+          << c.name << ": " << status.Message();
+    }
+  }
+}
+
+// The format allows any low_bits in [0, 15] for a row and any edge field that holds its edges,
+// not only the smallest the baker picks: the runtime (at both levels) and the baker's reader
+// decode them all to the same first moves. The 100-frame table has rows whose upper bits span
+// more than one 64-bit word at small low_bits.
+TEST(AssetTest, AnyValidLowBitsReadsTheSameMoves) {
+  for (const bake::AssetContents& a :
+       {test::RandomContents(5, {6, 5, 4}, 10), test::RandomContents(11, {40, 30, 30}, 80)}) {
+    const int n = int(a.frames.size());
+    for (int bits : {a.first_moves.edge_bits, 16}) {
+      for (std::uint32_t low_bits = 0; low_bits <= detail::kMaxLowBits; ++low_bits) {
+        SCOPED_TRACE(std::to_string(n) + " frames, low_bits " + std::to_string(low_bits) + ", " +
+                     std::to_string(bits) + " edge bits");
+        test::PathFields p = test::PathFieldsOf(a, 3);
+        test::RecodeRows(p, low_bits, bits);
+        ASSERT_EQ(detail::ReadRowHeader(test::RowAt(p, std::size_t(n) - 1)).low_bits, low_bits);
+        const std::string s = test::BuildUnchecked(a, p, 3);
+        const bake::AssetContents parsed = bake::ParseAssetBytes(s, "recoded");
+        EXPECT_EQ(parsed.first_moves.runs, a.first_moves.runs);
+        const Bytes bytes(s);
+        for (Verification v : kLevels) {
+          Asset asset;
+          const Status status = asset.Open(bytes.span(), v);
+          ASSERT_TRUE(status.IsOk()) << status.Message();
+          EXPECT_EQ(asset.FirstMoveRuns(), a.first_moves.runs.size());
+          for (int from = 0; from < n; ++from) {
+            for (int to = 0; to < n; ++to) {
+              ASSERT_EQ(asset.FirstMove(from, to), a.FirstMove(from, to)) << from << " -> " << to;
+              ASSERT_EQ(parsed.FirstMove(from, to), a.FirstMove(from, to)) << from << " -> " << to;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 // The smallest assets the runtime opens (the baker writes 3 frames or more): one frame, two joined
 // frames, two apart; in both formats.
 TEST(AssetTest, OneAndTwoFrameAssets) {

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The golden assets of tests/golden (README.md there): a format 1 asset written by the previous
-// ctex-bake and a format 2 asset of the same frames from the current one. Both must keep opening,
-// describe the same sprite, and walk paths within their format's promise: format 1 exactly
-// shortest, format 2 within the baked step slack and never longer in frames.
+// The golden assets of tests/golden (README.md there): a format 1 asset written by the ctex-bake
+// before format 2, a format 2 asset of the same frames from the ctex-bake before format 3, and a
+// format 3 asset of the same bake from the format 3 ctex-bake. All must keep opening, describe the
+// same sprite, and walk paths within their format's promise: format 1 exactly shortest, formats 2
+// and 3 within the baked step slack and never longer in frames; format 3 holds the very first
+// moves of format 2 in fewer bytes.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -35,33 +37,42 @@ class GoldenTest : public ::testing::Test {
   static void SetUpTestSuite() {
     v1_bytes_ = new std::string(ReadFile(GoldenPath("sprite_v1.ctex")));
     v2_bytes_ = new std::string(ReadFile(GoldenPath("sprite_v2.ctex")));
+    v3_bytes_ = new std::string(ReadFile(GoldenPath("sprite_v3.ctex")));
   }
   static void TearDownTestSuite() {
     delete v1_bytes_;
     delete v2_bytes_;
+    delete v3_bytes_;
   }
   void SetUp() override {
     ASSERT_FALSE(v1_bytes_->empty()) << "cannot read " << GoldenPath("sprite_v1.ctex");
     ASSERT_FALSE(v2_bytes_->empty()) << "cannot read " << GoldenPath("sprite_v2.ctex");
+    ASSERT_FALSE(v3_bytes_->empty()) << "cannot read " << GoldenPath("sprite_v3.ctex");
     v1_ = test::Bytes(*v1_bytes_);
     v2_ = test::Bytes(*v2_bytes_);
+    v3_ = test::Bytes(*v3_bytes_);
   }
   static std::string* v1_bytes_;
   static std::string* v2_bytes_;
-  test::Bytes v1_, v2_;
+  static std::string* v3_bytes_;
+  test::Bytes v1_, v2_, v3_;
 };
 std::string* GoldenTest::v1_bytes_ = nullptr;
 std::string* GoldenTest::v2_bytes_ = nullptr;
+std::string* GoldenTest::v3_bytes_ = nullptr;
 
-TEST_F(GoldenTest, BothOpenAtBothLevels) {
+TEST_F(GoldenTest, AllOpenAtBothLevels) {
   for (Verification v : {Verification::kStructure, Verification::kFull}) {
     const bool full = v == Verification::kFull;
-    Asset a1, a2;
-    const Status s1 = a1.Open(v1_.span(), v), s2 = a2.Open(v2_.span(), v);
+    Asset a1, a2, a3;
+    const Status s1 = a1.Open(v1_.span(), v), s2 = a2.Open(v2_.span(), v),
+                 s3 = a3.Open(v3_.span(), v);
     ASSERT_TRUE(s1.IsOk()) << s1.Message();
     ASSERT_TRUE(s2.IsOk()) << s2.Message();
+    ASSERT_TRUE(s3.IsOk()) << s3.Message();
     EXPECT_EQ(a1.FormatVersion(), 1u);
     EXPECT_EQ(a2.FormatVersion(), 2u);
+    EXPECT_EQ(a3.FormatVersion(), 3u);
     // As README.md says they were made: 48 synthetic frames in 4 clips.
     EXPECT_EQ(a1.FrameCount(), 48);
     EXPECT_EQ(a1.ClipCount(), 4);
@@ -73,13 +84,20 @@ TEST_F(GoldenTest, BothOpenAtBothLevels) {
     EXPECT_GT(a2.FirstMoveRuns(), 0u);
     EXPECT_EQ(a1.FirstMoveBytes(), 48u * 48u * 2u);
     EXPECT_LT(a2.FirstMoveBytes(), a1.FirstMoveBytes());
+    // Format 3: the same bake as format 2 (same slack, same runs), its rows in fewer bytes.
+    EXPECT_EQ(a3.FrameCount(), 48);
+    EXPECT_EQ(a3.ClipCount(), 4);
+    EXPECT_TRUE(a3.FirstMovesChecked());
+    EXPECT_EQ(a3.StepSlack(), a2.StepSlack());
+    EXPECT_EQ(a3.FirstMoveRuns(), a2.FirstMoveRuns());
+    EXPECT_LT(a3.FirstMoveBytes(), a2.FirstMoveBytes());
+    RecordProperty("format_2_first_move_bytes", int(a2.FirstMoveBytes()));
+    RecordProperty("format_3_first_move_bytes", int(a3.FirstMoveBytes()));
   }
 }
 
-TEST_F(GoldenTest, SameFramesClipsAndGraph) {
-  Asset a1, a2;
-  ASSERT_TRUE(a1.Open(v1_.span()).IsOk());
-  ASSERT_TRUE(a2.Open(v2_.span()).IsOk());
+// Everything but the path tables of the golden assets `a1` and `a2` is the same sprite.
+void ExpectSameSprite(const Asset& a1, const Asset& a2) {
   ASSERT_EQ(a1.FrameCount(), a2.FrameCount());
   ASSERT_EQ(a1.ClipCount(), a2.ClipCount());
   ASSERT_EQ(a1.SourceFileCount(), a2.SourceFileCount());
@@ -117,11 +135,41 @@ TEST_F(GoldenTest, SameFramesClipsAndGraph) {
   EXPECT_EQ(a1.MaxPathFrames(), a2.MaxPathFrames());
 }
 
-TEST_F(GoldenTest, BakerReadsBothAlike) {
+TEST_F(GoldenTest, SameFramesClipsAndGraph) {
+  Asset a1, a2, a3;
+  ASSERT_TRUE(a1.Open(v1_.span()).IsOk());
+  ASSERT_TRUE(a2.Open(v2_.span()).IsOk());
+  ASSERT_TRUE(a3.Open(v3_.span()).IsOk());
+  {
+    SCOPED_TRACE("format 2 against format 1");
+    ExpectSameSprite(a1, a2);
+  }
+  {
+    SCOPED_TRACE("format 3 against format 1");
+    ExpectSameSprite(a1, a3);
+  }
+}
+
+TEST_F(GoldenTest, BakerReadsAllAlike) {
   const bake::AssetContents c1 = bake::ParseAssetBytes(*v1_bytes_, "sprite_v1.ctex");
   const bake::AssetContents c2 = bake::ParseAssetBytes(*v2_bytes_, "sprite_v2.ctex");
+  const bake::AssetContents c3 = bake::ParseAssetBytes(*v3_bytes_, "sprite_v3.ctex");
   EXPECT_EQ(c1.format_version, 1u);
   EXPECT_EQ(c2.format_version, 2u);
+  EXPECT_EQ(c3.format_version, 3u);
+  EXPECT_EQ(c1.offsets, c3.offsets);
+  EXPECT_EQ(c1.neighbours, c3.neighbours);
+  EXPECT_EQ(c1.embedding_weight, c3.embedding_weight);
+  EXPECT_EQ(c1.transition_cost, c3.transition_cost);
+  EXPECT_EQ(c1.temporal, c3.temporal);
+  EXPECT_EQ(c1.coordinates, c3.coordinates);
+  EXPECT_EQ(c3.path_slack, 0.1f);
+  // The same bake as format 2: the baker reads back the very table format 2 stored.
+  EXPECT_EQ(c3.first_moves.target_rank, c2.first_moves.target_rank);
+  EXPECT_EQ(c3.first_moves.row_offsets, c2.first_moves.row_offsets);
+  EXPECT_EQ(c3.first_moves.runs, c2.first_moves.runs);
+  EXPECT_EQ(c3.first_moves.edge_bits, c2.first_moves.edge_bits);
+  EXPECT_EQ(c3.first_moves.step_slack, c2.first_moves.step_slack);
   EXPECT_EQ(c1.offsets, c2.offsets);
   EXPECT_EQ(c1.neighbours, c2.neighbours);
   EXPECT_EQ(c1.embedding_weight, c2.embedding_weight);
@@ -132,15 +180,42 @@ TEST_F(GoldenTest, BakerReadsBothAlike) {
   EXPECT_EQ(c1.first_moves.step_slack, 0.0f);
   // The baker's reading of each table is the runtime's, move for move (for format 1 the baker
   // compressed the raw table as it read it).
-  Asset a1, a2;
+  Asset a1, a2, a3;
   ASSERT_TRUE(a1.Open(v1_.span()).IsOk());
   ASSERT_TRUE(a2.Open(v2_.span()).IsOk());
+  ASSERT_TRUE(a3.Open(v3_.span()).IsOk());
   EXPECT_EQ(a2.StepSlack(), c2.first_moves.step_slack);
+  EXPECT_EQ(a3.StepSlack(), c3.first_moves.step_slack);
+  EXPECT_EQ(a3.FirstMoveBytes(), c3.first_moves.Bytes());
   const int n = a1.FrameCount();
   for (int from = 0; from < n; ++from) {
     for (int to = 0; to < n; ++to) {
       ASSERT_EQ(a1.FirstMove(from, to), c1.FirstMove(from, to)) << from << " -> " << to;
       ASSERT_EQ(a2.FirstMove(from, to), c2.FirstMove(from, to)) << from << " -> " << to;
+      ASSERT_EQ(a3.FirstMove(from, to), c3.FirstMove(from, to)) << from << " -> " << to;
+    }
+  }
+}
+
+TEST_F(GoldenTest, FormatThreeMovesAreFormatTwos) {
+  // The same bake, so the same first move and the same walk for every pair, at both levels.
+  for (Verification v : {Verification::kStructure, Verification::kFull}) {
+    Asset a2, a3;
+    ASSERT_TRUE(a2.Open(v2_.span(), v).IsOk());
+    ASSERT_TRUE(a3.Open(v3_.span(), v).IsOk());
+    ASSERT_EQ(a3.MaxPathFrames(), a2.MaxPathFrames());
+    std::vector<int> p2(std::size_t(a2.MaxPathFrames())), p3(p2.size());
+    const int n = a2.FrameCount();
+    for (int from = 0; from < n; ++from) {
+      for (int to = 0; to < n; ++to) {
+        ASSERT_EQ(a3.FirstMove(from, to), a2.FirstMove(from, to)) << from << " -> " << to;
+        int f2 = 0, f3 = 0;
+        ASSERT_TRUE(FindPath(a2, from, to, p2, &f2).IsOk());
+        ASSERT_TRUE(FindPath(a3, from, to, p3, &f3).IsOk());
+        ASSERT_EQ(std::vector<int>(p3.begin(), p3.begin() + f3),
+                  std::vector<int>(p2.begin(), p2.begin() + f2))
+            << from << " -> " << to;
+      }
     }
   }
 }
@@ -183,12 +258,18 @@ TEST_F(GoldenTest, FormatOneWalksAreShortestPaths) {
   EXPECT_EQ(longest, asset.MaxPathFrames());
 }
 
-TEST_F(GoldenTest, FormatTwoWalksStayWithinTheSlack) {
-  const bake::AssetContents c = bake::ParseAssetBytes(*v2_bytes_, "sprite_v2.ctex");
+// Every walk of the golden asset `bytes` (`aligned` its aligned copy, `name` its file; opened at
+// kFull) reaches its target in no more frames than the exact format 1 asset `exact_bytes` and
+// costs at most the shortest plus
+// StepSlack() per step; the longest is MaxPathFrames(). Returns how many walks are not shortest.
+int ExpectWalksWithinTheSlack(const std::string& bytes, const test::Bytes& aligned,
+                              const test::Bytes& exact_bytes, const char* name) {
+  const bake::AssetContents c = bake::ParseAssetBytes(bytes, name);
   const std::vector<double> dist = test::ShortestDistances(c);
   Asset exact, asset;
-  ASSERT_TRUE(exact.Open(v1_.span(), Verification::kFull).IsOk());
-  ASSERT_TRUE(asset.Open(v2_.span(), Verification::kFull).IsOk());
+  EXPECT_TRUE(exact.Open(exact_bytes.span(), Verification::kFull).IsOk());
+  EXPECT_TRUE(asset.Open(aligned.span(), Verification::kFull).IsOk());
+  if (!exact.IsOpen() || !asset.IsOpen()) return 0;
   const int n = asset.FrameCount();
   const double slack = asset.StepSlack();
   int longest = 0, off_shortest = 0;
@@ -204,7 +285,19 @@ TEST_F(GoldenTest, FormatTwoWalksStayWithinTheSlack) {
     }
   }
   EXPECT_EQ(longest, asset.MaxPathFrames());
+  return off_shortest;
+}
+
+TEST_F(GoldenTest, FormatTwoWalksStayWithinTheSlack) {
+  const int off_shortest = ExpectWalksWithinTheSlack(*v2_bytes_, v2_, v1_, "sprite_v2.ctex");
   // The slack is used (543 of the 2304 walks when this was written), so the bounds above bite.
+  EXPECT_GT(off_shortest, 0);
+  RecordProperty("walks_off_the_shortest_path", off_shortest);
+}
+
+TEST_F(GoldenTest, FormatThreeWalksStayWithinTheSlack) {
+  // The same walks as format 2's (FormatThreeMovesAreFormatTwos), held to format 1 directly.
+  const int off_shortest = ExpectWalksWithinTheSlack(*v3_bytes_, v3_, v1_, "sprite_v3.ctex");
   EXPECT_GT(off_shortest, 0);
   RecordProperty("walks_off_the_shortest_path", off_shortest);
 }

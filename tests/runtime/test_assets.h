@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Fixture assets for the runtime tests: small hand-made and random graphs with first moves from a
-// brute-force Dijkstra (compressed as the baker compresses them, format 2), built with the baker's
+// brute-force Dijkstra (compressed as the baker compresses them), built with the baker's
 // BuildAssetBytes (valid) or with the generated FlatBuffers API directly (anything, including
-// invalid, in format 1 or 2).
+// invalid, in format 1, 2 or 3).
 #pragma once
 
 #include <flatbuffers/flatbuffers.h>
@@ -21,6 +21,7 @@
 #include "ctex/bake/asset.h"
 #include "ctex/bake/first_moves.h"
 #include "ctex/ctex_generated.h"
+#include "ctex/first_move_rows.h"
 
 namespace ctex::test {
 
@@ -359,6 +360,117 @@ inline void Repack(PathFields& p, int run_bytes, int edge_bits) {
     const std::uint32_t edge = runs[r] & old_none;
     SetRun(p, r, runs[r] >> old_bits, edge == old_none ? new_none : edge);
   }
+}
+
+/// One run of a format 3 row as the decoder sees it: its start position and its raw edge field
+/// (all ones: no move).
+struct RowRun {
+  std::uint32_t position;
+  std::uint32_t edge;
+};
+
+/// The targets N of the format 3 fields `p`: row_starts.size() - 1 (so it holds while
+/// target_rank is being corrupted).
+inline std::uint32_t RowTargets(const PathFields& p) {
+  return std::uint32_t(p.row_starts.size() - 1);
+}
+
+/// The first byte of row `row` of the format 3 fields `p` (its header).
+inline std::uint8_t* RowAt(PathFields& p, std::size_t row) {
+  return p.rows.data() + p.row_starts[row];
+}
+
+/// The runs of row `row` of the format 3 fields `p` (edge fields of p.edge_bits), decoded by
+/// detail::DecodeRow; empty when the row is not well-formed.
+inline std::vector<RowRun> RowRuns(const PathFields& p, std::size_t row) {
+  std::vector<RowRun> runs;
+  const char* problem = detail::DecodeRow(
+      p.rows.data() + p.row_starts[row], p.row_starts[row + 1] - p.row_starts[row], RowTargets(p),
+      std::uint32_t(p.edge_bits), [&](std::uint32_t position, std::uint32_t edge) {
+        runs.push_back({position, edge});
+        return static_cast<const char*>(nullptr);
+      });
+  if (problem) runs.clear();
+  return runs;
+}
+
+/// A row coded as first_move_rows.h lays it out, with `low_bits` (any, up to 31) and
+/// `edge_bits`: the header (runs.size() as the run count), a one at bucket(i) + i for run i, and
+/// each run's low position bits and edge field. The runs may be anything (unordered, repeated,
+/// past the last of `targets` targets); a one that falls past the upper bits, and field bits past
+/// a field's width, are dropped.
+inline std::vector<std::uint8_t> EncodeRow(const std::vector<RowRun>& runs, std::uint32_t targets,
+                                           std::uint32_t low_bits, std::uint32_t edge_bits) {
+  const std::uint32_t count = std::uint32_t(runs.size());
+  const std::uint64_t upper_bits = detail::RowUpperBits(count, targets, low_bits);
+  std::vector<std::uint8_t> row(detail::RowBytes(count, targets, low_bits, edge_bits), 0);
+  row[0] = std::uint8_t(count);
+  row[1] = std::uint8_t(count >> 8);
+  row[2] = std::uint8_t(low_bits);
+  std::uint8_t* upper = row.data() + detail::kRowHeaderBytes;
+  std::uint8_t* fields = upper + (upper_bits + 7) / 8;
+  const std::uint32_t field_bits = low_bits + edge_bits;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const std::uint64_t one = std::uint64_t(runs[i].position >> low_bits) + i;
+    if (one < upper_bits) upper[one / 8] |= std::uint8_t(1u << (one % 8));
+    const std::uint64_t low = runs[i].position & ((std::uint64_t(1) << low_bits) - 1);
+    const std::uint64_t edge = runs[i].edge & ((std::uint64_t(1) << edge_bits) - 1);
+    const std::uint64_t field = edge << low_bits | low;
+    for (std::uint32_t b = 0; b < field_bits; ++b) {
+      const std::uint64_t at = std::uint64_t(i) * field_bits + b;
+      if (field >> b & 1u) fields[at / 8] |= std::uint8_t(1u << (at % 8));
+    }
+  }
+  return row;
+}
+
+/// Replaces row `row` of the format 3 fields `p` by `bytes` (of any size), moving the later
+/// rows' starts by the difference so that the others and the padding stay as they were.
+inline void ReplaceRow(PathFields& p, std::size_t row, const std::vector<std::uint8_t>& bytes) {
+  const std::uint32_t begin = p.row_starts[row], end = p.row_starts[row + 1];
+  p.rows.erase(p.rows.begin() + begin, p.rows.begin() + end);
+  p.rows.insert(p.rows.begin() + begin, bytes.begin(), bytes.end());
+  for (std::size_t s = row + 1; s < p.row_starts.size(); ++s) {
+    p.row_starts[s] = p.row_starts[s] - (end - begin) + std::uint32_t(bytes.size());
+  }
+}
+
+/// Rewrites the header of row `row` of the format 3 fields `p` (nothing else of the row).
+inline void SetRowHeader(PathFields& p, std::size_t row, std::uint32_t runs,
+                         std::uint32_t low_bits) {
+  std::uint8_t* header = RowAt(p, row);
+  header[0] = std::uint8_t(runs);
+  header[1] = std::uint8_t(runs >> 8);
+  header[2] = std::uint8_t(low_bits);
+}
+
+/// Sets bit `bit` of the upper part of row `row` of the format 3 fields `p` to `value`.
+inline void SetUpperBit(PathFields& p, std::size_t row, std::uint64_t bit, bool value) {
+  std::uint8_t& byte = RowAt(p, row)[detail::kRowHeaderBytes + bit / 8];
+  const std::uint8_t mask = std::uint8_t(1u << (bit % 8));
+  byte = value ? std::uint8_t(byte | mask) : std::uint8_t(byte & ~mask);
+}
+
+/// Recodes every row of the well-formed format 3 fields `p` with `low_bits` (not the one the
+/// baker picked) and an `edge_bits` edge field, keeping each run's position and edge (the
+/// all-ones "no move" stays all ones; edge bits that do not fit are lost), and sets p.edge_bits.
+inline void RecodeRows(PathFields& p, std::uint32_t low_bits, int edge_bits) {
+  const std::uint32_t old_none = (1u << p.edge_bits) - 1u, new_none = (1u << edge_bits) - 1u;
+  std::vector<std::vector<RowRun>> rows(p.row_starts.size() - 1);
+  for (std::size_t s = 0; s < rows.size(); ++s) {
+    rows[s] = RowRuns(p, s);
+    for (RowRun& run : rows[s]) run.edge = run.edge == old_none ? new_none : run.edge;
+  }
+  p.edge_bits = edge_bits;
+  p.rows.clear();
+  p.row_starts.assign(1, 0);
+  for (const std::vector<RowRun>& runs : rows) {
+    const std::vector<std::uint8_t> row =
+        EncodeRow(runs, std::uint32_t(rows.size()), low_bits, std::uint32_t(edge_bits));
+    p.rows.insert(p.rows.end(), row.begin(), row.end());
+    p.row_starts.push_back(std::uint32_t(p.rows.size()));
+  }
+  p.rows.resize(p.rows.size() + detail::kRowPaddingBytes, 0);
 }
 
 /// Serialises `a` with the generated API and no validation, so tests can write anything: the
