@@ -49,12 +49,15 @@ const char kUsage[] =
     "      frame distance matrix as .npy, its heat map (D.png) and the frame list\n"
     "      (D.frames.csv)\n"
     "  bake INPUTS... -o sprite.ctex [--metric M] [--k 7] [--temporal 2]\n"
-    "       [--temporal-factor C] [--dims auto|N] [--connect grow|bridge]\n"
+    "       [--temporal-factor C] [--dims auto|N] [--connect auto|grow|bridge]\n"
     "       [--distances D.npy] [--good G] [--abrupt A] [--path-slack S]\n"
     "       [--path-order bake|dfs|dfs-nearest|bfs|spt|mst] [--no-isomap-curve] [load options]\n"
     "      ST-Isomap embedding, path tables and thresholds into a .ctex asset\n"
     "  info sprite.ctex [--json]\n"
     "      what an asset holds\n"
+    "  upgrade old.ctex -o new.ctex\n"
+    "      rewrite an asset of an older format in the newest (same paths; no source frames\n"
+    "      needed; a format 1 table is compressed with exact shortest paths)\n"
     "  path sprite.ctex A B [C ...] [--json]\n"
     "      the path through keyframes (frame index or clip:index), one transition per line\n"
     "  report sprite.ctex -o DIR [--path A,B,...] [--distances D.npy | --no-heat-map]\n"
@@ -275,8 +278,10 @@ GraphOptions ParseGraphOptions(Args& args) {
       graph.connect = ConnectMode::kGrow;
     } else if (*v == "bridge") {
       graph.connect = ConnectMode::kBridge;
+    } else if (*v == "auto") {
+      graph.connect = ConnectMode::kAuto;
     } else {
-      throw UsageError("bake: --connect expects grow or bridge, got '" + *v + "'");
+      throw UsageError("bake: --connect expects auto, grow or bridge, got '" + *v + "'");
     }
   }
   return graph;
@@ -346,15 +351,15 @@ int RunBake(Args& args) {
   BakeReport report;
   const AssetContents asset = BakeAsset(set, d, options, &progress, &report);
   if (report.components_before > 1) {
-    if (options.graph.connect == ConnectMode::kGrow) {
-      progress.Note("graph: " + std::to_string(report.components_before) +
-                    " components with k = " + std::to_string(options.graph.k) + "; grew k to " +
-                    std::to_string(report.k_used) + " for one component");
-    } else {
-      progress.Note("graph: " + std::to_string(report.components_before) +
-                    " components with k = " + std::to_string(options.graph.k) + "; added " +
-                    std::to_string(report.bridges_added) + " bridging edges");
+    std::string what;
+    if (report.k_used > options.graph.k) what = "grew k to " + std::to_string(report.k_used);
+    if (report.bridges_added > 0) {
+      what += (what.empty() ? "added " : ", then added ") + std::to_string(report.bridges_added) +
+              " bridging edges";
     }
+    progress.Note("graph: " + std::to_string(report.components_before) +
+                  " components with k = " + std::to_string(options.graph.k) + " (connect " +
+                  ConnectModeName(options.graph.connect) + "); " + what + " for one component");
   }
   if (options.isomap_curve && report.isomap_k_used > options.graph.k) {
     progress.Note("plain Isomap (no temporal edges) needed k = " +
@@ -457,11 +462,9 @@ int RunInfo(Args& args) {
     std::printf("],\n  \"metric\": %s,\n  \"k\": %d,\n  \"k_used\": %d,\n  \"temporal\": %d,\n",
                 JsonString(MetricName(a.metric)).c_str(), a.graph_options.k, a.k_used,
                 a.graph_options.temporal);
-    std::printf(
-        "  \"temporal_factor\": %s,\n  \"connect\": %s,\n  \"components_before\": %d,\n",
-        JsonNumber(a.graph_options.temporal_factor).c_str(),
-        JsonString(a.graph_options.connect == ConnectMode::kGrow ? "grow" : "bridge").c_str(),
-        a.components_before);
+    std::printf("  \"temporal_factor\": %s,\n  \"connect\": %s,\n  \"components_before\": %d,\n",
+                JsonNumber(a.graph_options.temporal_factor).c_str(),
+                JsonString(ConnectModeName(a.graph_options.connect)).c_str(), a.components_before);
     std::printf("  \"bridges_added\": %d,\n  \"dimension\": %d,\n  \"dims_requested\": %s,\n",
                 a.bridges_added, a.dimension,
                 a.dims_requested ? std::to_string(a.dims_requested).c_str() : "\"auto\"");
@@ -497,8 +500,7 @@ int RunInfo(Args& args) {
   std::printf(
       "graph       k %d (asked %d), temporal %d, c %g, %s; %zu edges, degree mean %.1f max %zu\n",
       a.k_used, a.graph_options.k, a.graph_options.temporal, a.graph_options.temporal_factor,
-      a.graph_options.connect == ConnectMode::kGrow ? "grow" : "bridge", edges / 2, mean_degree,
-      max_degree);
+      ConnectModeName(a.graph_options.connect), edges / 2, mean_degree, max_degree);
   if (a.components_before > 1) {
     std::printf("            %d components before connecting; %d bridges added\n",
                 a.components_before, a.bridges_added);
@@ -569,6 +571,23 @@ std::string FrameName(int frame, const AssetContents& a) {
 }
 
 // Plans with the runtime, as a game would: the same FindPathThrough and thresholds.
+int RunUpgrade(Args& args) {
+  const std::optional<std::string> out = args.String("-o");
+  const std::vector<std::string> positional = args.Finish(1, 1, "upgrade old.ctex -o new.ctex");
+  if (!out) throw UsageError("upgrade: -o new.ctex is required");
+  const AssetContents a = ReadAsset(positional[0]);
+  const std::uint32_t from = a.format_version;
+  // Written through a temporary file and renamed: the input may be the output.
+  WriteAsset(*out, a);
+  std::printf("%s: format %u -> %s: format %u, first moves %zu -> %zu bytes\n",
+              positional[0].c_str(), from, out->c_str(), kAssetFormatVersion,
+              from == 1   ? a.frames.size() * a.frames.size() * 2
+              : from == 2 ? a.first_moves.FormatTwoBytes()
+                          : a.first_moves.Bytes(),
+              a.first_moves.Bytes());
+  return 0;
+}
+
 int RunPath(Args& args) {
   const bool json = args.Flag("--json");
   const std::vector<std::string> positional =
@@ -651,6 +670,7 @@ int Main(int argc, char** argv) {
   if (command == "render") return RunRender(args);
   if (command == "info") return RunInfo(args);
   if (command == "path") return RunPath(args);
+  if (command == "upgrade") return RunUpgrade(args);
   if (command == "report") return RunReport(args);
   if (command == "render-path") return RunRenderPath(args);
   throw UsageError("unknown command '" + command + "' (try ctex-bake --help)");

@@ -120,7 +120,9 @@ std::string BuildAssetBytes(const AssetContents& a) {
       b, static_cast<s::Metric>(a.metric), std::uint32_t(a.graph_options.k),
       std::uint32_t(a.k_used), std::uint32_t(a.graph_options.temporal),
       a.graph_options.temporal_factor,
-      a.graph_options.connect == ConnectMode::kGrow ? s::ConnectMode::Grow : s::ConnectMode::Bridge,
+      a.graph_options.connect == ConnectMode::kGrow     ? s::ConnectMode::Grow
+      : a.graph_options.connect == ConnectMode::kBridge ? s::ConnectMode::Bridge
+                                                        : s::ConnectMode::Auto,
       std::uint32_t(a.components_before), std::uint32_t(a.bridges_added),
       std::uint32_t(a.dims_requested), std::uint32_t(a.load_options.working_size),
       std::uint32_t(a.working_width), std::uint32_t(a.working_height), a.working_scale,
@@ -187,8 +189,9 @@ AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name)
   a.graph_options.k = int(p->k());
   a.graph_options.temporal = int(p->temporal());
   a.graph_options.temporal_factor = p->temporal_factor();
-  a.graph_options.connect =
-      p->connect() == s::ConnectMode::Grow ? ConnectMode::kGrow : ConnectMode::kBridge;
+  a.graph_options.connect = p->connect() == s::ConnectMode::Grow     ? ConnectMode::kGrow
+                            : p->connect() == s::ConnectMode::Bridge ? ConnectMode::kBridge
+                                                                     : ConnectMode::kAuto;
   a.k_used = int(p->k_used());
   a.components_before = int(p->components_before());
   a.bridges_added = int(p->bridges_added());

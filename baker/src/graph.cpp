@@ -343,9 +343,22 @@ void GraphOptions::Validate(int frame_count) const {
   if (!(temporal_factor >= 1.0f) || !std::isfinite(temporal_factor)) {
     throw Error("temporal_factor: " + std::to_string(temporal_factor) + " must be finite and >= 1");
   }
-  if (connect != ConnectMode::kGrow && connect != ConnectMode::kBridge) {
+  if (connect != ConnectMode::kGrow && connect != ConnectMode::kBridge &&
+      connect != ConnectMode::kAuto) {
     throw Error("connect: unknown mode " + std::to_string(int(connect)));
   }
+}
+
+const char* ConnectModeName(ConnectMode mode) {
+  switch (mode) {
+    case ConnectMode::kGrow:
+      return "grow";
+    case ConnectMode::kBridge:
+      return "bridge";
+    case ConnectMode::kAuto:
+      return "auto";
+  }
+  return "?";
 }
 
 NeighbourGraph BuildNeighbourGraph(const Eigen::MatrixXf& distances,
@@ -382,20 +395,21 @@ NeighbourGraph BuildNeighbourGraph(const Eigen::MatrixXf& distances,
   NeighbourGraph graph;
   graph.components_before = sets.Count();
   graph.k_used = options.k;
-  if (sets.Count() > 1) {
-    if (options.connect == ConnectMode::kGrow) {
-      while (sets.Count() > 1) {  // terminates: at k = n - 1 the graph is complete
-        if (graph.k_used == m) {
-          m = std::min(n - 1, 2 * m);
-          nearest = NearestFrames(distances, m);
-        }
-        add_rank(graph.k_used);
-        ++graph.k_used;
+  if (sets.Count() > 1 && options.connect != ConnectMode::kBridge) {
+    // kGrow always connects: at k = n - 1 the graph is complete.
+    const int limit = options.connect == ConnectMode::kGrow
+                          ? n - 1
+                          : std::min(n - 1, kAutoGrowFactor * options.k);
+    while (sets.Count() > 1 && graph.k_used < limit) {
+      if (graph.k_used == m) {
+        m = std::min(limit, 2 * m);
+        nearest = NearestFrames(distances, m);
       }
-    } else {
-      graph.bridges_added = AddBridges(distances, sets, edges);
+      add_rank(graph.k_used);
+      ++graph.k_used;
     }
   }
+  if (sets.Count() > 1) graph.bridges_added = AddBridges(distances, sets, edges);
   std::vector<std::uint32_t>().swap(nearest);
 
   // Both directions, sorted by (row, neighbour), duplicates removed.

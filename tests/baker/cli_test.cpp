@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "ctex/bake/asset.h"
 #include "ctex/bake/frameset.h"
 #include "ctex/bake/image.h"
 #include "ctex/bake/npy.h"
@@ -307,6 +308,47 @@ TEST(Cli, InfoAndPathReadAFormatOneAsset) {
   run = Bake("path " + Quote(golden) + " walk:0 wave:3 --json");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("\"frames\""), std::string::npos) << run.output;
+}
+
+TEST(Cli, UpgradeRewritesOlderFormatsWithTheSamePaths) {
+  // The golden assets of formats 1 and 2, upgraded to the newest: same first moves (format 2's
+  // rows are re-encoded as they are; format 1's raw table is compressed exactly), smaller tables.
+  const std::string dir = test::ScratchDir("cli_upgrade");
+  const fs::path golden_dir = fs::path(__FILE__).parent_path().parent_path() / "golden";
+  for (const char* name : {"sprite_v1.ctex", "sprite_v2.ctex"}) {
+    SCOPED_TRACE(name);
+    const std::string old_path = (golden_dir / name).string();
+    ASSERT_TRUE(fs::exists(old_path)) << old_path;
+    const std::string new_path = dir + "/" + name;
+    CommandResult run = Bake("upgrade " + Quote(old_path) + " -o " + Quote(new_path));
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("-> "), std::string::npos) << run.output;
+    const AssetContents before = ReadAsset(old_path), after = ReadAsset(new_path);
+    EXPECT_EQ(after.format_version, kAssetFormatVersion);
+    ASSERT_EQ(after.frames.size(), before.frames.size());
+    const int n = int(before.frames.size());
+    for (int from = 0; from < n; ++from) {
+      for (int to = 0; to < n; ++to) {
+        ASSERT_EQ(after.FirstMove(from, to), before.FirstMove(from, to)) << from << " -> " << to;
+      }
+    }
+    EXPECT_EQ(after.max_path_frames, before.max_path_frames);
+    EXPECT_EQ(after.neighbours, before.neighbours);
+    EXPECT_EQ(after.first_moves.step_slack, before.first_moves.step_slack);
+    run = Bake("info " + Quote(new_path) + " --json");
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_LT(JsonInteger(run.output, "first_move_bytes"),
+              JsonInteger(run.output, "first_move_raw_bytes"));
+  }
+  // Bad use: no -o, a missing input (one line naming it), and a failed upgrade leaves the output.
+  EXPECT_EQ(Bake("upgrade " + Quote((golden_dir / "sprite_v1.ctex").string())).exit_code, 2);
+  const std::string kept = dir + "/sprite_v1.ctex";
+  const auto size = fs::file_size(kept);
+  CommandResult run = Bake("upgrade " + Quote(dir + "/missing.ctex") + " -o " + Quote(kept));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(CountLines(run.output), 1) << run.output;
+  EXPECT_NE(run.output.find("missing.ctex"), std::string::npos) << run.output;
+  EXPECT_EQ(fs::file_size(kept), size);
 }
 
 TEST(Cli, RenderAndBakeAModel) {

@@ -442,6 +442,43 @@ TEST(Graph, BridgeAddsTheCheapestJoiningEdges) {
   EXPECT_EQ(connected.components_before, 1);
 }
 
+TEST(Graph, AutoGrowsWithinItsLimitThenBridges) {
+  std::vector<int> clips;
+  // Clusters of 30: connecting by growth needs k = 30 (GrowRaisesKUntilConnected).
+  const Eigen::MatrixXf d = Clusters(3, 30, &clips);
+  GraphOptions options;
+  EXPECT_EQ(options.connect, ConnectMode::kAuto);  // the default
+  // k = 16 may grow to 32: enough, so auto is grow.
+  options.k = 16;
+  GraphOptions grow = options;
+  grow.connect = ConnectMode::kGrow;
+  const NeighbourGraph grown = BuildNeighbourGraph(d, clips, options);
+  EXPECT_EQ(grown.k_used, 30);
+  EXPECT_EQ(grown.bridges_added, 0);
+  EXPECT_EQ(grown.neighbours, BuildNeighbourGraph(d, clips, grow).neighbours);
+  // k = 5 may grow to 10 only: the clusters stay apart, so auto bridges them from there.
+  options.k = 5;
+  const NeighbourGraph bridged = BuildNeighbourGraph(d, clips, options);
+  EXPECT_EQ(bridged.components_before, 3);
+  EXPECT_EQ(bridged.k_used, kAutoGrowFactor * 5);
+  EXPECT_EQ(bridged.bridges_added, 2);
+  EXPECT_EQ(CountComponents(bridged), 1);
+  // The same graph as bridging at the limit k.
+  GraphOptions bridge = options;
+  bridge.k = kAutoGrowFactor * 5;
+  bridge.connect = ConnectMode::kBridge;
+  EXPECT_EQ(bridged.neighbours, BuildNeighbourGraph(d, clips, bridge).neighbours);
+  EXPECT_EQ(bridged.offsets, BuildNeighbourGraph(d, clips, bridge).offsets);
+  // A connected graph is left as it is.
+  options.k = 40;
+  const NeighbourGraph connected = BuildNeighbourGraph(d, clips, options);
+  EXPECT_EQ(connected.k_used, 40);
+  EXPECT_EQ(connected.bridges_added, 0);
+  EXPECT_STREQ(ConnectModeName(ConnectMode::kAuto), "auto");
+  EXPECT_STREQ(ConnectModeName(ConnectMode::kGrow), "grow");
+  EXPECT_STREQ(ConnectModeName(ConnectMode::kBridge), "bridge");
+}
+
 TEST(Graph, TemporalEdgesConnectWhatSpatialOnesCannot) {
   // The zig-zag clips: with k = 1 the two far-apart groups are islands, but the temporal edges
   // join them (the paper's argument for ST-Isomap, 3.2: small k, still one component).

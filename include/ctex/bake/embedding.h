@@ -16,7 +16,19 @@ enum class ConnectMode {
   kGrow,    ///< raise k, one step at a time, until the graph is connected (reports k_used)
   kBridge,  ///< keep k; add the cheapest frame-distance edges that join the components, i.e.
             ///< the minimum spanning tree of the components (reports bridges_added)
+  /// kGrow up to kAutoGrowFactor x k; if the graph is still in pieces, kBridge from there. Past
+  /// that, growing would mostly add edges inside each piece: sets of many repeated cycles (each
+  /// frame's nearest frames all in its own clip) otherwise need k in the hundreds, which slows
+  /// geodesics and paths and makes the asset larger (paper 3.2: a k large enough to connect can
+  /// be one at which "no meaningful structure will be found").
+  kAuto,
 };
+
+/// How far kAuto lets k grow, as a multiple of the asked k.
+inline constexpr int kAutoGrowFactor = 2;
+
+/// "grow", "bridge" or "auto".
+const char* ConnectModeName(ConnectMode mode);
 
 /// How the neighbourhood graph is built.
 struct GraphOptions {
@@ -37,7 +49,7 @@ struct GraphOptions {
   /// their best; from about 12 on clips collapse towards points and everything gets worse.
   float temporal_factor = 6.0f;
   /// What to do when the graph is not connected.
-  ConnectMode connect = ConnectMode::kGrow;
+  ConnectMode connect = ConnectMode::kAuto;
 
   /// Throws Error naming the field if an option is out of range for `frame_count` frames, or if
   /// frame_count < 3.
@@ -53,9 +65,9 @@ struct NeighbourGraph {
   std::vector<float> frame_distance;      ///< the edge's frame distance (mean of D(i,j), D(j,i))
   std::vector<float> graph_weight;        ///< weight for geodesics: frame_distance, / c if temporal
   std::vector<std::uint8_t> is_temporal;  ///< 1 if the two frames are temporal neighbours
-  int k_used = 0;             ///< the k the spatial neighbourhoods finally used (> k after grow)
+  int k_used = 0;             ///< the k the spatial neighbourhoods finally used (> k after growing)
   int components_before = 0;  ///< components of the graph with the requested k, before fixing
-  int bridges_added = 0;      ///< edges added by bridge mode (0 for grow)
+  int bridges_added = 0;      ///< edges added by bridging (bridge, or auto past its limit)
 
   int FrameCount() const { return offsets.empty() ? 0 : int(offsets.size()) - 1; }
 };
