@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include "bench_main.h"
@@ -53,11 +54,17 @@ const Data& Shared() {
 
 void BM_LoadAndRegister(benchmark::State& state) {
   const Data& data = Shared();
+  std::map<std::string, double> stage_seconds;  // load, register, duplicates
   for (auto _ : state) {
-    FrameSet set = LoadFrameSet(DiscoverClips({data.folder}), LoadOptions{});
+    std::vector<StageTiming> timings;
+    FrameSet set = LoadFrameSet(DiscoverClips({data.folder}), LoadOptions{}, nullptr, &timings);
     benchmark::DoNotOptimize(set.ink.data());
+    for (const StageTiming& t : timings) stage_seconds[t.name] += t.seconds;
   }
   state.counters["frames"] = data.set.FrameCount();
+  for (const auto& [name, seconds] : stage_seconds) {
+    state.counters[name + "_s"] = seconds / state.iterations();
+  }
 }
 
 void BM_Distances(benchmark::State& state, Metric metric) {

@@ -315,6 +315,65 @@ TEST(LoadFrameSet, KeyColourSegmentationMatchesAlpha) {
   EXPECT_LT(rms, 0.05f);
 }
 
+// Writes `image`'s first `channels` channels (1: its red as grey) as 8-bit, tiled when tile > 0.
+void WriteChannels(const std::string& path, const RgbaImage& image, int channels, int tile = 0) {
+  std::vector<std::uint8_t> bytes;
+  for (std::size_t p = 0; p < image.pixels.size(); p += 4) {
+    bytes.insert(bytes.end(), image.pixels.begin() + p, image.pixels.begin() + p + channels);
+  }
+  fs::create_directories(fs::path(path).parent_path());
+  OIIO::ImageSpec spec(image.width, image.height, channels, OIIO::TypeDesc::UINT8);
+  spec.tile_width = spec.tile_height = tile;
+  auto out = OIIO::ImageOutput::create(path);
+  ASSERT_TRUE(out && out->open(path, spec)) << path;
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, bytes.data()));
+  out->close();
+}
+
+void ExpectSameFrames(const FrameSet& a, const FrameSet& b) {
+  ASSERT_EQ(a.FrameCount(), b.FrameCount());
+  ASSERT_EQ(a.working_width, b.working_width);
+  ASSERT_EQ(a.working_height, b.working_height);
+  EXPECT_EQ(a.working_scale, b.working_scale);
+  EXPECT_TRUE(a.ink == b.ink);
+  EXPECT_TRUE(a.coverage == b.coverage);
+  for (int i = 0; i < a.FrameCount(); ++i) {
+    EXPECT_EQ(a.frames[i].centroid_x, b.frames[i].centroid_x) << i;
+    EXPECT_EQ(a.frames[i].centroid_y, b.frames[i].centroid_y) << i;
+    EXPECT_EQ(a.frames[i].pixel_volume, b.frames[i].pixel_volume) << i;
+    EXPECT_EQ(a.frames[i].bbox_x1, b.frames[i].bbox_x1) << i;
+  }
+}
+
+TEST(LoadFrameSet, TiledFilesAndGreyAsRgbLoadExactlyAsScanlineFiles) {
+  // 8-bit scanline files are read row by row and RGB / RGBA kept as bytes; tiled files go through
+  // OpenImageIO's whole-image read and grey is repacked. Each route must give the same frames.
+  const std::string dir = ScratchDir("routes");
+  const std::uint8_t grey_key[3] = {90, 90, 90};
+  std::vector<RgbaImage> frames;
+  for (int k = 0; k < 4; ++k) {
+    RgbaImage colour = Disc(70, 52, 20.3 + 7 * k, 25.1, 11, false);
+    RgbaImage grey = Disc(70, 52, 20.3 + 7 * k, 25.1, 11, false, grey_key);
+    for (std::size_t p = 0; p < grey.pixels.size(); p += 4) {
+      grey.pixels[p + 1] = grey.pixels[p + 2] = grey.pixels[p];
+    }
+    const std::string name = "/roll_" + std::to_string(k + 1);
+    WriteChannels(dir + "/rgb" + name + ".png", colour, 3);
+    WriteChannels(dir + "/tiled" + name + ".tif", colour, 3, 16);
+    WriteChannels(dir + "/rgba" + name + ".png", colour, 4);  // opaque: keyed as RGB
+    WriteChannels(dir + "/grey" + name + ".png", grey, 1);
+    WriteChannels(dir + "/grey_as_rgb" + name + ".png", grey, 3);
+  }
+  auto load = [&](const std::string& folder) {
+    return LoadFrameSet(DiscoverClips({dir + "/" + folder}), LoadOptions{});
+  };
+  const FrameSet rgb = load("rgb");
+  EXPECT_EQ(rgb.segmentation, Segmentation::kKeyColour);
+  ExpectSameFrames(rgb, load("tiled"));
+  ExpectSameFrames(rgb, load("rgba"));
+  ExpectSameFrames(load("grey_as_rgb"), load("grey"));
+}
+
 TEST(LoadFrameSet, SyntheticGroundTruthCentroidsAreRecovered) {
   SynthOptions synth;
   synth.frames = 64;
