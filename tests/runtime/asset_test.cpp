@@ -462,6 +462,53 @@ TEST(AssetTest, SemanticCorruptionsAreRefused) {
   }
 }
 
+// A corruption of the path fields, and a part of the status message that shows the check meant
+// to catch it did.
+struct PathCase {
+  const char* name;
+  const char* message;
+  std::function<void(test::PathFields&)> apply;
+};
+
+// The rank and slack corruptions formats 2 and 3 share, for a table of `n` frames (n > 3).
+std::vector<PathCase> RankAndSlackCases(std::uint32_t n) {
+  return {
+      {"target_rank short", "target_rank: size",
+       [](test::PathFields& p) { p.target_rank.pop_back(); }},
+      {"target_rank long", "target_rank: size",
+       [](test::PathFields& p) { p.target_rank.push_back(0); }},
+      {"target_rank out of range", "out of range",
+       [n](test::PathFields& p) { p.target_rank[3] = std::uint16_t(n); }},
+      {"target_rank 0xFFFF", "out of range",
+       [](test::PathFields& p) { p.target_rank[0] = 0xFFFF; }},
+      {"target_rank duplicate", "permutation",
+       [](test::PathFields& p) { p.target_rank[1] = p.target_rank[0]; }},
+      {"step_slack negative", "step_slack", [](test::PathFields& p) { p.step_slack = -0.5f; }},
+      {"step_slack NaN", "step_slack", [](test::PathFields& p) { p.step_slack = NAN; }},
+      {"step_slack infinite", "step_slack", [](test::PathFields& p) { p.step_slack = INFINITY; }},
+  };
+}
+
+// Each case applied to `intact` (the fields of `a` in `format`) must change the bytes and be
+// refused as corrupt, with its message, at both levels, and never crash or hang a walk.
+void ExpectEachRefused(const bake::AssetContents& a, const test::PathFields& intact,
+                       std::uint32_t format, const std::vector<PathCase>& cases) {
+  const std::string intact_bytes = test::BuildUnchecked(a, intact, format);
+  for (const PathCase& c : cases) {
+    test::PathFields p = intact;
+    c.apply(p);
+    const std::string s = test::BuildUnchecked(a, p, format);
+    ASSERT_NE(s, intact_bytes) << c.name << " changed nothing";
+    const Bytes bytes(s);
+    for (Verification v : kLevels) {
+      const Status status = OpenAndWalkAll(bytes, s.size(), v);
+      EXPECT_EQ(status.Code(), StatusCode::kCorrupt) << c.name << ": " << status.Message();
+      EXPECT_NE(std::string(status.Message()).find(c.message), std::string::npos)
+          << c.name << ": " << status.Message();
+    }
+  }
+}
+
 // Every way the packed rows of a format 2 table can be wrong, on a graph with rows of several runs
 // and frames of different degrees: each refused at open, at both levels, never a crash.
 TEST(AssetTest, PackedRunCorruptionsAreRefused) {
@@ -483,12 +530,7 @@ TEST(AssetTest, PackedRunCorruptionsAreRefused) {
   const std::size_t row = intact.row_offsets[std::size_t(long_row)];  // its first run
   const std::size_t row_end = intact.row_offsets[std::size_t(long_row) + 1];
 
-  struct Case {
-    const char* name;
-    const char* message;  // a part of the status message: the check meant to catch it did
-    std::function<void(test::PathFields&)> apply;
-  };
-  const std::vector<Case> cases = {
+  std::vector<PathCase> cases = {
       {"run_bytes 0", "run_bytes", [](test::PathFields& p) { p.run_bytes = 0; }},
       {"run_bytes 1", "run_bytes", [](test::PathFields& p) { p.run_bytes = 1; }},
       {"run_bytes 5", "run_bytes", [](test::PathFields& p) { p.run_bytes = 5; }},
@@ -551,33 +593,9 @@ TEST(AssetTest, PackedRunCorruptionsAreRefused) {
          const std::size_t r = p.row_offsets[std::size_t(narrow_frame)];
          test::SetRun(p, r, 0, none - 1);
        }},
-      {"target_rank short", "target_rank: size",
-       [](test::PathFields& p) { p.target_rank.pop_back(); }},
-      {"target_rank long", "target_rank: size",
-       [](test::PathFields& p) { p.target_rank.push_back(0); }},
-      {"target_rank out of range", "out of range",
-       [n](test::PathFields& p) { p.target_rank[3] = std::uint16_t(n); }},
-      {"target_rank 0xFFFF", "out of range",
-       [](test::PathFields& p) { p.target_rank[0] = 0xFFFF; }},
-      {"target_rank duplicate", "permutation",
-       [](test::PathFields& p) { p.target_rank[1] = p.target_rank[0]; }},
-      {"step_slack negative", "step_slack", [](test::PathFields& p) { p.step_slack = -0.5f; }},
-      {"step_slack NaN", "step_slack", [](test::PathFields& p) { p.step_slack = NAN; }},
-      {"step_slack infinite", "step_slack", [](test::PathFields& p) { p.step_slack = INFINITY; }},
   };
-  for (const Case& c : cases) {
-    test::PathFields p = intact;
-    c.apply(p);
-    const std::string s = test::BuildUnchecked(a, p, 2);
-    ASSERT_NE(s, intact_bytes) << c.name << " changed nothing";
-    const Bytes bytes(s);
-    for (Verification v : kLevels) {
-      const Status status = OpenAndWalkAll(bytes, s.size(), v);
-      EXPECT_EQ(status.Code(), StatusCode::kCorrupt) << c.name << ": " << status.Message();
-      EXPECT_NE(std::string(status.Message()).find(c.message), std::string::npos)
-          << c.name << ": " << status.Message();
-    }
-  }
+  for (PathCase& c : RankAndSlackCases(n)) cases.push_back(std::move(c));
+  ExpectEachRefused(a, intact, 2, cases);
 }
 
 // The format allows any run width and edge field that hold the positions and edges, not only the
@@ -651,12 +669,7 @@ TEST(AssetTest, RowCorruptionsAreRefused) {
   const std::size_t narrow = std::size_t(narrow_frame);
   const std::uint32_t narrow_degree = a.offsets[narrow + 1] - a.offsets[narrow];
 
-  struct Case {
-    const char* name;
-    const char* message;  // a part of the status message: the check meant to catch it did
-    std::function<void(test::PathFields&)> apply;
-  };
-  const std::vector<Case> cases = {
+  std::vector<PathCase> cases = {
       // Sizes (Open) and the span of row_starts (VerifyRows).
       {"row_starts short", "row_starts: size",
        [](test::PathFields& p) { p.row_starts.pop_back(); }},
@@ -763,33 +776,9 @@ TEST(AssetTest, RowCorruptionsAreRefused) {
       {"edge_bits too narrow for a frame's degree", "too narrow",
        [&](test::PathFields& p) { test::RecodeRows(p, 2, int(std::bit_width(none)) - 1); }},
       // The rank and the slack.
-      {"target_rank short", "target_rank: size",
-       [](test::PathFields& p) { p.target_rank.pop_back(); }},
-      {"target_rank long", "target_rank: size",
-       [](test::PathFields& p) { p.target_rank.push_back(0); }},
-      {"target_rank out of range", "out of range",
-       [n](test::PathFields& p) { p.target_rank[3] = std::uint16_t(n); }},
-      {"target_rank 0xFFFF", "out of range",
-       [](test::PathFields& p) { p.target_rank[0] = 0xFFFF; }},
-      {"target_rank duplicate", "permutation",
-       [](test::PathFields& p) { p.target_rank[1] = p.target_rank[0]; }},
-      {"step_slack negative", "step_slack", [](test::PathFields& p) { p.step_slack = -0.5f; }},
-      {"step_slack NaN", "step_slack", [](test::PathFields& p) { p.step_slack = NAN; }},
-      {"step_slack infinite", "step_slack", [](test::PathFields& p) { p.step_slack = INFINITY; }},
   };
-  for (const Case& c : cases) {
-    test::PathFields p = intact;
-    c.apply(p);
-    const std::string s = test::BuildUnchecked(a, p, 3);
-    ASSERT_NE(s, intact_bytes) << c.name << " changed nothing";
-    const Bytes bytes(s);
-    for (Verification v : kLevels) {
-      const Status status = OpenAndWalkAll(bytes, s.size(), v);
-      EXPECT_EQ(status.Code(), StatusCode::kCorrupt) << c.name << ": " << status.Message();
-      EXPECT_NE(std::string(status.Message()).find(c.message), std::string::npos)
-          << c.name << ": " << status.Message();
-    }
-  }
+  for (PathCase& c : RankAndSlackCases(n)) cases.push_back(std::move(c));
+  ExpectEachRefused(a, intact, 3, cases);
 }
 
 // The format allows any low_bits in [0, 15] for a row and any edge field that holds its edges,

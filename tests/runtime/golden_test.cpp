@@ -157,26 +157,22 @@ TEST_F(GoldenTest, BakerReadsAllAlike) {
   EXPECT_EQ(c1.format_version, 1u);
   EXPECT_EQ(c2.format_version, 2u);
   EXPECT_EQ(c3.format_version, 3u);
-  EXPECT_EQ(c1.offsets, c3.offsets);
-  EXPECT_EQ(c1.neighbours, c3.neighbours);
-  EXPECT_EQ(c1.embedding_weight, c3.embedding_weight);
-  EXPECT_EQ(c1.transition_cost, c3.transition_cost);
-  EXPECT_EQ(c1.temporal, c3.temporal);
-  EXPECT_EQ(c1.coordinates, c3.coordinates);
-  EXPECT_EQ(c3.path_slack, 0.1f);
+  for (const bake::AssetContents* c : {&c2, &c3}) {
+    SCOPED_TRACE("format " + std::to_string(c->format_version));
+    EXPECT_EQ(c1.offsets, c->offsets);
+    EXPECT_EQ(c1.neighbours, c->neighbours);
+    EXPECT_EQ(c1.embedding_weight, c->embedding_weight);
+    EXPECT_EQ(c1.transition_cost, c->transition_cost);
+    EXPECT_EQ(c1.temporal, c->temporal);
+    EXPECT_EQ(c1.coordinates, c->coordinates);
+    EXPECT_EQ(c->path_slack, 0.1f);
+  }
   // The same bake as format 2: the baker reads back the very table format 2 stored.
   EXPECT_EQ(c3.first_moves.target_rank, c2.first_moves.target_rank);
   EXPECT_EQ(c3.first_moves.row_offsets, c2.first_moves.row_offsets);
   EXPECT_EQ(c3.first_moves.runs, c2.first_moves.runs);
   EXPECT_EQ(c3.first_moves.edge_bits, c2.first_moves.edge_bits);
   EXPECT_EQ(c3.first_moves.step_slack, c2.first_moves.step_slack);
-  EXPECT_EQ(c1.offsets, c2.offsets);
-  EXPECT_EQ(c1.neighbours, c2.neighbours);
-  EXPECT_EQ(c1.embedding_weight, c2.embedding_weight);
-  EXPECT_EQ(c1.transition_cost, c2.transition_cost);
-  EXPECT_EQ(c1.temporal, c2.temporal);
-  EXPECT_EQ(c1.coordinates, c2.coordinates);
-  EXPECT_EQ(c2.path_slack, 0.1f);
   EXPECT_EQ(c1.first_moves.step_slack, 0.0f);
   // The baker's reading of each table is the runtime's, move for move (for format 1 the baker
   // compressed the raw table as it read it).
