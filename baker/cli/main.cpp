@@ -529,8 +529,9 @@ int RunInfo(Args& args) {
               FormatBytes(first_move_bytes).c_str(), FormatBytes(raw_first_move_bytes).c_str(),
               double(raw_first_move_bytes) / double(first_move_bytes), a.first_moves.runs.size(),
               double(a.first_moves.runs.size()) / double(n),
-              a.format_version == 1   ? " (format 1 stores them raw: re-bake to compress)"
-              : a.format_version == 2 ? " (format 2: re-bake for format 3's smaller rows)"
+              a.format_version == 1
+                  ? " (format 1 stores them raw: ctex-bake upgrade, or a re-bake, compresses them)"
+              : a.format_version == 2 ? " (format 2: ctex-bake upgrade rewrites them smaller)"
                                       : "");
   std::printf("tables:\n");
   for (const Table& t : tables) std::printf("  %-12s %s\n", t.name, FormatBytes(t.bytes).c_str());

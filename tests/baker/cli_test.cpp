@@ -304,7 +304,8 @@ TEST(Cli, InfoAndPathReadAFormatOneAsset) {
   EXPECT_EQ(JsonInteger(run.output, "first_move_raw_bytes"), frames * frames * 2);
   run = Bake("info " + Quote(golden));
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("re-bake to compress"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("ctex-bake upgrade, or a re-bake, compresses them"), std::string::npos)
+      << run.output;
   run = Bake("path " + Quote(golden) + " walk:0 wave:3 --json");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("\"frames\""), std::string::npos) << run.output;
