@@ -480,6 +480,9 @@ int RunInfo(Args& args) {
                 a.working_width, a.working_height);
     std::printf("  \"first_move_bytes\": %zu,\n  \"first_move_raw_bytes\": %zu,\n",
                 first_move_bytes, raw_first_move_bytes);
+    std::printf("  \"silhouette_edges\": %s,\n", !a.silhouette_edges   ? "null"
+                                                 : *a.silhouette_edges ? "true"
+                                                                       : "false");
     std::printf("  \"first_move_runs\": %zu,\n  \"path_slack\": %s,\n  \"step_slack\": %s,\n",
                 a.first_moves.runs.size(), JsonNumber(a.path_slack).c_str(),
                 JsonNumber(a.first_moves.step_slack).c_str());
@@ -495,8 +498,11 @@ int RunInfo(Args& args) {
   std::printf("frames      %zu in %zu clips:", n, a.clips.size());
   for (const ClipInfo& clip : a.clips) std::printf(" %s %d,", clip.name.c_str(), clip.frame_count);
   std::printf("\b \n");
-  std::printf("metric      %s; working images %dx%d\n", MetricName(a.metric), a.working_width,
-              a.working_height);
+  const char* silhouette = !a.silhouette_edges   ? ""
+                           : *a.silhouette_edges ? " (silhouette edges on)"
+                                                 : " (silhouette edges off)";
+  std::printf("metric      %s%s; working images %dx%d\n", MetricName(a.metric),
+              a.metric == Metric::kHausdorff ? silhouette : "", a.working_width, a.working_height);
   std::printf(
       "graph       k %d (asked %d), temporal %d, c %g, %s; %zu edges, degree mean %.1f max %zu\n",
       a.k_used, a.graph_options.k, a.graph_options.temporal, a.graph_options.temporal_factor,

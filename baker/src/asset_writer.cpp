@@ -126,7 +126,8 @@ std::string BuildAssetBytes(const AssetContents& a) {
       std::uint32_t(a.components_before), std::uint32_t(a.bridges_added),
       std::uint32_t(a.dims_requested), std::uint32_t(a.load_options.working_size),
       std::uint32_t(a.working_width), std::uint32_t(a.working_height), a.working_scale,
-      a.load_options.key_tolerance, a.canny_sigma, a.path_slack);
+      a.load_options.key_tolerance, a.canny_sigma, a.path_slack,
+      std::uint8_t(a.silhouette_edges ? (*a.silhouette_edges ? 1 : 2) : 0));
   const auto embedding =
       s::CreateEmbedding(b, std::uint32_t(a.dimension), std::uint32_t(a.stored_dims),
                          b.CreateVector(a.coordinates), b.CreateVector(a.residual_variance),
@@ -200,6 +201,9 @@ AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name)
   a.load_options.key_tolerance = p->key_tolerance();
   a.canny_sigma = p->canny_sigma();
   a.path_slack = p->path_slack();
+  if (p->silhouette_edges() == 1 || p->silhouette_edges() == 2) {
+    a.silhouette_edges = p->silhouette_edges() == 1;
+  }
   a.working_width = int(p->working_width());
   a.working_height = int(p->working_height());
   a.working_scale = p->working_scale();

@@ -172,6 +172,7 @@ AssetContents BakeAsset(const FrameSet& frames, const Eigen::MatrixXf& distances
   a.dims_requested = options.embedding.dims;
   a.load_options = options.load;
   a.canny_sigma = options.distance.canny.sigma;
+  a.silhouette_edges = options.distance.silhouette_edges;
   a.path_slack = options.paths.slack;
   a.working_width = frames.working_width;
   a.working_height = frames.working_height;

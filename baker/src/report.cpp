@@ -88,8 +88,12 @@ Eigen::MatrixXf HeatMatrix(const OpenedAsset& asset, SourceFrames& sources,
   DistanceOptions distance;
   distance.metric = a.metric;
   distance.canny.sigma = a.canny_sigma;
+  // Assets before format 3 did not record it; on was the default.
+  distance.silhouette_edges = a.silhouette_edges.value_or(true);
   *provenance = std::string("recomputed from the source frames (") + MetricName(a.metric) +
-                ", the asset's load options and Canny sigma, silhouette edges on)";
+                ", the asset's load options and Canny sigma, silhouette edges " +
+                (distance.silhouette_edges ? "on" : "off") +
+                (a.silhouette_edges ? ")" : " as the default: the asset does not record it)");
   return ComputeDistances(set, distance, progress);
 }
 

@@ -366,6 +366,14 @@ TEST(Bake, AssetRoundTripsAndRebakesAreByteIdentical) {
   EXPECT_EQ(parsed.first_moves.edge_bits, first.asset.first_moves.edge_bits);
   EXPECT_EQ(parsed.first_moves.step_slack, first.asset.first_moves.step_slack);
   EXPECT_EQ(parsed.path_slack, first.asset.path_slack);
+  ASSERT_TRUE(parsed.silhouette_edges.has_value());
+  EXPECT_EQ(*parsed.silhouette_edges, options.distance.silhouette_edges);
+  // Off is recorded as off, and an asset that records nothing (format 2) reads as unknown.
+  AssetContents off = first.asset;
+  off.silhouette_edges = false;
+  EXPECT_EQ(ParseAssetBytes(BuildAssetBytes(off), "off").silhouette_edges, false);
+  off.silhouette_edges.reset();
+  EXPECT_FALSE(ParseAssetBytes(BuildAssetBytes(off), "unset").silhouette_edges.has_value());
   EXPECT_EQ(parsed.format_version, kAssetFormatVersion);
   EXPECT_EQ(parsed.coordinates, first.asset.coordinates);
   EXPECT_EQ(parsed.residual_variance, first.asset.residual_variance);

@@ -5,8 +5,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
 #include "ctex/bake/distances.h"
 #include "ctex/bake/embedding.h"
+
 #include "ctex/bake/first_moves.h"
 #include "ctex/bake/frameset.h"
 
@@ -29,6 +31,9 @@ struct AssetContents {
   int dims_requested = 0;  ///< 0 = knee
   LoadOptions load_options;
   float canny_sigma = 1.0f;
+  /// DistanceOptions::silhouette_edges of the bake; unset when the asset does not record it
+  /// (formats 1 and 2).
+  std::optional<bool> silhouette_edges;
   float path_slack = 0.0f;  ///< PathOptions::slack the tables were made with
   int working_width = 0, working_height = 0;
   float working_scale = 1.0f;
