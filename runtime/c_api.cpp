@@ -375,6 +375,11 @@ ctex_status ctex_player_set_speed(ctex_player* p, float speed) {
   return p ? ToC(p->player.SetSpeed(speed)) : kInvalid;
 }
 
+ctex_status ctex_player_set_resequence(ctex_player* p, const ctex_resequence_options* options) {
+  if (p == nullptr || options == nullptr) return kInvalid;
+  return ToC(p->player.SetResequence(ToOptions(options)));
+}
+
 ctex_status ctex_player_set_arrival_mode(ctex_player* p, int32_t mode) {
   if (p == nullptr || mode < 0 || mode > CTEX_ARRIVAL_PLAY_ON) return kInvalid;
   p->player.SetArrivalMode(ctex::ArrivalMode(mode));

@@ -26,6 +26,17 @@ bool ValidSpeed(float speed) {
   return std::isfinite(speed) && speed >= 0.0f;
 }
 
+Status ValidateResequence(const ResequenceOptions& r) {
+  if (r.fill_window < 1 || r.fill_window > 1024) {
+    return Status(StatusCode::kInvalidArgument, "resequence.fill_window outside [1, 1024]");
+  }
+  if (r.thresholds && !(std::isfinite(r.thresholds->good) && std::isfinite(r.thresholds->abrupt) &&
+                        r.thresholds->good <= r.thresholds->abrupt)) {
+    return Status(StatusCode::kInvalidArgument, "resequence.thresholds invalid");
+  }
+  return Status();
+}
+
 }  // namespace
 
 Player::Player() = default;
@@ -49,13 +60,7 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
     return Status(StatusCode::kInvalidArgument, "speed must be finite and >= 0");
   }
   const ResequenceOptions& r = options.resequence;
-  if (r.fill_window < 1 || r.fill_window > 1024) {
-    return Status(StatusCode::kInvalidArgument, "resequence.fill_window outside [1, 1024]");
-  }
-  if (r.thresholds && !(std::isfinite(r.thresholds->good) && std::isfinite(r.thresholds->abrupt) &&
-                        r.thresholds->good <= r.thresholds->abrupt)) {
-    return Status(StatusCode::kInvalidArgument, "resequence.thresholds invalid");
-  }
+  if (Status s = ValidateResequence(r); !s.IsOk()) return s;
   const int keyframes = options.max_targets + 1;
   const int path_capacity = MaxPathThroughFrames(asset, keyframes);
   const int plan_capacity = ResequenceCapacity(path_capacity, r);
@@ -340,6 +345,18 @@ int Player::PollEvents(std::span<PlayerEvent> out) {
     --event_count_;
   }
   return n;
+}
+
+Status Player::SetResequence(const ResequenceOptions& options) {
+  if (Status s = ValidateResequence(options); !s.IsOk()) return s;
+  if (!IsReady()) return Status(StatusCode::kNotReady, "player not initialised");
+  // The plan buffers were sized at Init; a wider fill window may not fit them.
+  if (ResequenceCapacity(path_capacity_, options) > plan_capacity_) {
+    return Status(StatusCode::kInvalidArgument,
+                  "resequence.fill_window needs a larger plan than Init sized: Init again");
+  }
+  options_.resequence = options;
+  return Status();
 }
 
 Status Player::SetSpeed(float speed) {

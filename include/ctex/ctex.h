@@ -227,6 +227,10 @@ size_t ctex_player_poll_events(ctex_player* player, ctex_event* out, size_t capa
 /* Events dropped because the queue was full. */
 uint64_t ctex_player_dropped_events(const ctex_player* player);
 ctex_status ctex_player_set_speed(ctex_player* player, float speed);
+/* Post-processing for the paths planned from now on (start_offset/start_scale are ignored);
+ * CTEX_INVALID_ARGUMENT for options out of range or a fill window wider than creation sized for
+ * (create the player again with it); nothing changes on failure. */
+ctex_status ctex_player_set_resequence(ctex_player* player, const ctex_resequence_options* options);
 ctex_status ctex_player_set_arrival_mode(ctex_player* player, int32_t mode);
 ctex_status ctex_player_set_root_motion(ctex_player* player, int32_t mode);
 ctex_status ctex_player_set_callback(ctex_player* player, ctex_event_callback callback, void* user);

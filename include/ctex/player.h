@@ -134,6 +134,14 @@ class Player {
   /// Events dropped because the queue was full since Init.
   std::uint64_t DroppedEventCount() const { return dropped_events_; }
 
+  /// Replaces the post-processing for the paths planned from now on (the next GoTo or Queue; the
+  /// running plan keeps its frames) and for what plays after arrival (a clip loop's velocity
+  /// matching and transition quality). start_offset and start_scale are ignored, as in
+  /// PlayerOptions. kInvalidArgument for an option out of range, or a fill window
+  /// whose plans need more room than Init sized (Init again with it); kNotReady before Init. On
+  /// failure nothing changes.
+  Status SetResequence(const ResequenceOptions& options);
+  const ResequenceOptions& Resequencing() const { return options_.resequence; }
   /// kInvalidArgument unless finite and >= 0.
   Status SetSpeed(float speed);
   float Speed() const { return options_.speed; }

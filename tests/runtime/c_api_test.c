@@ -156,6 +156,18 @@ static void TestPlayer(ctex_asset* asset) {
   CHECK(ctex_player_dropped_events(player) == 0);
   CHECK(ctex_player_set_speed(player, -2.0f) == CTEX_INVALID_ARGUMENT);
   CHECK(ctex_player_set_arrival_mode(player, 7) == CTEX_INVALID_ARGUMENT);
+  {
+    ctex_resequence_options reseq;
+    ctex_resequence_options_default(&reseq);
+    reseq.fill_window = 2;
+    CHECK(ctex_player_set_resequence(player, &reseq) == CTEX_OK);
+    reseq.fill_window = 0;
+    CHECK(ctex_player_set_resequence(player, &reseq) == CTEX_INVALID_ARGUMENT);
+    reseq.fill_window = 1024; /* wider than creation sized for */
+    CHECK(ctex_player_set_resequence(player, &reseq) == CTEX_INVALID_ARGUMENT);
+    CHECK(ctex_player_set_resequence(player, NULL) == CTEX_INVALID_ARGUMENT);
+    CHECK(ctex_player_set_resequence(NULL, &reseq) == CTEX_INVALID_ARGUMENT);
+  }
   ctex_player_destroy(player);
 
   /* Callback delivery, root motion extracted, looping on arrival. */

@@ -108,6 +108,48 @@ TEST_F(PlayerTest, GoToStepsAtTheClipFpsAndArrivesOnce) {
   EXPECT_TRUE(Drain(p).empty());
 }
 
+TEST_F(PlayerTest, SetResequenceAppliesToTheNextPlan) {
+  Player idle;
+  EXPECT_EQ(idle.SetResequence({}).Code(), StatusCode::kNotReady);
+  Player p;
+  ASSERT_TRUE(p.Init(asset_, {}).IsOk());
+  ASSERT_TRUE(p.Play(2).IsOk());
+  ASSERT_TRUE(p.GoTo(6).IsOk());
+  auto qualities = [&] {
+    std::vector<TransitionQuality> out;
+    for (const SequenceFrame& f : p.Plan().subspan(1)) out.push_back(f.quality);
+    return out;
+  };
+  // Steps of cost 0.5 under the asset's thresholds are good; under these they are abrupt.
+  const std::vector<TransitionQuality> good(4, TransitionQuality::kGood);
+  ASSERT_EQ(qualities(), good);
+  ResequenceOptions strict;
+  strict.thresholds = Thresholds{0.1f, 0.2f};
+  ASSERT_TRUE(p.SetResequence(strict).IsOk());
+  EXPECT_EQ(qualities(), good);  // the running plan keeps its frames
+  ASSERT_TRUE(p.GoTo(7).IsOk());
+  EXPECT_EQ(qualities(), std::vector<TransitionQuality>(5, TransitionQuality::kAbrupt));
+  // Refused, and nothing changes: options out of range, and a fill window wider than Init's
+  // plans have room for.
+  ResequenceOptions bad = strict;
+  bad.fill_window = 0;
+  EXPECT_EQ(p.SetResequence(bad).Code(), StatusCode::kInvalidArgument);
+  bad = strict;
+  bad.thresholds = Thresholds{1.0f, 0.5f};
+  EXPECT_EQ(p.SetResequence(bad).Code(), StatusCode::kInvalidArgument);
+  bad = strict;
+  bad.fill_window = 1024;
+  const Status wide = p.SetResequence(bad);
+  EXPECT_EQ(wide.Code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(wide.Message()).find("Init again"), std::string::npos) << wide.Message();
+  ASSERT_TRUE(p.Resequencing().thresholds.has_value());
+  EXPECT_EQ(p.Resequencing().thresholds->good, 0.1f);
+  EXPECT_EQ(p.Resequencing().fill_window, 8);
+  // A narrower window always fits.
+  bad.fill_window = 2;
+  EXPECT_TRUE(p.SetResequence(bad).IsOk());
+}
+
 TEST_F(PlayerTest, SpeedAndSeveralFramesPerUpdate) {
   Player p;
   ASSERT_TRUE(p.Init(asset_, {}).IsOk());
