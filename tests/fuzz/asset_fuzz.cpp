@@ -495,10 +495,17 @@ void DrivePlayer(const Asset& asset, Rng& rng) {
         Retarget(check, true);
         Retarget(check, true);
         break;
-      case 12:
+      case 12: {
         player.SetArrivalMode(ctex::ArrivalMode(rng.Below(3)));
         player.SetRootMotion(ctex::RootMotion(rng.Below(2)));
+        // New post-processing for the next plans: a window no wider than Init's always fits.
+        ctex::ResequenceOptions reseq = options.resequence;
+        reseq.fill_window = 1 + rng.Below(options.resequence.fill_window);
+        reseq.match_velocity = rng.Bit();
+        reseq.correct_scale = rng.Bit();
+        FUZZ_CHECK_CODE(player.SetResequence(reseq), "Player::SetResequence", StatusCode::kOk);
         break;
+      }
       case 14:
         FUZZ_CHECK_CODE(player.SetSpeed(float(rng.Below(4))), "Player::SetSpeed", StatusCode::kOk);
         break;
