@@ -433,12 +433,9 @@ int RunInfo(Args& args) {
     const char* name;
     std::size_t bytes;
   };
-  // What the file stores: format 1 kept the raw N x N uint16 table, format 2 fixed-width runs,
-  // format 3 Elias-Fano coded rows.
+  // What the file stores, against the raw N x N uint16 table.
   const std::size_t raw_first_move_bytes = n * n * sizeof(std::uint16_t);
-  const std::size_t first_move_bytes = a.format_version == 1   ? raw_first_move_bytes
-                                       : a.format_version == 2 ? a.first_moves.FormatTwoBytes()
-                                                               : a.first_moves.Bytes();
+  const std::size_t first_move_bytes = a.StoredFirstMoveBytes();
   const std::vector<Table> tables = {
       {"first_move", first_move_bytes},
       {"graph", (a.offsets.size() + a.neighbours.size()) * 4 + edges * (4 + 4 + 1)},
@@ -577,24 +574,20 @@ std::string FrameName(int frame, const AssetContents& a) {
   return a.clips[f.clip].name + ":" + std::to_string(f.index_in_clip);
 }
 
-// Plans with the runtime, as a game would: the same FindPathThrough and thresholds.
 int RunUpgrade(Args& args) {
   const std::optional<std::string> out = args.String("-o");
   const std::vector<std::string> positional = args.Finish(1, 1, "upgrade old.ctex -o new.ctex");
   if (!out) throw UsageError("upgrade: -o new.ctex is required");
   const AssetContents a = ReadAsset(positional[0]);
-  const std::uint32_t from = a.format_version;
   // Written through a temporary file and renamed: the input may be the output.
   WriteAsset(*out, a);
   std::printf("%s: format %u -> %s: format %u, first moves %zu -> %zu bytes\n",
-              positional[0].c_str(), from, out->c_str(), kAssetFormatVersion,
-              from == 1   ? a.frames.size() * a.frames.size() * 2
-              : from == 2 ? a.first_moves.FormatTwoBytes()
-                          : a.first_moves.Bytes(),
-              a.first_moves.Bytes());
+              positional[0].c_str(), a.format_version, out->c_str(), kAssetFormatVersion,
+              a.StoredFirstMoveBytes(), a.first_moves.Bytes());
   return 0;
 }
 
+// Plans with the runtime, as a game would: the same FindPathThrough and thresholds.
 int RunPath(Args& args) {
   const bool json = args.Flag("--json");
   const std::vector<std::string> positional =

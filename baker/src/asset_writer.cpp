@@ -294,6 +294,11 @@ int AssetContents::FirstMove(int from, int to) const {
   return first_moves.Next(offsets, neighbours, from, to);
 }
 
+std::size_t AssetContents::StoredFirstMoveBytes() const {
+  if (format_version == 1) return frames.size() * frames.size() * sizeof(std::uint16_t);
+  return format_version == 2 ? first_moves.FormatTwoBytes() : first_moves.Bytes();
+}
+
 long FindEdge(const AssetContents& contents, int u, int v) {
   if (u < 0 || std::size_t(u) + 1 >= contents.offsets.size()) return -1;
   const auto begin = contents.neighbours.begin() + contents.offsets[u];

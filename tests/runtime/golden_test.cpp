@@ -183,6 +183,10 @@ TEST_F(GoldenTest, BakerReadsAllAlike) {
   EXPECT_EQ(a2.StepSlack(), c2.first_moves.step_slack);
   EXPECT_EQ(a3.StepSlack(), c3.first_moves.step_slack);
   EXPECT_EQ(a3.FirstMoveBytes(), c3.first_moves.Bytes());
+  // The baker's count of what each file stores is the runtime's.
+  EXPECT_EQ(a1.FirstMoveBytes(), c1.StoredFirstMoveBytes());
+  EXPECT_EQ(a2.FirstMoveBytes(), c2.StoredFirstMoveBytes());
+  EXPECT_EQ(a3.FirstMoveBytes(), c3.StoredFirstMoveBytes());
   const int n = a1.FrameCount();
   for (int from = 0; from < n; ++from) {
     for (int to = 0; to < n; ++to) {

@@ -71,6 +71,10 @@ struct AssetContents {
   /// The next frame from `from` toward `to` (both in range): `to` when equal, `from` when `to`
   /// cannot be reached.
   int FirstMove(int from, int to) const;
+  /// Bytes the first-move tables take in an asset of format_version: format 1 the raw N x N
+  /// uint16 table, format 2 fixed-width runs (FirstMoveTable::FormatTwoBytes), format 3 the
+  /// Elias-Fano rows (FirstMoveTable::Bytes).
+  std::size_t StoredFirstMoveBytes() const;
 
   /// Throws Error naming the first field whose size or values are inconsistent (N > 65535
   /// frames is refused: first moves are 16-bit).
