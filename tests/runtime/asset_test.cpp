@@ -52,6 +52,16 @@ std::vector<FormatBytes> AllFormats(const bake::AssetContents& c) {
           {1, test::BuildUnchecked(c, 1)}};
 }
 
+// `raw` (target-major, it may be wrong) made the first moves of `a` (compressed as the baker's
+// reader does) and built unchecked in formats 1 (`raw` itself), 2 and 3, in that order.
+std::vector<std::string> AllFormatsOfRawTable(bake::AssetContents& a,
+                                              const std::vector<std::uint16_t>& raw) {
+  test::PathFields v1;
+  v1.first_move = raw;
+  test::SetRawFirstMoves(a, raw);
+  return {test::BuildUnchecked(a, v1, 1), test::BuildUnchecked(a, 2), test::BuildUnchecked(a, 3)};
+}
+
 TEST(AssetTest, OpensAValidAssetWithoutCopying) {
   const bake::AssetContents c = test::ChainContents({3, 2});
   for (const FormatBytes& format : AllFormats(c)) {
@@ -910,12 +920,9 @@ TEST(AssetTest, FirstMoveCycleReturnsCorruptNotAHang) {
   bake::AssetContents a = test::ChainContents({5});
   std::vector<std::uint16_t> raw = test::RawFirstMoves(a);
   raw[4 * 5 + 2] = 1;
-  test::PathFields v1;
-  v1.first_move = raw;
-  test::SetRawFirstMoves(a, raw);
+  const std::vector<std::string> formats = AllFormatsOfRawTable(a, raw);
   ASSERT_EQ(a.FirstMove(2, 4), 1);  // the cycle survived compression
-  for (const std::string& s :
-       {test::BuildUnchecked(a, v1, 1), test::BuildUnchecked(a, 2), test::BuildUnchecked(a, 3)}) {
+  for (const std::string& s : formats) {
     const Status full = OpenBytes(s, Verification::kFull);
     EXPECT_EQ(full.Code(), StatusCode::kCorrupt);
     EXPECT_NE(std::string(full.Message()).find("cycle"), std::string::npos) << full.Message();
@@ -961,11 +968,7 @@ TEST(AssetTest, UnreachableSentinelMustBeConsistent) {
   bake::AssetContents b = test::MakeContents({4}, chain);
   std::vector<std::uint16_t> raw = test::RawFirstMoves(b);
   raw[3 * 4 + 1] = 1;  // 1 cannot reach 3, yet 0 -> 1 toward 3 remains
-  test::PathFields v1;
-  v1.first_move = raw;
-  test::SetRawFirstMoves(b, raw);
-  for (const std::string& s :
-       {test::BuildUnchecked(b, v1, 1), test::BuildUnchecked(b, 2), test::BuildUnchecked(b, 3)}) {
+  for (const std::string& s : AllFormatsOfRawTable(b, raw)) {
     EXPECT_EQ(OpenBytes(s, Verification::kFull).Code(), StatusCode::kCorrupt);
     // The structural level opens it (every move is an edge or none); the walk stops, bounded.
     Bytes bytes(s);
