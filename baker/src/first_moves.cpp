@@ -42,13 +42,12 @@ namespace {
 // fewer buckets).
 std::uint32_t RowLowBits(std::uint32_t runs, std::uint32_t targets, std::uint32_t edge_bits) {
   std::uint32_t best = 0;
+  std::size_t best_bytes = detail::RowBytes(runs, targets, 0, edge_bits);
   const std::uint32_t most =
       std::min<std::uint32_t>(detail::kMaxLowBits, std::uint32_t(std::bit_width(targets - 1)));
   for (std::uint32_t low_bits = 1; low_bits <= most; ++low_bits) {
-    if (detail::RowBytes(runs, targets, low_bits, edge_bits) <=
-        detail::RowBytes(runs, targets, best, edge_bits)) {
-      best = low_bits;
-    }
+    const std::size_t bytes = detail::RowBytes(runs, targets, low_bits, edge_bits);
+    if (bytes <= best_bytes) best = low_bits, best_bytes = bytes;
   }
   return best;
 }
@@ -85,9 +84,10 @@ PackedRows PackRows(const FirstMoveTable& table) {
   for (std::uint32_t s = 0; s < targets; ++s) {
     const std::size_t start = packed.bytes.size();
     const std::uint32_t first = table.row_offsets[s], count = table.row_offsets[s + 1] - first;
-    if (count == 0 || count > 0xFFFFu)
+    if (count == 0 || count > 0xFFFFu) {
       throw Error("paths: first-move row " + std::to_string(s) + " has " + std::to_string(count) +
                   " runs");
+    }
     const std::uint32_t low_bits = RowLowBits(count, targets, edge_bits);
     const std::size_t size = detail::RowBytes(count, targets, low_bits, edge_bits);
     if (start + size > 0xFFFFFFFFu - detail::kRowPaddingBytes) {
@@ -106,12 +106,12 @@ PackedRows PackRows(const FirstMoveTable& table) {
       const std::uint32_t edge = RunEdge(run) == kNoMove ? none : RunEdge(run);
       const std::uint64_t one = (position >> low_bits) + std::uint64_t(r);
       upper[one / 8] |= std::uint8_t(1u << (one % 8));
-      const std::uint64_t field =
-          (std::uint64_t(edge) << low_bits | (position & ((1u << low_bits) - 1u)));
-      for (std::uint32_t b = 0; b < field_bits; ++b) {
-        const std::uint64_t at = std::uint64_t(r) * field_bits + b;
-        if (field >> b & 1u) fields[at / 8] |= std::uint8_t(1u << (at % 8));
-      }
+      // The field's bits ORed in byte by byte (the row starts zeroed; fields do not overlap).
+      const std::uint64_t at = std::uint64_t(r) * field_bits;
+      std::uint64_t bits = (std::uint64_t(edge) << low_bits | (position & ((1u << low_bits) - 1u)))
+                           << (at % 8);
+      for (std::uint8_t* byte = fields + at / 8; bits != 0; bits >>= 8)
+        *byte++ |= std::uint8_t(bits);
     }
     packed.starts.push_back(std::uint32_t(start + size));
   }
