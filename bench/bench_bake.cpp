@@ -13,7 +13,7 @@
 
 #include "bench_main.h"
 #include "ctex/bake/bake.h"
-#include "ctex/bake/synth.h"
+#include "ctex/bake/tools/synth.h"
 
 namespace ctex::bake {
 namespace {
@@ -42,11 +42,9 @@ void BM_WholeBake(benchmark::State& state) {
   const std::string& folder = Folder();
   std::size_t bytes = 0;
   for (auto _ : state) {
-    BakeOptions options;
-    const FrameSet set = LoadFrameSet(DiscoverClips({folder}), options.load);
-    const Eigen::MatrixXf d = ComputeDistances(set, options.distance);
-    const AssetContents asset = BakeAsset(set, d, options);
-    bytes = BuildAssetBytes(asset).size();
+    BakeInputs inputs;
+    inputs.paths = {folder};
+    bytes = Bake(inputs, BakeOptions{}).bytes.size();
   }
   state.counters["frames"] = FrameCount();
   state.counters["asset_MB"] = double(bytes) / 1e6;
@@ -58,10 +56,10 @@ void BM_SecondHalfStages(benchmark::State& state) {
   const Eigen::MatrixXf d = ComputeDistances(set, options.distance);
   std::vector<StageTiming> last;
   for (auto _ : state) {
-    BakeReport report;
-    const AssetContents asset = BakeAsset(set, d, options, nullptr, &report);
+    TimingRecorder recorder;
+    const AssetContents asset = BakeFromDistances(set, d, options, &recorder);
     benchmark::DoNotOptimize(asset.first_moves.runs.data());
-    last = report.timings;
+    last = recorder.timings();
   }
   for (const StageTiming& t : last) state.counters[t.name + "_s"] = t.seconds;
 }

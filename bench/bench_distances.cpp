@@ -16,7 +16,7 @@
 #include "bench_main.h"
 #include "ctex/bake/distances.h"
 #include "ctex/bake/frameset.h"
-#include "ctex/bake/synth.h"
+#include "ctex/bake/tools/synth.h"
 
 namespace ctex::bake {
 namespace {
@@ -56,10 +56,10 @@ void BM_LoadAndRegister(benchmark::State& state) {
   const Data& data = Shared();
   std::map<std::string, double> stage_seconds;  // load, register, duplicates
   for (auto _ : state) {
-    std::vector<StageTiming> timings;
-    FrameSet set = LoadFrameSet(DiscoverClips({data.folder}), LoadOptions{}, nullptr, &timings);
+    TimingRecorder recorder;
+    FrameSet set = LoadFrameSet(DiscoverClips({data.folder}), LoadOptions{}, &recorder);
     benchmark::DoNotOptimize(set.ink.data());
-    for (const StageTiming& t : timings) stage_seconds[t.name] += t.seconds;
+    for (const StageTiming& t : recorder.timings()) stage_seconds[t.name] += t.seconds;
   }
   state.counters["frames"] = data.set.FrameCount();
   for (const auto& [name, seconds] : stage_seconds) {
@@ -83,14 +83,14 @@ void BM_HausdorffStages(benchmark::State& state) {
   const Data& data = Shared();
   double edges_seconds = 0, product_seconds = 0;
   for (auto _ : state) {
-    std::vector<StageTiming> timings;
-    EdgeFeatures features = ComputeEdgeFeatures(data.set, CannyOptions{}, true, nullptr, &timings);
-    StageTimer product(nullptr, "product", 0, &timings);
+    TimingRecorder recorder;
+    EdgeFeatures features = ComputeEdgeFeatures(data.set, CannyOptions{}, true, &recorder);
+    StageTimer product(&recorder, "product", 0);
     Eigen::MatrixXf h = DirectedMeanDistances(features);
     product.Finish();
     benchmark::DoNotOptimize(h.data());
-    edges_seconds += timings[0].seconds + timings[1].seconds;
-    product_seconds += timings[2].seconds;
+    edges_seconds += recorder.Seconds("edges") + recorder.Seconds("distance transforms");
+    product_seconds += recorder.Seconds("product");
     std::size_t edge_pixels = 0;
     for (const auto& e : features.edges) edge_pixels += e.size();
     state.counters["edge_density"] =

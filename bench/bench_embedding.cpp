@@ -18,6 +18,8 @@
 #include <Eigen/Dense>
 
 #include "ctex/bake/embedding.h"
+#include "ctex/bake/graph.h"
+#include "ctex/bake/path_tables.h"
 
 namespace {
 

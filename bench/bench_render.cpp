@@ -12,7 +12,9 @@
 #include <memory>
 
 #include "bench_main.h"
-#include "ctex/bake/render.h"
+#include "ctex/bake/tools/gltf_pose.h"
+#include "ctex/bake/tools/rasterise.h"
+#include "ctex/bake/tools/render.h"
 
 namespace ctex::bake {
 namespace {

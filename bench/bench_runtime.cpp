@@ -26,7 +26,7 @@
 
 #include "ctex/asset.h"
 #include "ctex/bake/asset.h"
-#include "ctex/bake/paths.h"
+#include "ctex/bake/path_tables.h"
 #include "ctex/path.h"
 #include "ctex/player.h"
 #include "ctex/resequence.h"
@@ -122,7 +122,7 @@ std::string MakeAssetBytes() {
   graph.is_temporal = a.temporal;
   const ctex::bake::PathOptions options;
   ctex::bake::PathTables tables =
-      ctex::bake::ComputePathTables(graph, a.embedding_weight, nullptr, nullptr, options);
+      ctex::bake::ComputePathTables(graph, a.embedding_weight, nullptr, options);
   a.first_moves = std::move(tables.moves);
   a.path_slack = options.slack;
   a.max_path_frames = tables.max_path_frames;

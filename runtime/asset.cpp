@@ -59,8 +59,8 @@ bool SizeIs(const flatbuffers::Vector<T>* v, std::size_t n) {
   return v != nullptr && v->size() == n;
 }
 
-// All first moves: each points to a neighbour of its source (or is the unreachable sentinel, the
-// source itself), and every walk ends at its target within max_path_frames.
+// All first moves: every walk ends at its target within max_path_frames. Each move is already a
+// neighbour of its source or the unreachable sentinel, the source itself (VerifyRows).
 Status VerifyFirstMoves(const Asset& asset) {
   const int n = asset.FrameCount();
   const int max_frames = asset.MaxPathFrames();
@@ -84,11 +84,6 @@ Status VerifyFirstMoves(const Asset& asset) {
           reached = kUnreachable;
           depth[cur] = kUnreachable;
           break;
-        }
-        // Format 2 moves were all checked to be edges already (VerifyRuns).
-        if (next < 0 || next >= n ||
-            (!asset.FirstMovesChecked() && asset.EdgeIndex(cur, next) < 0)) {
-          return Corrupt("paths.first_move: a first move is not a neighbour of its frame");
         }
         depth[cur] = kOnStack;
         stack[top++] = cur;
@@ -118,29 +113,7 @@ Status VerifyFirstMoves(const Asset& asset) {
   return Status();
 }
 
-// One row of `count` runs of `Width` bytes: ascending from position 0, positions below n, edges
-// below `degree` or all ones. The message of the first problem, or null.
-template <int Width>
-const char* CheckRow(const std::uint8_t* row, std::uint32_t count, std::uint32_t n,
-                     std::uint32_t edge_bits, std::uint32_t degree) {
-  const std::uint32_t mask = (1u << edge_bits) - 1u;
-  std::uint32_t previous = 0;
-  for (std::uint32_t r = 0; r < count; ++r) {
-    const std::uint32_t run = detail::LoadRun<Width>(row, r);
-    const std::uint32_t position = run >> edge_bits, edge = run & mask;
-    if (r == 0 ? position != 0 : position <= previous) {
-      return "paths.runs: a row does not ascend from position 0";
-    }
-    if (position >= n) return "paths.runs: a run starts past the last target";
-    if (edge >= degree && edge != mask) {
-      return "paths.runs: a first move is not an edge of its frame";
-    }
-    previous = position;
-  }
-  return nullptr;
-}
-
-// Formats 2 and 3: edge_bits in [1, 16], step_slack finite and >= 0, target_rank a permutation.
+// edge_bits in [1, 16], step_slack finite and >= 0, target_rank a permutation.
 Status VerifyRankAndFields(const Asset& asset, const fbs::PathTables* paths) {
   const std::uint32_t n = std::uint32_t(asset.FrameCount());
   const std::uint16_t* rank = paths->target_rank()->data();
@@ -162,7 +135,7 @@ Status VerifyRankAndFields(const Asset& asset, const fbs::PathTables* paths) {
   return Status();
 }
 
-// Format 3: the rank and fields as above, row_starts spanning the rows (and their padding), and
+// The rank and fields as above, row_starts spanning the rows (and their padding), and
 // every row well-formed (first_move_rows.h's DecodeRow) with each run naming an edge of its
 // source or no move. After this every FirstMove is a neighbour or the source itself. Counts the
 // runs into *run_count.
@@ -201,43 +174,6 @@ Status VerifyRows(const Asset& asset, const fbs::PathTables* paths, std::size_t*
   return Status();
 }
 
-// Format 2: the rank and fields as above, and every row a non-empty run list from position 0,
-// strictly ascending, each run naming an edge of its source (or no move). After this every
-// FirstMove is a neighbour or the source itself, whatever the bytes were.
-Status VerifyRuns(const Asset& asset, const fbs::PathTables* paths) {
-  if (Status s = VerifyRankAndFields(asset, paths); !s.IsOk()) return s;
-  const std::uint32_t n = std::uint32_t(asset.FrameCount());
-  const std::uint32_t* row_offsets = paths->row_offsets()->data();
-  const std::uint8_t* runs = paths->runs()->data();
-  const std::uint32_t width = paths->run_bytes(), edge_bits = paths->edge_bits();
-  if (width < 2 || width > 4) return Corrupt("paths.run_bytes: not 2, 3 or 4");
-  if (std::uint64_t(n - 1) << edge_bits >> (8 * width) != 0) {
-    return Corrupt("paths.edge_bits: positions do not fit run_bytes");
-  }
-  if (paths->runs()->size() % width != 0) return Corrupt("paths.runs: not whole runs");
-  const std::uint32_t run_count = paths->runs()->size() / width;
-  const std::uint32_t mask = (1u << edge_bits) - 1u;
-  if (row_offsets[0] != 0 || row_offsets[n] != run_count) {
-    return Corrupt("paths.row_offsets: do not span the runs");
-  }
-  for (std::uint32_t s = 0; s < n; ++s) {
-    const std::uint32_t begin = row_offsets[s], end = row_offsets[s + 1];
-    if (begin >= end || end > run_count) {
-      return Corrupt("paths.row_offsets: a row is empty or out of order");
-    }
-    const std::uint32_t degree = std::uint32_t(asset.Neighbours(int(s)).size());
-    // Edges 0..degree-1 must all differ from the all-ones "no move".
-    if (degree > mask) return Corrupt("paths.edge_bits: too narrow for a frame's edges");
-    const std::uint8_t* row = runs + std::size_t(begin) * width;
-    const std::uint32_t count = end - begin;
-    const char* problem = width == 2   ? CheckRow<2>(row, count, n, edge_bits, degree)
-                          : width == 3 ? CheckRow<3>(row, count, n, edge_bits, degree)
-                                       : CheckRow<4>(row, count, n, edge_bits, degree);
-    if (problem) return Corrupt(problem);
-  }
-  return Status();
-}
-
 }  // namespace
 
 const char* StatusCodeName(StatusCode code) {
@@ -264,6 +200,8 @@ const char* StatusCodeName(StatusCode code) {
       return "out of memory";
     case StatusCode::kNotReady:
       return "not ready";
+    case StatusCode::kOlderFormat:
+      return "older asset format";
   }
   return "unknown status";
 }
@@ -296,12 +234,19 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   }
   std::uint32_t version = 0;
   if (Status s = ReadFormatVersion(data, size, &version); !s.IsOk()) return s;
-  static_assert(kFormatVersion == 3, "the message below names the version");
+  static_assert(kFormatVersion == 3, "the messages below name the version");
   if (version > kFormatVersion) {
     return Status(StatusCode::kNewerFormat,
                   "asset format is newer than this runtime reads (version 3); update the runtime");
   }
   if (version == 0) return Corrupt("format_version is 0 or missing");
+  // Older formats are not read here (one layout to verify and look up); the baker still reads
+  // them, so the message names the command that rewrites them.
+  if (version < kFormatVersion) {
+    return Status(StatusCode::kOlderFormat,
+                  "asset format is older than this runtime reads (version 3); rewrite it with "
+                  "`ctex-bake upgrade old.ctex -o new.ctex`");
+  }
   {
     flatbuffers::Verifier verifier(data, size);
     if (!fbs::VerifyAssetBuffer(verifier)) {
@@ -371,19 +316,9 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
 
   // Paths and thresholds.
   const fbs::PathTables* paths = root->paths();
-  if (version == 1) {
-    if (!SizeIs(paths->first_move(), n * n)) return Corrupt("paths.first_move: size is not N x N");
-  } else if (!SizeIs(paths->target_rank(), n)) {
-    return Corrupt("paths.target_rank: size is not N");
-  } else if (version == 2) {
-    if (!SizeIs(paths->row_offsets(), n + 1)) {
-      return Corrupt("paths.row_offsets: size is not N + 1");
-    }
-    if (!paths->runs()) return Corrupt("paths.runs: missing");
-  } else {
-    if (!SizeIs(paths->row_starts(), n + 1)) return Corrupt("paths.row_starts: size is not N + 1");
-    if (!paths->rows()) return Corrupt("paths.rows: missing");
-  }
+  if (!SizeIs(paths->target_rank(), n)) return Corrupt("paths.target_rank: size is not N");
+  if (!SizeIs(paths->row_starts(), n + 1)) return Corrupt("paths.row_starts: size is not N + 1");
+  if (!paths->rows()) return Corrupt("paths.rows: missing");
   if (paths->max_path_frames() < 1 || paths->max_path_frames() > n) {
     return Corrupt("paths.max_path_frames: outside [1, N]");
   }
@@ -413,28 +348,14 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   view.offsets_ = offsets->data();
   view.neighbours_ = neighbours->data();
   view.costs_ = graph->transition_cost()->data();
-  if (version == 1) {
-    view.first_move_ = paths->first_move()->data();
-    view.first_move_bytes_ = n * n * sizeof(std::uint16_t);
-  } else {
-    view.target_rank_ = paths->target_rank()->data();
-    view.edge_bits_ = paths->edge_bits();
-    view.edge_mask_ = (1u << std::min<std::uint32_t>(view.edge_bits_, 16)) - 1u;
-    view.step_slack_ = paths->step_slack();
-    if (version == 2) {
-      view.row_offsets_ = paths->row_offsets()->data();
-      view.runs_ = paths->runs()->data();
-      view.run_bytes_ = paths->run_bytes();
-      view.run_count_ = view.run_bytes_ ? paths->runs()->size() / view.run_bytes_ : 0;
-      view.first_move_bytes_ =
-          n * sizeof(std::uint16_t) + (n + 1) * sizeof(std::uint32_t) + paths->runs()->size();
-    } else {
-      // rows_ stays null until the rows are checked: FirstMove reads them only then.
-      view.row_starts_ = paths->row_starts()->data();
-      view.first_move_bytes_ =
-          n * sizeof(std::uint16_t) + (n + 1) * sizeof(std::uint32_t) + paths->rows()->size();
-    }
-  }
+  view.target_rank_ = paths->target_rank()->data();
+  view.edge_bits_ = paths->edge_bits();
+  view.edge_mask_ = (1u << std::min<std::uint32_t>(view.edge_bits_, 16)) - 1u;
+  view.step_slack_ = paths->step_slack();
+  // rows_ stays null until the rows are checked: FirstMove may read them only then.
+  view.row_starts_ = paths->row_starts()->data();
+  view.first_move_bytes_ =
+      n * sizeof(std::uint16_t) + (n + 1) * sizeof(std::uint32_t) + paths->rows()->size();
   view.coordinates_ = embedding->coordinates() && embedding->coordinates()->size() != 0
                           ? embedding->coordinates()->data()
                           : nullptr;
@@ -477,21 +398,10 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
     }
   }
   if (upward != downward) return Corrupt("graph: an edge is not stored in both directions");
-  if (version == 1) {
-    for (int t = 0; t < int(n); ++t) {
-      if (view.FirstMove(t, t) != t) return Corrupt("paths.first_move: a frame's move to itself");
-    }
-  } else if (version == 2) {
-    if (Status s = VerifyRuns(view, paths); !s.IsOk()) return s;
-    view.first_moves_checked_ = true;
-  } else {
-    if (Status s = VerifyRows(view, paths, &view.run_count_); !s.IsOk()) return s;
-    view.rows_ = paths->rows()->data();
-    view.first_moves_checked_ = true;
-  }
+  if (Status s = VerifyRows(view, paths, &view.run_count_); !s.IsOk()) return s;
+  view.rows_ = paths->rows()->data();
   if (verification == Verification::kFull) {
     if (Status s = VerifyFirstMoves(view); !s.IsOk()) return s;
-    view.first_moves_checked_ = true;
   }
   *this = view;
   return Status();

@@ -29,7 +29,8 @@ using ctex::StatusCode;
 
 static_assert(int(StatusCode::kOk) == CTEX_OK && int(StatusCode::kNotReady) == CTEX_NOT_READY &&
               int(StatusCode::kCorrupt) == CTEX_CORRUPT &&
-              int(StatusCode::kNewerFormat) == CTEX_NEWER_FORMAT);
+              int(StatusCode::kNewerFormat) == CTEX_NEWER_FORMAT &&
+              int(StatusCode::kOlderFormat) == CTEX_OLDER_FORMAT);
 static_assert(int(ctex::TransitionQuality::kAbrupt) == CTEX_QUALITY_ABRUPT);
 static_assert(int(ctex::PlayerEventType::kArrived) == CTEX_EVENT_ARRIVED);
 static_assert(int(ctex::ArrivalMode::kPlayOn) == CTEX_ARRIVAL_PLAY_ON);
@@ -86,7 +87,7 @@ void Trampoline(const ctex::PlayerEvent& event, void* user) {
 extern "C" {
 
 const char* ctex_status_name(ctex_status status) {
-  if (int(status) < 0 || int(status) > CTEX_NOT_READY) return "unknown status";
+  if (int(status) < 0 || int(status) > CTEX_OLDER_FORMAT) return "unknown status";
   return ctex::StatusCodeName(StatusCode(int(status)));
 }
 

@@ -14,7 +14,6 @@ constexpr int kMaxFrames = 1 << 30;  // longest path FindPathThrough reports
 // `from` and is written too). `*length` counts frames written or not (full path length).
 Status Walk(const Asset& asset, int from, int to, std::span<int> path, std::size_t start,
             std::size_t* length) {
-  const int n = asset.FrameCount();
   const std::size_t limit = std::size_t(asset.MaxPathFrames());
   std::size_t frames = 1;
   if (start < path.size()) path[start] = from;
@@ -22,12 +21,7 @@ Status Walk(const Asset& asset, int from, int to, std::span<int> path, std::size
   while (cur != to) {
     const int next = asset.FirstMove(cur, to);
     if (next == cur) return Status(StatusCode::kUnreachable, "no path between the two frames");
-    if (next < 0 || next >= n) {
-      return Status(StatusCode::kCorrupt, "corrupt asset: a first move is out of range");
-    }
-    if (!asset.FirstMovesChecked() && asset.EdgeIndex(cur, next) < 0) {
-      return Status(StatusCode::kCorrupt, "corrupt asset: a first move is not a neighbour");
-    }
+    // Open checked every row: `next` is a neighbour of `cur`. Only a cycle is left to stop.
     if (++frames > limit) {
       return Status(StatusCode::kCorrupt,
                     "corrupt asset: a first-move walk exceeds max_path_frames (a cycle?)");

@@ -22,12 +22,12 @@ endfunction()
 # Runtime tests also link the baker (when built) so they can bake fixture assets with
 # ctex::bake::BuildAssetBytes, and the generated schema to craft malformed ones.
 if(CTEX_BUILD_BAKER)
-  ctex_add_tests(runtime "ctex_runtime;ctex_bake;ctex_schema")
+  ctex_add_tests(runtime "ctex_runtime;ctex_bake_tools;ctex_schema")
 else()
   ctex_add_tests(runtime "ctex_runtime;ctex_schema")
 endif()
 if(CTEX_BUILD_BAKER)
-  ctex_add_tests(baker ctex_bake)
+  ctex_add_tests(baker ctex_bake_tools)
 endif()
 
 # Runtime: the C API exercised from C (tests/runtime/c_api_test.c) on a small asset that

@@ -1,49 +1,28 @@
 // SPDX-License-Identifier: MIT
 #include "render_command.h"
 
-#include <omp.h>
-#include <unistd.h>
-
-#include <atomic>
+#include <algorithm>
 #include <cstdio>
-#include <filesystem>
+#include <cstdlib>
 
+#include "command.h"
 #include "ctex/bake/error.h"
+#include "options.h"
+#include "terminal_progress.h"
 
 namespace ctex::bake::cli {
-namespace {
 
-namespace fs = std::filesystem;
-
-// Stage timings on stderr at the end, unless quiet; notes as they come.
-class RenderProgress : public ProgressSink {
- public:
-  explicit RenderProgress(bool quiet) : quiet_(quiet) {}
-  void EndStage(const std::string& name, double seconds) override {
-    timings_.push_back({name, seconds});
-  }
-  void Note(const std::string& text) override {
-    if (!quiet_) std::fprintf(stderr, "note: %s\n", text.c_str());
-  }
-  void Print() const {
-    if (quiet_) return;
-    for (const StageTiming& t : timings_) {
-      std::fprintf(stderr, "  %-22s %8.3f s\n", t.name.c_str(), t.seconds);
-    }
-  }
-
- private:
-  bool quiet_;
-  std::vector<StageTiming> timings_;
-};
-
-}  // namespace
-
-const char kRenderUsage[] =
-    "  render MODEL.glb -o FRAMES_DIR [--anim NAME ...] [--fps 24] [--size 256|WxH]\n"
-    "       [--view front|side|three-quarter|yaw=DEG] [--elevation 10] [--background #ffffff]\n"
-    "       [--transparent] [--supersample 3] [--bands 3] [--outline 1.5]\n"
-    "      toon-rendered frames of a glTF character, one clip folder per animation\n";
+const char kRenderOptionsUsage[] =
+    "render options (render, and bake of a .glb or .gltf input):\n"
+    "  --anim NAME          an animation to render; repeat for more (default: all)\n"
+    "  --size N|WxH         frame size in pixels, [16, 4096] (default 256)\n"
+    "  --view V             front, side, three-quarter or yaw=DEG (default three-quarter)\n"
+    "  --elevation DEG      camera elevation, [-89, 89] (default 10)\n"
+    "  --background #rrggbb flat background colour (default #ffffff)\n"
+    "  --transparent        transparent background instead (frames segmented by alpha)\n"
+    "  --supersample N      samples per pixel side, [1, 8] (default 3)\n"
+    "  --bands N            toon shading bands, 2 or 3 (default 3)\n"
+    "  --outline PX         outline width in pixels, [0, 8] (default 1.5)\n";
 
 RenderOptions ParseRenderOptions(Args& args, bool with_fps) {
   const std::string& command = args.command();
@@ -68,12 +47,20 @@ RenderOptions ParseRenderOptions(Args& args, bool with_fps) {
       throw UsageError(command + ": --size " + *v + ": each side must be in [16, 4096] pixels");
     }
   }
-  try {
-    if (auto v = args.String("--view")) ParseView(*v, &options);
-    if (auto v = args.String("--background")) options.background = ParseColour(*v);
-  } catch (const Error& e) {
-    // The parsers' messages name the option; here they are usage mistakes.
-    throw UsageError(command + std::string(e.what()).substr(std::string("render").size()));
+  // The parsers' messages quote the text; here they are usage mistakes of one option.
+  if (auto v = args.String("--view")) {
+    try {
+      ParseView(*v, &options);
+    } catch (const Error& e) {
+      throw UsageError(command + ": --" + e.what());
+    }
+  }
+  if (auto v = args.String("--background")) {
+    try {
+      options.background = ParseColour(*v);
+    } catch (const Error& e) {
+      throw UsageError(command + ": --background: " + e.what());
+    }
   }
   if (auto v = args.Float("--elevation", -89.0f, 89.0f)) options.elevation_degrees = *v;
   options.transparent = args.Flag("--transparent");
@@ -83,17 +70,19 @@ RenderOptions ParseRenderOptions(Args& args, bool with_fps) {
   return options;
 }
 
+namespace {
+
 int RunRender(Args& args) {
   const RenderOptions options = ParseRenderOptions(args, true);
   const auto output = args.String("-o");
   const bool quiet = args.Flag("--quiet");
-  if (auto threads = args.Int("--threads", 1, 256)) omp_set_num_threads(*threads);
+  ApplyThreadsOption(args);
   const std::vector<std::string> positional = args.Finish(1, 1, "render MODEL.glb -o FRAMES_DIR");
   if (!output) throw UsageError("render: -o FRAMES_DIR is required");
   if (!IsModelFile(positional[0])) {
     throw UsageError("render: " + positional[0] + " is not a .glb or .gltf file");
   }
-  RenderProgress progress(quiet);
+  TerminalProgress progress(quiet);
   const std::vector<ClipFolder> clips =
       RenderModelToFolder(positional[0], *output, options, &progress);
   int frames = 0;
@@ -103,45 +92,17 @@ int RunRender(Args& args) {
   }
   std::printf("rendered %d frames in %zu clips (%dx%d, %g fps) to %s\n", frames, clips.size(),
               options.width, options.height, options.fps, output->c_str());
-  progress.Print();
+  progress.PrintTimings();
   return 0;
 }
 
-ModelInputs::ModelInputs(const std::vector<std::string>& inputs, const RenderOptions& options,
-                         ProgressSink* progress) {
-  static std::atomic<int> counter{0};
-  for (std::size_t i = 0; i < inputs.size(); ++i) {
-    if (!IsModelFile(inputs[i])) {
-      inputs_.push_back(inputs[i]);
-      continue;
-    }
-    if (temporary_.empty()) {
-      std::error_code ec;
-      const fs::path base = fs::temp_directory_path(ec);
-      if (ec) throw Error("render: no temporary folder: " + ec.message());
-      const fs::path dir =
-          base / ("ctex-render-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-      fs::create_directories(dir, ec);
-      if (ec) throw Error(dir.string() + ": cannot create folder: " + ec.message());
-      temporary_ = dir.string();
-    }
-    const fs::path folder =
-        fs::path(temporary_) / (std::to_string(i) + "_" + fs::path(inputs[i]).stem().string());
-    try {
-      RenderModelToFolder(inputs[i], folder.string(), options, progress);
-    } catch (...) {
-      std::error_code ec;
-      fs::remove_all(temporary_, ec);
-      throw;
-    }
-    inputs_.push_back(folder.string());
-  }
-}
+}  // namespace
 
-ModelInputs::~ModelInputs() {
-  if (temporary_.empty()) return;
-  std::error_code ec;
-  fs::remove_all(temporary_, ec);
-}
+const Command kRenderCommand = {
+    "render",
+    "  render MODEL.glb -o FRAMES_DIR [--fps 24] [render options]\n"
+    "      toon-render a glTF character, one clip folder per animation (bake takes MODEL.glb\n"
+    "      too)\n",
+    RunRender};
 
 }  // namespace ctex::bake::cli

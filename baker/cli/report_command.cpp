@@ -1,8 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report_command.h"
-
-#include <omp.h>
-
+// `ctex-bake report` and `ctex-bake render-path`: the pictures of a baked asset (docs/VIEWER.md).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,53 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "command.h"
 #include "ctex/bake/error.h"
-#include "ctex/bake/report.h"
+#include "ctex/bake/tools/render_path.h"
+#include "ctex/bake/tools/report.h"
+#include "options.h"
 
 namespace ctex::bake::cli {
 namespace fs = std::filesystem;
 
-const char kReportUsage[] =
-    "  report sprite.ctex -o DIR [--path A,B,...] [--distances D.npy | --no-heat-map]\n"
-    "         [--frames-root DIR]\n"
-    "      the paper's pictures of an asset and an index.html: distance heat map (recomputed\n"
-    "      from the source frames unless --distances), residual variance, 2D embedding with\n"
-    "      its graph, and with --path a filmstrip of the path with its transition costs\n"
-    "  render-path sprite.ctex A B [C ...] -o out.gif | -o DIR/ [--fps F] [--no-fill]\n"
-    "         [--fill-window N] [--no-velocity] [--no-scale] [--margin PX]\n"
-    "         [--background #rrggbb] [--frames-root DIR] [--list]\n"
-    "      the re-sequenced animation through keyframes as a game draws it (offsets and\n"
-    "      scale applied, on the source background): an animated GIF or PNG frames\n";
-
 namespace {
-
-// A frame given as an index or as clip:index (index within the clip, 0-based).
-int ParseFrame(const std::string& command, const std::string& text, const AssetContents& a) {
-  const std::size_t colon = text.rfind(':');
-  char* end = nullptr;
-  if (colon == std::string::npos) {
-    const long index = std::strtol(text.c_str(), &end, 10);
-    if (text.empty() || *end != '\0' || index < 0 || index >= long(a.frames.size())) {
-      throw UsageError(command + ": frame '" + text + "' is not an index in [0, " +
-                       std::to_string(a.frames.size() - 1) + "] or clip:index");
-    }
-    return int(index);
-  }
-  const std::string clip = text.substr(0, colon), rest = text.substr(colon + 1);
-  const long index = std::strtol(rest.c_str(), &end, 10);
-  for (const ClipInfo& c : a.clips) {
-    if (c.name != clip) continue;
-    if (rest.empty() || *end != '\0' || index < 0 || index >= c.frame_count) {
-      throw UsageError(command + ": frame '" + text + "': clip " + clip + " has frames 0.." +
-                       std::to_string(c.frame_count - 1));
-    }
-    return c.first_frame + int(index);
-  }
-  std::string names;
-  for (const ClipInfo& c : a.clips) names += (names.empty() ? "" : ", ") + c.name;
-  throw UsageError(command + ": frame '" + text + "': no clip named " + clip + " (clips: " + names +
-                   ")");
-}
 
 std::vector<std::string> SplitCommas(const std::string& text) {
   std::vector<std::string> parts;
@@ -95,8 +55,6 @@ void RequireWritableFolder(const std::string& dir) {
   fs::remove(probe, ec);
 }
 
-}  // namespace
-
 int RunReport(Args& args) {
   ReportOptions options;
   const auto output = args.String("-o");
@@ -105,7 +63,7 @@ int RunReport(Args& args) {
   options.skip_heat_map = args.Flag("--no-heat-map");
   if (auto v = args.String("--frames-root")) options.frames_root = *v;
   const bool quiet = args.Flag("--quiet");
-  if (auto threads = args.Int("--threads", 1, 256)) omp_set_num_threads(*threads);
+  ApplyThreadsOption(args);
   const std::vector<std::string> positional =
       args.Finish(1, 1, "report sprite.ctex -o DIR [--path A,B,...]");
   if (!output) throw UsageError("report: -o DIR is required");
@@ -115,7 +73,7 @@ int RunReport(Args& args) {
   const AssetContents a = ReadAsset(positional[0]);
   if (path) {
     for (const std::string& key : SplitCommas(*path)) {
-      options.keyframes.push_back(ParseFrame("report", key, a));
+      options.keyframes.push_back(ParseFrameArgument("report", key, a));
     }
     if (options.keyframes.size() < 2) {
       throw UsageError("report: --path needs at least two frames, as A,B[,C...]");
@@ -162,7 +120,7 @@ int RunRenderPath(Args& args) {
   const AssetContents& a = asset->contents;
   std::vector<int> keys;
   for (std::size_t i = 1; i < positional.size(); ++i) {
-    keys.push_back(ParseFrame("render-path", positional[i], a));
+    keys.push_back(ParseFrameArgument("render-path", positional[i], a));
   }
   RequireWritableFolder(to_folder ? *output : fs::absolute(*output).parent_path().string());
   const std::vector<int> path = PathThrough(asset->view(), keys);
@@ -201,5 +159,25 @@ int RunRenderPath(Args& args) {
       output->c_str(), path.size(), filled, jumps);
   return 0;
 }
+
+}  // namespace
+
+const Command kReportCommand = {
+    "report",
+    "  report sprite.ctex -o DIR [--path A,B,...] [--distances D.npy | --no-heat-map]\n"
+    "         [--frames-root DIR]\n"
+    "      the paper's pictures of an asset and an index.html: distance heat map (recomputed\n"
+    "      from the source frames unless --distances), residual variance, 2D embedding with\n"
+    "      its graph, and with --path a filmstrip of the path with its transition costs\n",
+    RunReport};
+
+const Command kRenderPathCommand = {
+    "render-path",
+    "  render-path sprite.ctex A B [C ...] -o out.gif | -o DIR/ [--fps F] [--no-fill]\n"
+    "         [--fill-window N] [--no-velocity] [--no-scale] [--margin PX]\n"
+    "         [--background #rrggbb] [--frames-root DIR] [--list]\n"
+    "      the re-sequenced animation through keyframes as a game draws it (offsets and\n"
+    "      scale applied, on the source background): an animated GIF or PNG frames\n",
+    RunRenderPath};
 
 }  // namespace ctex::bake::cli

@@ -14,10 +14,11 @@
 
 namespace ctex {
 
-/// The newest .ctex format version this runtime reads (schemas/ctex.fbs, docs/FORMAT.md). Assets
-/// of a newer version are refused with StatusCode::kNewerFormat. Formats 1 (raw N x N first moves)
-/// and 2 (run-length encoded, fixed-width runs) are still read; format 3 codes the runs'
-/// positions Elias-Fano style (ctex/first_move_rows.h).
+/// The .ctex format version: the only one this runtime reads and the one ctex-bake writes
+/// (schemas/ctex.fbs, docs/FORMAT.md). Format 3 codes the first-move rows' run positions
+/// Elias-Fano style (ctex/first_move_rows.h). Assets of a newer version are refused with
+/// StatusCode::kNewerFormat, of an older one (1: raw N x N first moves, 2: fixed-width runs) with
+/// StatusCode::kOlderFormat: `ctex-bake upgrade` rewrites those.
 inline constexpr std::uint32_t kFormatVersion = 3;
 
 /// How much Asset::Open checks. Both levels make every later query memory-safe and bounded; they
@@ -25,14 +26,11 @@ inline constexpr std::uint32_t kFormatVersion = 3;
 enum class Verification : std::uint8_t {
   /// Identifier, version, FlatBuffers verifier and every semantic check linear in the asset's size:
   /// indices in range, CSR consistent and symmetric, clips contiguous, finite measures, table
-  /// sizes. For formats 2 and 3 that includes every run of the compressed first moves (each
-  /// names an edge of its source: O(N + E + runs)). A format 1 table is N x N and is instead
-  /// checked as it is walked: each step of FindPath checks range and neighbourhood. Walks are
-  /// always bounded by max_path_frames.
+  /// sizes, and every row of the compressed first moves (each run names an edge of its source:
+  /// O(N + E + runs)). Walks are bounded by max_path_frames.
   kStructure,
-  /// kStructure plus every one of the N x N first moves walked: each points to a neighbour of its
-  /// source, and every walk reaches its target within max_path_frames (no cycles, no dead ends).
-  /// O(N^2 log runs) time, O(N) scratch.
+  /// kStructure plus every one of the N x N first moves walked: every walk reaches its target
+  /// within max_path_frames (no cycles, no dead ends). O(N^2 x lookup) time, O(N) scratch.
   kFull,
 };
 
@@ -101,19 +99,6 @@ struct FrameRecord {
   PixelBox bounds;            ///< bounding box of the mask
 };
 
-namespace detail {
-/// Run `index` of a format-2 first-move row of `Width`-byte little-endian runs (Asset::Open's
-/// checks and Asset::FirstMove's search both read them so).
-template <int Width>
-inline std::uint32_t LoadRun(const std::uint8_t* row, std::uint32_t index) {
-  const std::uint8_t* p = row + std::size_t(index) * Width;
-  std::uint32_t value = std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8;
-  if constexpr (Width >= 3) value |= std::uint32_t(p[2]) << 16;
-  if constexpr (Width == 4) value |= std::uint32_t(p[3]) << 24;
-  return value;
-}
-}  // namespace detail
-
 /// A read-only, verified view of .ctex bytes. It never copies: the bytes stay owned by the caller
 /// (loaded or memory-mapped by the engine) and must outlive the Asset and everything built on it
 /// (paths, players). Cheap to copy (a handful of pointers). Every const member may be called from
@@ -123,12 +108,12 @@ class Asset {
   Asset() = default;
 
   /// Opens `bytes` (the whole .ctex file) after checking, in order: size and 4-byte alignment of
-  /// `bytes.data()`, the "CTEX" identifier (kNotAsset), the format version (kNewerFormat for a
-  /// version above kFormatVersion, read from the root table alone so it is reported even when the
-  /// rest does not verify), the FlatBuffers verifier (kMalformed), then semantic checks at the
-  /// chosen level (kCorrupt). Does not allocate, except O(N) scratch during a kFull check
-  /// (kOutOfMemory if that fails); uses 8 KiB of stack. On failure the Asset is left closed.
-  /// The default level, kStructure, is linear in the asset's size (well under 1 ms for 2000
+  /// `bytes.data()`, the "CTEX" identifier (kNotAsset), the format version (kNewerFormat above
+  /// kFormatVersion, kOlderFormat below it, kCorrupt for 0; read from the root table alone, so it
+  /// is reported even when the rest does not verify), the FlatBuffers verifier (kMalformed), then
+  /// semantic checks at the chosen level (kCorrupt). Does not allocate, except O(N) scratch during
+  /// a kFull check (kOutOfMemory if that fails); uses 8 KiB of stack. On failure the Asset is left
+  /// closed. The default level, kStructure, is linear in the asset's size (well under 1 ms for 2000
   /// frames, see docs/benchmarks.md); kFull walks all N^2 first moves (about 0.1 s for 2000
   /// frames), for tools and pipelines that want every path vouched for at load.
   Status Open(std::span<const std::byte> bytes,
@@ -147,6 +132,7 @@ class Asset {
   int FrameCount() const { return frame_count_; }
   int ClipCount() const { return clip_count_; }
   int SourceFileCount() const { return source_file_count_; }
+  /// kFormatVersion when open (no other version opens), 0 when closed.
   std::uint32_t FormatVersion() const { return format_version_; }
   /// "ctex-bake <version>" or whatever wrote the asset; may be empty.
   std::string_view Generator() const;
@@ -182,51 +168,27 @@ class Asset {
   /// The transition cost of the edge from `from` to `to`; NaN when they are not joined.
   float TransitionCost(int from, int to) const;
   /// The first move: the next frame from `from` toward `to` as baked; `to` when they are equal,
-  /// `from` itself when `to` cannot be reached, -1 when an index is out of range. For format 3
-  /// O(target's bucket / 64 + runs in the bucket) (about 20 ns at 20000 frames), O(log runs of the
-  /// row) for format 2, one load for format 1. Unless FirstMovesChecked(), the result may not be
-  /// a neighbour of `from` (a corrupt table): FindPath checks; callers walking it must too.
+  /// `from` itself when `to` cannot be reached, -1 when an index is out of range. Otherwise always
+  /// a neighbour of `from` (Open checks every row). O(target's bucket / 64 + runs in the bucket),
+  /// about 20 ns at 20000 frames. A walk may still cycle unless the asset was opened at kFull:
+  /// FindPath bounds it; callers walking it themselves must too.
   int FirstMove(int from, int to) const {
     if (from < 0 || from >= frame_count_ || to < 0 || to >= frame_count_) return -1;
-    if (rows_ != nullptr) {
-      if (from == to) return to;
-      const std::uint32_t edge =
-          detail::RowEdge(rows_ + row_starts_[from], frame_count_, edge_bits_, target_rank_[to]);
-      return edge >= edge_mask_ ? from : int(neighbours_[offsets_[from] + edge]);
-    }
-    if (runs_ == nullptr) {
-      return first_move_[std::size_t(to) * std::size_t(frame_count_) + std::size_t(from)];
-    }
     if (from == to) return to;
-    // The last run of row `from` whose position is at or before the target's (a row starts at
-    // position 0, so there is one): branch-free binary search over the packed runs.
-    const std::uint32_t key = std::uint32_t(target_rank_[to]) << edge_bits_ | edge_mask_;
-    const std::uint32_t begin = row_offsets_[from];
-    std::uint32_t length = row_offsets_[from + 1] - begin;
-    std::uint32_t run;
-    switch (run_bytes_) {
-      case 2:
-        run = SearchRow<2>(runs_ + std::size_t(begin) * 2, length, key);
-        break;
-      case 3:
-        run = SearchRow<3>(runs_ + std::size_t(begin) * 3, length, key);
-        break;
-      default:
-        run = SearchRow<4>(runs_ + std::size_t(begin) * 4, length, key);
-        break;
-    }
-    const std::uint32_t edge = run & edge_mask_;
-    return edge == edge_mask_ ? from : int(neighbours_[offsets_[from] + edge]);
+    const std::uint32_t edge =
+        detail::RowEdge(rows_ + row_starts_[from], frame_count_, edge_bits_, target_rank_[to]);
+    return edge >= edge_mask_ ? from : int(neighbours_[offsets_[from] + edge]);
   }
-  /// True when every first move is known to name a neighbour of its frame: always for formats 2
-  /// and 3 (Open checks every run), for format 1 after a kFull verification.
-  bool FirstMovesChecked() const { return first_moves_checked_; }
-  /// Bytes of the first-move tables as stored (ranks, row offsets or starts and the rows for
-  /// formats 2 and 3; the N x N table for format 1), and the number of runs (0 for format 1).
+  /// True when every first move is known to name a neighbour of its frame: for every open asset,
+  /// since Open checks every row at both levels. Kept for callers written when older formats were
+  /// only checked as they were walked.
+  bool FirstMovesChecked() const { return IsOpen(); }
+  /// Bytes of the first-move tables as stored (ranks, row starts and the rows), and the number of
+  /// runs in all rows.
   std::size_t FirstMoveBytes() const { return first_move_bytes_; }
   std::size_t FirstMoveRuns() const { return run_count_; }
   /// The most a walked step may cost above the shortest, in embedding units (0: every walk is a
-  /// shortest path; format 1 is always 0). A walk of h steps costs at most shortest + h x this.
+  /// shortest path). A walk of h steps costs at most shortest + h x this.
   float StepSlack() const { return step_slack_; }
 
   /// The embedding dimension used for paths, and the stored coordinates (N x StoredDimensions(),
@@ -238,18 +200,6 @@ class Asset {
   }
 
  private:
-  // The last run <= key in a row of `length` >= 1 runs whose first is <= key.
-  template <int Width>
-  static std::uint32_t SearchRow(const std::uint8_t* row, std::uint32_t length, std::uint32_t key) {
-    std::uint32_t base = 0;
-    while (length > 1) {
-      const std::uint32_t half = length / 2;
-      base = detail::LoadRun<Width>(row, base + half) <= key ? base + half : base;
-      length -= half;
-    }
-    return detail::LoadRun<Width>(row, base);
-  }
-
   const std::byte* bytes_ = nullptr;
   std::size_t size_ = 0;
   const void* root_ = nullptr;    // ctex::schema::Asset
@@ -257,19 +207,14 @@ class Asset {
   const std::uint32_t* offsets_ = nullptr;
   const std::uint32_t* neighbours_ = nullptr;
   const float* costs_ = nullptr;
-  const std::uint16_t* first_move_ = nullptr;   // format 1
-  const std::uint16_t* target_rank_ = nullptr;  // formats 2 and 3
-  const std::uint32_t* row_offsets_ = nullptr;  // format 2
-  const std::uint8_t* runs_ = nullptr;          // format 2, run_bytes_ each
-  const std::uint32_t* row_starts_ = nullptr;   // format 3
-  const std::uint8_t* rows_ = nullptr;          // format 3
-  std::uint32_t run_bytes_ = 0;
+  const std::uint16_t* target_rank_ = nullptr;
+  const std::uint32_t* row_starts_ = nullptr;
+  const std::uint8_t* rows_ = nullptr;
   std::uint32_t edge_bits_ = 0;
   std::uint32_t edge_mask_ = 0;  // also the "no move" edge
   std::size_t first_move_bytes_ = 0;
   std::size_t run_count_ = 0;
   float step_slack_ = 0.0f;
-  bool first_moves_checked_ = false;
   const float* coordinates_ = nullptr;
   int frame_count_ = 0;
   int clip_count_ = 0;

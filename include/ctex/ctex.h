@@ -33,7 +33,9 @@ typedef enum ctex_status {
   CTEX_CORRUPT = 7,          /* verifies, but its contents are inconsistent */
   CTEX_IO_ERROR = 8,         /* a file could not be opened or mapped */
   CTEX_OUT_OF_MEMORY = 9,    /* an allocation at initialisation failed */
-  CTEX_NOT_READY = 10        /* nothing to work on yet (e.g. GoTo before Play) */
+  CTEX_NOT_READY = 10,       /* nothing to work on yet (e.g. GoTo before Play) */
+  CTEX_OLDER_FORMAT = 11     /* the asset's format is older than this runtime reads: rewrite it
+                                with `ctex-bake upgrade old.ctex -o new.ctex` */
 } ctex_status;
 
 /* A short name for `status`, e.g. "corrupt asset"; static, never null. */
@@ -97,8 +99,8 @@ const char* ctex_asset_source_file(const ctex_asset* asset, int32_t index);
 
 /* The shortest path `from` -> `to` (both included) into `path` (capacity entries), its length in
  * `*count`. CTEX_BUFFER_TOO_SMALL: the first `capacity` frames are written and `*count` is the full
- * length. CTEX_UNREACHABLE, CTEX_CORRUPT (a bad first move or a walk longer than the bound: never
- * a hang), CTEX_INVALID_ARGUMENT: `*count` is 0. */
+ * length. CTEX_UNREACHABLE, CTEX_CORRUPT (a walk longer than the bound, which only a table that
+ * cycles makes: never a hang), CTEX_INVALID_ARGUMENT: `*count` is 0. */
 ctex_status ctex_find_path(const ctex_asset* asset, int32_t from, int32_t to, int32_t* path,
                            size_t capacity, size_t* count);
 /* Entries a ctex_find_path_through buffer needs for `keyframe_count` keyframes. */

@@ -12,9 +12,9 @@ namespace ctex {
 /// are equal) into `path` by walking the asset's first moves, and its length into `*count`.
 /// O(path length); allocates nothing. Asset::MaxPathFrames() entries always suffice.
 ///
-/// Every step is checked: a first move out of range or not a neighbour of its frame, or a walk
-/// longer than MaxPathFrames() (which never exceeds the frame count) returns kCorrupt instead of
-/// looping. Errors:
+/// Every step follows a graph edge (Asset::Open checks every first move is one), and a walk longer
+/// than MaxPathFrames() (which never exceeds the frame count; only a corrupt table that cycles
+/// makes one) returns kCorrupt instead of looping. Errors:
 /// - kNotReady: the asset is not open; kInvalidArgument: a frame out of range or `count` null;
 /// - kUnreachable: the asset has no path between them;
 /// - kBufferTooSmall: `path` holds the first path.size() frames and `*count` the full length;

@@ -18,6 +18,9 @@ enum class StatusCode : std::uint8_t {
   kIoError,          ///< a file could not be opened, read or memory-mapped
   kOutOfMemory,      ///< an allocation at initialisation failed
   kNotReady,         ///< the object was not opened / initialised successfully
+  /// The asset's format version is older than this runtime reads: `ctex-bake upgrade` rewrites
+  /// it. Last, so that the earlier codes keep their values (the C API's are the same numbers).
+  kOlderFormat,
 };
 
 /// A status code with a short human message. Trivially copyable; the message is a static string

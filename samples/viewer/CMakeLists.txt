@@ -42,12 +42,12 @@ if(CTEX_SANITIZE)
 endif()
 add_executable(ctex-viewer main.cpp viewer.cpp ${backends})
 target_include_directories(ctex-viewer PRIVATE ${CTEX_IMGUI_INCLUDE} ${CTEX_IMGUI_INCLUDE}/backends)
-target_link_libraries(ctex-viewer PRIVATE ctex_bake ctex_runtime SDL2::SDL2 OpenGL::GL
+target_link_libraries(ctex-viewer PRIVATE ctex_bake_tools ctex_runtime SDL2::SDL2 OpenGL::GL
                                           ${CTEX_IMGUI_LIBRARY} ${CTEX_STB_LIBRARY} ${CMAKE_DL_LIBS})
 
 # The screenshot checker reads the viewer's PNG and its layout file (no window needed).
 add_executable(ctex-viewer-check check_screenshot.cpp)
-target_link_libraries(ctex-viewer-check PRIVATE ctex_bake)
+target_link_libraries(ctex-viewer-check PRIVATE ctex_bake_tools)
 
 # Under ctest: bake the built-in set, then run the viewer in a real window under Xvfb with Mesa's
 # software OpenGL and check its screenshot. Skipped (exit 77) when no X server can be started.

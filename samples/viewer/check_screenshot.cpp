@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "ctex/bake/plot.h"
+#include "ctex/bake/tools/plot.h"
 
 namespace {
 

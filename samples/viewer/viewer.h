@@ -11,7 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "ctex/bake/report.h"
+#include "ctex/bake/tools/render_path.h"
+#include "ctex/bake/tools/report.h"
 #include "ctex/player.h"
 
 namespace ctex::viewer {

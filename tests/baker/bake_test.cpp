@@ -10,7 +10,7 @@
 #include <random>
 
 #include "ctex/bake/error.h"
-#include "ctex/bake/synth.h"
+#include "ctex/bake/tools/synth.h"
 #include "test_synth.h"
 
 namespace ctex::bake {
@@ -96,7 +96,7 @@ TEST(PathTables, FirstMoveWalksAreShortestPathsByFloydWarshall) {
     const NeighbourGraph graph = RandomGraph(n, 60, seed, &weights);
     PathOptions exact;
     exact.slack = 0.0f;
-    const PathTables tables = ComputePathTables(graph, weights, nullptr, nullptr, exact);
+    const PathTables tables = ComputePathTables(graph, weights, nullptr, exact);
     const std::vector<double> d = AllPairs(graph, weights);  // brute force
     std::size_t longest = 0;
     for (int source = 0; source < n; ++source) {
@@ -125,8 +125,8 @@ TEST(PathTables, SlackWalksNeverTakeMoreFramesAndStayWithinTheirBound) {
     PathOptions exact_options, slack_options;
     exact_options.slack = 0.0f;
     slack_options.slack = 0.5f;
-    const PathTables exact = ComputePathTables(graph, weights, nullptr, nullptr, exact_options);
-    const PathTables slack = ComputePathTables(graph, weights, nullptr, nullptr, slack_options);
+    const PathTables exact = ComputePathTables(graph, weights, nullptr, exact_options);
+    const PathTables slack = ComputePathTables(graph, weights, nullptr, slack_options);
     EXPECT_GT(slack.moves.step_slack, 0.0f);
     EXPECT_LE(slack.moves.runs.size(), exact.moves.runs.size());
     const std::vector<double> d = AllPairs(graph, weights);
@@ -157,10 +157,10 @@ TEST(PathTables, EveryFrameOrderGivesTheSameExactWalks) {
   PathOptions options;
   options.slack = 0.0f;
   options.order = FrameOrder::kBake;
-  const PathTables reference = ComputePathTables(graph, weights, nullptr, nullptr, options);
+  const PathTables reference = ComputePathTables(graph, weights, nullptr, options);
   for (FrameOrder order : kAllFrameOrders) {
     options.order = order;
-    const PathTables tables = ComputePathTables(graph, weights, nullptr, nullptr, options);
+    const PathTables tables = ComputePathTables(graph, weights, nullptr, options);
     EXPECT_NO_THROW(tables.moves.Validate(graph.offsets)) << FrameOrderName(order);
     EXPECT_EQ(DecompressFirstMoves(tables.moves, graph.offsets, graph.neighbours),
               DecompressFirstMoves(reference.moves, graph.offsets, graph.neighbours))
@@ -213,7 +213,7 @@ TEST(Thresholds, ComeFromConsecutiveFrameCosts) {
   d.diagonal().setZero();
   for (int k = 0; k + 1 < n; ++k)
     d(k, k + 1) = d(k + 1, k) = k == 7 ? 0.0f : float(k < 7 ? k + 1 : k);
-  const Thresholds t = DeriveThresholds(d, {{0, n}});
+  const DerivedThresholds t = DeriveThresholds(d, {{0, n}});
   // Costs {1..20}: median 10.5; the 95th percentile is the 20th of 20 (index 19) = 20.
   EXPECT_FLOAT_EQ(t.good, kGoodFactor * 10.5f);
   EXPECT_FLOAT_EQ(t.abrupt, kAbruptFactor * 20.0f);
@@ -221,10 +221,10 @@ TEST(Thresholds, ComeFromConsecutiveFrameCosts) {
   // Good never exceeds abrupt, even for a flat distribution.
   Eigen::MatrixXf flat = Eigen::MatrixXf::Constant(4, 4, 1.0f);
   flat.diagonal().setZero();
-  const Thresholds f = DeriveThresholds(flat, {{0, 4}});
+  const DerivedThresholds f = DeriveThresholds(flat, {{0, 4}});
   EXPECT_LE(f.good, f.abrupt);
   // Stills only (one-frame clips): quantiles of all pairs instead.
-  const Thresholds stills = DeriveThresholds(d, {{0, 1}, {1, 1}, {2, 1}, {3, 1}, {4, 1}, {5, 1}});
+  const DerivedThresholds stills = DeriveThresholds(d, {{0, 1}, {1, 1}, {2, 1}, {3, 1}, {4, 1}, {5, 1}});
   EXPECT_GT(stills.abrupt, 0.0f);
   EXPECT_LE(stills.good, stills.abrupt);
 }
@@ -252,7 +252,7 @@ Baked BakeSynthetic(int frames, const BakeOptions& options, int drop_clip = -1, 
   Baked b;
   b.frames = SyntheticSet(frames, 128, drop_clip, drop_first, drop_count);
   b.distances = ComputeDistances(b.frames, options.distance);
-  b.asset = BakeAsset(b.frames, b.distances, options);
+  b.asset = BakeFromDistances(b.frames, b.distances, options);
   return b;
 }
 
@@ -374,7 +374,7 @@ TEST(Bake, AssetRoundTripsAndRebakesAreByteIdentical) {
   EXPECT_EQ(ParseAssetBytes(BuildAssetBytes(off), "off").silhouette_edges, false);
   off.silhouette_edges.reset();
   EXPECT_FALSE(ParseAssetBytes(BuildAssetBytes(off), "unset").silhouette_edges.has_value());
-  EXPECT_EQ(parsed.format_version, kAssetFormatVersion);
+  EXPECT_EQ(parsed.format_version, ctex::kFormatVersion);
   EXPECT_EQ(parsed.coordinates, first.asset.coordinates);
   EXPECT_EQ(parsed.residual_variance, first.asset.residual_variance);
   EXPECT_EQ(parsed.frames[5].centroid_x, first.asset.frames[5].centroid_x);
@@ -433,7 +433,7 @@ TEST(Bake, BadOptionsNameTheField) {
   const Eigen::MatrixXf d = ComputeDistances(set, DistanceOptions{});
   auto message = [&](const BakeOptions& options, const Eigen::MatrixXf& m) {
     try {
-      BakeAsset(set, m, options);
+      BakeFromDistances(set, m, options);
     } catch (const Error& e) {
       return std::string(e.what());
     }
@@ -451,7 +451,8 @@ TEST(Bake, BadOptionsNameTheField) {
   o = BakeOptions{};
   o.good = 5.0f;
   o.abrupt = 1.0f;
-  EXPECT_NE(message(o, d).find("--good"), std::string::npos);
+  EXPECT_NE(message(o, d).find("good"), std::string::npos);
+  EXPECT_EQ(message(o, d).find("--good"), std::string::npos) << "library errors name no CLI flag";
   o = BakeOptions{};
   EXPECT_NE(message(o, d.topLeftCorner(10, 10)).find("matrix"), std::string::npos);
 }

@@ -135,7 +135,7 @@ TEST(Cli, BadInputGetsOneClearLineAndKeepsTheEarlierOutput) {
       {"distances " + Quote(dir + "/corrupt") + " -o " + out, "f_3.png", 1},
       {"distances " + Quote(dir + "/blank") + " -o " + out, "f_2.png", 1},
       {"distances " + Quote(dir + "/few") + " -o " + out, "at least 3", 1},
-      {"distances " + Quote(dir + "/good") + " --metric euclid -o " + out, "--metric", 1},
+      {"distances " + Quote(dir + "/good") + " --metric euclid -o " + out, "--metric", 2},
       {"distances " + Quote(dir + "/good") + " --working-size 3 -o " + out, "--working-size", 2},
       {"distances " + Quote(dir + "/good") + " --key-tolerance 0.9 -o " + out, "--key-tolerance",
        2},
@@ -215,10 +215,14 @@ TEST(Cli, BakeInfoAndPath) {
   run = Bake("info " + Quote(dir + "/broken.ctex"));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.output.find("broken.ctex"), std::string::npos) << run.output;
-  std::ofstream(dir + "/text.ctex") << "hello";
+  std::ofstream(dir + "/text.ctex") << "hello, this text file is long enough to hold an asset";
   run = Bake("info " + Quote(dir + "/text.ctex"));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.output.find("not a .ctex asset"), std::string::npos) << run.output;
+  std::ofstream(dir + "/tiny.ctex") << "hello";
+  run = Bake("info " + Quote(dir + "/tiny.ctex"));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find("too small"), std::string::npos) << run.output;
 }
 
 TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
@@ -275,7 +279,7 @@ TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
       {"--connect sideways", "--connect", 2},
       {"--temporal-factor 0.5", "--temporal-factor", 2},
       {"--good 5 --abrupt 1", "--good", 2},
-      {"--metric cosine", "--metric", 1},
+      {"--metric cosine", "--metric", 2},
       {"--path-slack 2", "--path-slack", 2},
       {"--path-slack -0.1", "--path-slack", 2},
       {"--path-order zigzag", "--path-order", 2},
@@ -290,25 +294,25 @@ TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
   EXPECT_FALSE(HasPartialFiles(dir));
 }
 
-TEST(Cli, InfoAndPathReadAFormatOneAsset) {
-  // tests/golden/sprite_v1.ctex was written by the format-1 baker; the tools still read it and
-  // say what it stores.
-  const std::string golden =
-      (fs::path(__FILE__).parent_path().parent_path() / "golden" / "sprite_v1.ctex").string();
-  ASSERT_TRUE(fs::exists(golden)) << golden;
-  CommandResult run = Bake("info " + Quote(golden) + " --json");
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_EQ(JsonInteger(run.output, "format_version"), 1);
-  const long frames = JsonInteger(run.output, "frames");
-  EXPECT_EQ(JsonInteger(run.output, "first_move_bytes"), frames * frames * 2);
-  EXPECT_EQ(JsonInteger(run.output, "first_move_raw_bytes"), frames * frames * 2);
-  run = Bake("info " + Quote(golden));
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("ctex-bake upgrade, or a re-bake, compresses them"), std::string::npos)
-      << run.output;
-  run = Bake("path " + Quote(golden) + " walk:0 wave:3 --json");
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("\"frames\""), std::string::npos) << run.output;
+TEST(Cli, InfoAndPathRefuseOlderFormatsNamingUpgrade) {
+  // tests/golden/sprite_v1.ctex and sprite_v2.ctex were written by the format 1 and 2 bakers. The
+  // tools read assets through the runtime, which reads only the newest format: one line naming
+  // the file and the command that rewrites it.
+  const fs::path golden_dir = fs::path(__FILE__).parent_path().parent_path() / "golden";
+  for (const char* name : {"sprite_v1.ctex", "sprite_v2.ctex"}) {
+    const std::string golden = (golden_dir / name).string();
+    ASSERT_TRUE(fs::exists(golden)) << golden;
+    for (const std::string& command :
+         {"info " + Quote(golden) + " --json", "info " + Quote(golden),
+          "path " + Quote(golden) + " walk:0 wave:3 --json"}) {
+      const CommandResult run = Bake(command);
+      EXPECT_EQ(run.exit_code, 1) << command << "\n" << run.output;
+      EXPECT_EQ(CountLines(run.output), 1) << command << "\n" << run.output;
+      EXPECT_NE(run.output.find(name), std::string::npos) << command << "\n" << run.output;
+      EXPECT_NE(run.output.find("ctex-bake upgrade old.ctex -o new.ctex"), std::string::npos)
+          << command << "\n" << run.output;
+    }
+  }
 }
 
 TEST(Cli, UpgradeRewritesOlderFormatsWithTheSamePaths) {
@@ -324,8 +328,9 @@ TEST(Cli, UpgradeRewritesOlderFormatsWithTheSamePaths) {
     CommandResult run = Bake("upgrade " + Quote(old_path) + " -o " + Quote(new_path));
     ASSERT_EQ(run.exit_code, 0) << run.output;
     EXPECT_NE(run.output.find("-> "), std::string::npos) << run.output;
-    const AssetContents before = ReadAsset(old_path), after = ReadAsset(new_path);
-    EXPECT_EQ(after.format_version, kAssetFormatVersion);
+    // The old file through the upgrade's own reader: the tools no longer read it.
+    const AssetContents before = ReadAssetForUpgrade(old_path), after = ReadAsset(new_path);
+    EXPECT_EQ(after.format_version, kFormatVersion);
     ASSERT_EQ(after.frames.size(), before.frames.size());
     const int n = int(before.frames.size());
     for (int from = 0; from < n; ++from) {

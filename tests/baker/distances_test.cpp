@@ -7,7 +7,7 @@
 #include <random>
 
 #include "ctex/bake/error.h"
-#include "ctex/bake/synth.h"
+#include "ctex/bake/tools/synth.h"
 #include "test_images.h"
 #include "test_synth.h"
 
@@ -227,7 +227,7 @@ TEST(HausdorffDistances, SilhouetteEdgesKeepLightShapesApart) {
   EXPECT_GT(d_with(0, 2), d_with(0, 1));  // farther apart in size, farther apart in distance
 }
 
-TEST(ParseMetric, NamesTheOptionOnUnknownMetrics) {
+TEST(ParseMetric, NamesTheTextAndTheChoicesOnUnknownMetrics) {
   EXPECT_EQ(ParseMetric("l2"), Metric::kL2);
   EXPECT_EQ(ParseMetric("corr"), Metric::kCorrelation);
   EXPECT_EQ(ParseMetric("hausdorff"), Metric::kHausdorff);
@@ -235,8 +235,9 @@ TEST(ParseMetric, NamesTheOptionOnUnknownMetrics) {
     ParseMetric("euclid");
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--metric"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("metric"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("euclid"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("hausdorff, l2 or corr"), std::string::npos);
   }
 }
 

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "ctex/bake/embedding.h"
+#include "ctex/bake/graph.h"
+#include "ctex/bake/path_tables.h"
 
 #include <algorithm>
 #include <cmath>

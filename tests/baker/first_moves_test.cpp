@@ -13,7 +13,7 @@
 #include <tuple>
 
 #include "ctex/bake/error.h"
-#include "ctex/bake/paths.h"
+#include "ctex/bake/path_tables.h"
 #include "ctex/first_move_rows.h"
 
 namespace ctex::bake {
@@ -274,7 +274,7 @@ TEST(FirstMoves, SlackOutsideZeroToOneIsRefused) {
   for (float slack : {-0.1f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
     PathOptions options;
     options.slack = slack;
-    EXPECT_THROW(ComputePathTables(graph, {1.0f, 1.0f}, nullptr, nullptr, options), Error) << slack;
+    EXPECT_THROW(ComputePathTables(graph, {1.0f, 1.0f}, nullptr, options), Error) << slack;
   }
 }
 

@@ -12,7 +12,7 @@
 #include <set>
 
 #include "ctex/bake/error.h"
-#include "ctex/bake/synth.h"
+#include "ctex/bake/tools/synth.h"
 #include "test_images.h"
 #include "test_synth.h"
 

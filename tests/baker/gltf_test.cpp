@@ -10,8 +10,9 @@
 #include <fstream>
 #include <glm/gtc/quaternion.hpp>
 
+#include "ctex/bake/tools/gltf_pose.h"
 #include "ctex/bake/error.h"
-#include "ctex/bake/gltf.h"
+#include "ctex/bake/tools/gltf.h"
 #include "gltf_test_model.h"
 #include "test_images.h"
 

@@ -17,11 +17,13 @@
 #include <vector>
 
 #include "../../baker/cli/cli_args.cpp"
+#include "../../baker/cli/options.cpp"
 #include "../../baker/cli/report_command.cpp"
 #include "ctex/bake/error.h"
 #include "ctex/bake/npy.h"
-#include "ctex/bake/plot.h"
-#include "ctex/bake/report.h"
+#include "ctex/bake/tools/plot.h"
+#include "ctex/bake/tools/render_path.h"
+#include "ctex/bake/tools/report.h"
 
 namespace fs = std::filesystem;
 using namespace ctex::bake;
@@ -69,7 +71,7 @@ int RunCommand(const std::string& command, std::vector<std::string> words,
   int code = 0;
   try {
     cli::Args args(command, std::move(words));
-    code = command == "report" ? cli::RunReport(args) : cli::RunRenderPath(args);
+    code = command == "report" ? cli::kReportCommand.run(args) : cli::kRenderPathCommand.run(args);
   } catch (const cli::UsageError& e) {
     std::fprintf(stderr, "ctex-bake: %s\n", e.what());
     code = 2;
@@ -181,7 +183,7 @@ TEST_F(ReportTest, WritesEveryFigureAndAnIndex) {
   EXPECT_NE(html.str().find("hausdorff"), std::string::npos);
 
   // The filmstrip: one cell per path frame, each band in its transition's quality colour.
-  std::vector<ReportTransition> transitions;
+  std::vector<PathTransition> transitions;
   const std::vector<int> path =
       PathThrough(asset->view(),
                   {asset->contents.clips[2].first_frame, asset->contents.clips[1].first_frame + 20,

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "ctex/bake/synth.h"
+#include "ctex/bake/tools/synth.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>

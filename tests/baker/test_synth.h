@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "ctex/bake/frameset.h"
-#include "ctex/bake/synth.h"
+#include "ctex/bake/tools/synth.h"
 
 namespace ctex::bake::test {
 

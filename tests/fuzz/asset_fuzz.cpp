@@ -127,8 +127,8 @@ void CheckMetadata(const Asset& asset) {
   FUZZ_CHECK(n >= 1 && n <= 65535);
   FUZZ_CHECK(asset.MaxPathFrames() >= 1 && asset.MaxPathFrames() <= n);
   FUZZ_CHECK(asset.ClipCount() >= 1 && asset.ClipCount() <= n);
-  FUZZ_CHECK(asset.FormatVersion() >= 1 && asset.FormatVersion() <= ctex::kFormatVersion);
-  FUZZ_CHECK(asset.FormatVersion() < 2 || asset.FirstMovesChecked());
+  FUZZ_CHECK(asset.FormatVersion() == ctex::kFormatVersion);  // no other version opens
+  FUZZ_CHECK(asset.FirstMovesChecked());
   FUZZ_CHECK(asset.Bytes().size() % 4 == 0);
   const ctex::Thresholds thresholds = asset.DefaultThresholds();
   FUZZ_CHECK(std::isfinite(thresholds.good) && std::isfinite(thresholds.abrupt) &&
@@ -605,7 +605,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Asset asset;
   const Status opened = asset.Open(bytes, ctex::Verification::kStructure);
   FUZZ_CHECK_CODE(opened, "Asset::Open (kStructure)", StatusCode::kOk, StatusCode::kNotAsset,
-                  StatusCode::kNewerFormat, StatusCode::kMalformed, StatusCode::kCorrupt);
+                  StatusCode::kNewerFormat, StatusCode::kOlderFormat, StatusCode::kMalformed,
+                  StatusCode::kCorrupt);
   FUZZ_CHECK(opened.IsOk() == asset.IsOpen());
 
   // kFull runs the kStructure checks first, then walks every first move.
@@ -613,8 +614,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size <= kFullMaxBytes) {
     const Status full = vouched.Open(bytes, ctex::Verification::kFull);
     FUZZ_CHECK_CODE(full, "Asset::Open (kFull)", StatusCode::kOk, StatusCode::kNotAsset,
-                    StatusCode::kNewerFormat, StatusCode::kMalformed, StatusCode::kCorrupt,
-                    StatusCode::kOutOfMemory);
+                    StatusCode::kNewerFormat, StatusCode::kOlderFormat, StatusCode::kMalformed,
+                    StatusCode::kCorrupt, StatusCode::kOutOfMemory);
     FUZZ_CHECK(full.IsOk() == vouched.IsOpen());
     if (!opened.IsOk()) FUZZ_CHECK(full.Code() == opened.Code());
     if (full.IsOk()) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The runtime on a real asset: ctex-bake synth + bake of the built-in cartoon set (format 2, the
+// The runtime on a real asset: ctex-bake synth + bake of the built-in cartoon set (format 3, the
 // default path slack), opened by memory-mapping with full verification, every pair's path checked
 // against the asset's graph and against the shortest paths it may depart from only by the slack.
 #include <gtest/gtest.h>

@@ -213,6 +213,7 @@ static void TestBadBytes(const unsigned char* data, size_t size) {
   CHECK(ctex_asset_open_file("/nonexistent/x.ctex", CTEX_VERIFY_FULL, &asset, &message) ==
         CTEX_IO_ERROR);
   CHECK(strcmp(ctex_status_name(CTEX_NEWER_FORMAT), "newer asset format") == 0);
+  CHECK(strcmp(ctex_status_name(CTEX_OLDER_FORMAT), "older asset format") == 0);
   free(copy);
 }
 

@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: MIT
 // The golden assets of tests/golden (README.md there): a format 1 asset written by the ctex-bake
 // before format 2, a format 2 asset of the same frames from the ctex-bake before format 3, and a
-// format 3 asset of the same bake from the format 3 ctex-bake. All must keep opening, describe the
-// same sprite, and walk paths within their format's promise: format 1 exactly shortest, formats 2
-// and 3 within the baked step slack and never longer in frames; format 3 holds the very first
-// moves of format 2 in fewer bytes.
+// format 3 asset of the same bake from the format 3 ctex-bake. The runtime opens only the newest
+// and refuses the older two with the command that rewrites them; the baker's upgrade reader
+// (ReadAssetForUpgrade) reads all three, and what it writes opens, describes the same sprite and
+// walks paths within each format's promise: format 1's exactly shortest, formats 2 and 3 within
+// the baked step slack and never longer in frames; format 3 holds the very first moves of format
+// 2 in fewer bytes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -15,15 +19,20 @@
 
 #include "ctex/asset.h"
 #include "ctex/bake/asset.h"
+#include "ctex/bake/error.h"
 #include "ctex/path.h"
 #include "test_assets.h"
 
 namespace ctex {
 namespace {
 
+constexpr Verification kLevels[] = {Verification::kStructure, Verification::kFull};
+
 // The fixtures sit next to this file's directory, so no build setting is needed to find them.
-std::string GoldenPath(const char* name) {
-  return (std::filesystem::path(__FILE__).parent_path().parent_path() / "golden" / name).string();
+std::string GoldenPath(int format) {
+  return (std::filesystem::path(__FILE__).parent_path().parent_path() / "golden" /
+          ("sprite_v" + std::to_string(format) + ".ctex"))
+      .string();
 }
 
 // The whole file at `path` (empty when it cannot be read).
@@ -32,71 +41,99 @@ std::string ReadFile(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+// Index k holds format k + 1: the golden file's bytes, what ReadAssetForUpgrade reads from it,
+// and that written back with BuildAssetBytes (the bytes `ctex-bake upgrade` writes).
 class GoldenTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    v1_bytes_ = new std::string(ReadFile(GoldenPath("sprite_v1.ctex")));
-    v2_bytes_ = new std::string(ReadFile(GoldenPath("sprite_v2.ctex")));
-    v3_bytes_ = new std::string(ReadFile(GoldenPath("sprite_v3.ctex")));
-  }
-  static void TearDownTestSuite() {
-    delete v1_bytes_;
-    delete v2_bytes_;
-    delete v3_bytes_;
-  }
   void SetUp() override {
-    ASSERT_FALSE(v1_bytes_->empty()) << "cannot read " << GoldenPath("sprite_v1.ctex");
-    ASSERT_FALSE(v2_bytes_->empty()) << "cannot read " << GoldenPath("sprite_v2.ctex");
-    ASSERT_FALSE(v3_bytes_->empty()) << "cannot read " << GoldenPath("sprite_v3.ctex");
-    v1_ = test::Bytes(*v1_bytes_);
-    v2_ = test::Bytes(*v2_bytes_);
-    v3_ = test::Bytes(*v3_bytes_);
+    for (int k = 0; k < 3; ++k) {
+      const std::string path = GoldenPath(k + 1);
+      golden_[k] = ReadFile(path);
+      ASSERT_FALSE(golden_[k].empty()) << "cannot read " << path;
+      aligned_[k] = test::Bytes(golden_[k]);
+      contents_[k] = bake::ReadAssetForUpgrade(path);
+      upgraded_bytes_[k] = bake::BuildAssetBytes(contents_[k]);
+      upgraded_[k] = test::Bytes(upgraded_bytes_[k]);
+    }
   }
-  static std::string* v1_bytes_;
-  static std::string* v2_bytes_;
-  static std::string* v3_bytes_;
-  test::Bytes v1_, v2_, v3_;
-};
-std::string* GoldenTest::v1_bytes_ = nullptr;
-std::string* GoldenTest::v2_bytes_ = nullptr;
-std::string* GoldenTest::v3_bytes_ = nullptr;
+  // The format 3 golden file, opened as it is.
+  Status OpenGolden(Asset* asset, Verification v = Verification::kStructure) const {
+    return asset->Open(aligned_[2].span(), v);
+  }
+  // The golden file of `format`, upgraded and opened.
+  Status OpenUpgraded(int format, Asset* asset, Verification v = Verification::kStructure) const {
+    return asset->Open(upgraded_[format - 1].span(), v);
+  }
+  const bake::AssetContents& Contents(int format) const { return contents_[format - 1]; }
 
-TEST_F(GoldenTest, AllOpenAtBothLevels) {
-  for (Verification v : {Verification::kStructure, Verification::kFull}) {
-    const bool full = v == Verification::kFull;
-    Asset a1, a2, a3;
-    const Status s1 = a1.Open(v1_.span(), v), s2 = a2.Open(v2_.span(), v),
-                 s3 = a3.Open(v3_.span(), v);
-    ASSERT_TRUE(s1.IsOk()) << s1.Message();
-    ASSERT_TRUE(s2.IsOk()) << s2.Message();
-    ASSERT_TRUE(s3.IsOk()) << s3.Message();
-    EXPECT_EQ(a1.FormatVersion(), 1u);
-    EXPECT_EQ(a2.FormatVersion(), 2u);
-    EXPECT_EQ(a3.FormatVersion(), 3u);
-    // As README.md says they were made: 48 synthetic frames in 4 clips.
-    EXPECT_EQ(a1.FrameCount(), 48);
-    EXPECT_EQ(a1.ClipCount(), 4);
-    EXPECT_EQ(a1.FirstMovesChecked(), full);  // format 1: only a full check vouches for them
-    EXPECT_TRUE(a2.FirstMovesChecked());
-    EXPECT_EQ(a1.StepSlack(), 0.0f);
-    EXPECT_GT(a2.StepSlack(), 0.0f);  // baked with the default slack
-    EXPECT_EQ(a1.FirstMoveRuns(), 0u);
-    EXPECT_GT(a2.FirstMoveRuns(), 0u);
-    EXPECT_EQ(a1.FirstMoveBytes(), 48u * 48u * 2u);
-    EXPECT_LT(a2.FirstMoveBytes(), a1.FirstMoveBytes());
-    // Format 3: the same bake as format 2 (same slack, same runs), its rows in fewer bytes.
-    EXPECT_EQ(a3.FrameCount(), 48);
-    EXPECT_EQ(a3.ClipCount(), 4);
-    EXPECT_TRUE(a3.FirstMovesChecked());
-    EXPECT_EQ(a3.StepSlack(), a2.StepSlack());
-    EXPECT_EQ(a3.FirstMoveRuns(), a2.FirstMoveRuns());
-    EXPECT_LT(a3.FirstMoveBytes(), a2.FirstMoveBytes());
-    RecordProperty("format_2_first_move_bytes", int(a2.FirstMoveBytes()));
-    RecordProperty("format_3_first_move_bytes", int(a3.FirstMoveBytes()));
+  std::string golden_[3];
+  test::Bytes aligned_[3];
+  bake::AssetContents contents_[3];
+  std::string upgraded_bytes_[3];
+  test::Bytes upgraded_[3];
+};
+
+TEST_F(GoldenTest, OlderFormatsAreRefusedWithTheUpgradeCommand) {
+  for (int format : {1, 2}) {
+    SCOPED_TRACE("format " + std::to_string(format));
+    for (Verification v : kLevels) {
+      Asset asset;
+      const Status status = asset.Open(aligned_[format - 1].span(), v);
+      EXPECT_EQ(status.Code(), StatusCode::kOlderFormat) << status.Message();
+      EXPECT_NE(std::string(status.Message()).find("ctex-bake upgrade old.ctex -o new.ctex"),
+                std::string::npos)
+          << status.Message();
+      EXPECT_FALSE(asset.IsOpen());
+    }
+    // The tools read through the runtime: the same refusal, naming the file.
+    const std::string name = "sprite_v" + std::to_string(format) + ".ctex";
+    try {
+      bake::ParseAssetBytes(golden_[format - 1], name);
+      ADD_FAILURE() << "ParseAssetBytes read an older format";
+    } catch (const bake::Error& error) {
+      const std::string message = error.what();
+      EXPECT_EQ(message.rfind(name + ": ", 0), 0u) << message;
+      EXPECT_NE(message.find("ctex-bake upgrade"), std::string::npos) << message;
+    }
   }
 }
 
-// Everything but the path tables of the golden assets `a1` and `a2` is the same sprite.
+TEST_F(GoldenTest, NewestAndUpgradedOpenAtBothLevels) {
+  for (Verification v : kLevels) {
+    Asset a3, u1, u2, u3;
+    const Status s3 = OpenGolden(&a3, v);
+    ASSERT_TRUE(s3.IsOk()) << s3.Message();
+    ASSERT_TRUE(OpenUpgraded(1, &u1, v).IsOk());
+    ASSERT_TRUE(OpenUpgraded(2, &u2, v).IsOk());
+    ASSERT_TRUE(OpenUpgraded(3, &u3, v).IsOk());
+    // As README.md says it was made: 48 synthetic frames in 4 clips, 688 runs.
+    EXPECT_EQ(a3.FormatVersion(), 3u);
+    EXPECT_EQ(a3.FrameCount(), 48);
+    EXPECT_EQ(a3.ClipCount(), 4);
+    EXPECT_TRUE(a3.FirstMovesChecked());
+    EXPECT_EQ(a3.FirstMoveRuns(), 688u);
+    EXPECT_GT(a3.StepSlack(), 0.0f);  // baked with the default slack
+    for (const Asset* u : {&u1, &u2, &u3}) {
+      EXPECT_EQ(u->FormatVersion(), kFormatVersion);
+      EXPECT_EQ(u->FrameCount(), 48);
+      EXPECT_TRUE(u->FirstMovesChecked());
+    }
+    // Format 1's exact table, compressed on reading: no slack, more runs than the slack allows,
+    // far fewer bytes than its N x N table.
+    EXPECT_EQ(u1.StepSlack(), 0.0f);
+    EXPECT_GT(u1.FirstMoveRuns(), a3.FirstMoveRuns());
+    EXPECT_LT(u1.FirstMoveBytes(), 48u * 48u * 2u);
+    // Format 2's runs are format 3's (the same bake), so are their rows once upgraded.
+    EXPECT_EQ(u2.StepSlack(), a3.StepSlack());
+    EXPECT_EQ(u2.FirstMoveRuns(), a3.FirstMoveRuns());
+    EXPECT_EQ(u2.FirstMoveBytes(), a3.FirstMoveBytes());
+    EXPECT_EQ(u3.FirstMoveBytes(), a3.FirstMoveBytes());
+    RecordProperty("format_3_first_move_bytes", int(a3.FirstMoveBytes()));
+    RecordProperty("upgraded_format_1_first_move_bytes", int(u1.FirstMoveBytes()));
+  }
+}
+
+// Everything but the path tables of the assets `a1` and `a2` is the same sprite.
 void ExpectSameSprite(const Asset& a1, const Asset& a2) {
   ASSERT_EQ(a1.FrameCount(), a2.FrameCount());
   ASSERT_EQ(a1.ClipCount(), a2.ClipCount());
@@ -136,24 +173,18 @@ void ExpectSameSprite(const Asset& a1, const Asset& a2) {
 }
 
 TEST_F(GoldenTest, SameFramesClipsAndGraph) {
-  Asset a1, a2, a3;
-  ASSERT_TRUE(a1.Open(v1_.span()).IsOk());
-  ASSERT_TRUE(a2.Open(v2_.span()).IsOk());
-  ASSERT_TRUE(a3.Open(v3_.span()).IsOk());
-  {
-    SCOPED_TRACE("format 2 against format 1");
-    ExpectSameSprite(a1, a2);
-  }
-  {
-    SCOPED_TRACE("format 3 against format 1");
-    ExpectSameSprite(a1, a3);
+  Asset a3;
+  ASSERT_TRUE(OpenGolden(&a3).IsOk());
+  for (int format : {1, 2, 3}) {
+    SCOPED_TRACE("format " + std::to_string(format) + ", upgraded, against format 3");
+    Asset upgraded;
+    ASSERT_TRUE(OpenUpgraded(format, &upgraded).IsOk());
+    ExpectSameSprite(upgraded, a3);
   }
 }
 
-TEST_F(GoldenTest, BakerReadsAllAlike) {
-  const bake::AssetContents c1 = bake::ParseAssetBytes(*v1_bytes_, "sprite_v1.ctex");
-  const bake::AssetContents c2 = bake::ParseAssetBytes(*v2_bytes_, "sprite_v2.ctex");
-  const bake::AssetContents c3 = bake::ParseAssetBytes(*v3_bytes_, "sprite_v3.ctex");
+TEST_F(GoldenTest, UpgradeReadsAllAlike) {
+  const bake::AssetContents &c1 = Contents(1), &c2 = Contents(2), &c3 = Contents(3);
   EXPECT_EQ(c1.format_version, 1u);
   EXPECT_EQ(c2.format_version, 2u);
   EXPECT_EQ(c3.format_version, 3u);
@@ -174,35 +205,54 @@ TEST_F(GoldenTest, BakerReadsAllAlike) {
   EXPECT_EQ(c3.first_moves.edge_bits, c2.first_moves.edge_bits);
   EXPECT_EQ(c3.first_moves.step_slack, c2.first_moves.step_slack);
   EXPECT_EQ(c1.first_moves.step_slack, 0.0f);
-  // The baker's reading of each table is the runtime's, move for move (for format 1 the baker
-  // compressed the raw table as it read it).
-  Asset a1, a2, a3;
-  ASSERT_TRUE(a1.Open(v1_.span()).IsOk());
-  ASSERT_TRUE(a2.Open(v2_.span()).IsOk());
-  ASSERT_TRUE(a3.Open(v3_.span()).IsOk());
-  EXPECT_EQ(a2.StepSlack(), c2.first_moves.step_slack);
+  // The newest format reads as the tools read it (ParseAssetBytes, through the runtime).
+  const bake::AssetContents parsed = bake::ParseAssetBytes(golden_[2], "sprite_v3.ctex");
+  EXPECT_EQ(parsed.first_moves.runs, c3.first_moves.runs);
+  EXPECT_EQ(bake::BuildAssetBytes(parsed), upgraded_bytes_[2]);
+  // The baker's count of what each file stores: format 1's N x N table, format 2's ranks, row
+  // offsets and runs, as the files hold them; format 3's as the runtime counts them.
+  const auto* p1 = schema::GetAsset(aligned_[0].data())->paths();
+  const auto* p2 = schema::GetAsset(aligned_[1].data())->paths();
+  EXPECT_EQ(c1.StoredFirstMoveBytes(), p1->first_move()->size() * 2u);
+  EXPECT_EQ(c1.StoredFirstMoveBytes(), 48u * 48u * 2u);
+  EXPECT_EQ(c2.StoredFirstMoveBytes(),
+            p2->target_rank()->size() * 2u + p2->row_offsets()->size() * 4u + p2->runs()->size());
+  Asset a3;
+  ASSERT_TRUE(OpenGolden(&a3).IsOk());
+  EXPECT_EQ(c3.StoredFirstMoveBytes(), a3.FirstMoveBytes());
   EXPECT_EQ(a3.StepSlack(), c3.first_moves.step_slack);
-  EXPECT_EQ(a3.FirstMoveBytes(), c3.first_moves.Bytes());
-  // The baker's count of what each file stores is the runtime's.
-  EXPECT_EQ(a1.FirstMoveBytes(), c1.StoredFirstMoveBytes());
-  EXPECT_EQ(a2.FirstMoveBytes(), c2.StoredFirstMoveBytes());
-  EXPECT_EQ(a3.FirstMoveBytes(), c3.StoredFirstMoveBytes());
-  const int n = a1.FrameCount();
+  // The baker's reading of each table is the runtime's of what it writes, move for move (for
+  // format 1 the baker compressed the raw table as it read it), and format 3's is the golden's.
+  Asset u1, u2, u3;
+  ASSERT_TRUE(OpenUpgraded(1, &u1).IsOk());
+  ASSERT_TRUE(OpenUpgraded(2, &u2).IsOk());
+  ASSERT_TRUE(OpenUpgraded(3, &u3).IsOk());
+  const std::vector<std::uint16_t> raw(p1->first_move()->begin(), p1->first_move()->end());
+  const int n = a3.FrameCount();
   for (int from = 0; from < n; ++from) {
     for (int to = 0; to < n; ++to) {
-      ASSERT_EQ(a1.FirstMove(from, to), c1.FirstMove(from, to)) << from << " -> " << to;
-      ASSERT_EQ(a2.FirstMove(from, to), c2.FirstMove(from, to)) << from << " -> " << to;
+      ASSERT_EQ(c1.FirstMove(from, to), raw[std::size_t(to) * std::size_t(n) + std::size_t(from)])
+          << from << " -> " << to;
+      ASSERT_EQ(u1.FirstMove(from, to), c1.FirstMove(from, to)) << from << " -> " << to;
+      ASSERT_EQ(u2.FirstMove(from, to), c2.FirstMove(from, to)) << from << " -> " << to;
+      ASSERT_EQ(u3.FirstMove(from, to), c3.FirstMove(from, to)) << from << " -> " << to;
       ASSERT_EQ(a3.FirstMove(from, to), c3.FirstMove(from, to)) << from << " -> " << to;
     }
   }
 }
 
-TEST_F(GoldenTest, FormatThreeMovesAreFormatTwos) {
+TEST_F(GoldenTest, UpgradingFormatTwoGivesTheBytesOfRewritingFormatThree) {
+  // Formats 2 and 3 hold the same bake; nothing format 3 adds (BakeParams.silhouette_edges) was
+  // recorded by it, so upgrading either writes the same file.
+  EXPECT_TRUE(upgraded_bytes_[1] == upgraded_bytes_[2]);
+}
+
+TEST_F(GoldenTest, UpgradedFormatTwoHasTheMovesOfFormatThree) {
   // The same bake, so the same first move and the same walk for every pair, at both levels.
-  for (Verification v : {Verification::kStructure, Verification::kFull}) {
+  for (Verification v : kLevels) {
     Asset a2, a3;
-    ASSERT_TRUE(a2.Open(v2_.span(), v).IsOk());
-    ASSERT_TRUE(a3.Open(v3_.span(), v).IsOk());
+    ASSERT_TRUE(OpenUpgraded(2, &a2, v).IsOk());
+    ASSERT_TRUE(OpenGolden(&a3, v).IsOk());
     ASSERT_EQ(a3.MaxPathFrames(), a2.MaxPathFrames());
     std::vector<int> p2(std::size_t(a2.MaxPathFrames())), p3(p2.size());
     const int n = a2.FrameCount();
@@ -240,11 +290,11 @@ Walk WalkOf(const Asset& asset, const bake::AssetContents& c, int from, int to) 
   return walk;
 }
 
-TEST_F(GoldenTest, FormatOneWalksAreShortestPaths) {
-  const bake::AssetContents c = bake::ParseAssetBytes(*v1_bytes_, "sprite_v1.ctex");
+TEST_F(GoldenTest, UpgradedFormatOneWalksAreShortestPaths) {
+  const bake::AssetContents& c = Contents(1);
   const std::vector<double> dist = test::ShortestDistances(c);
   Asset asset;
-  ASSERT_TRUE(asset.Open(v1_.span(), Verification::kFull).IsOk());
+  ASSERT_TRUE(OpenUpgraded(1, &asset, Verification::kFull).IsOk());
   const int n = asset.FrameCount();
   int longest = 0;
   for (int from = 0; from < n; ++from) {
@@ -258,18 +308,12 @@ TEST_F(GoldenTest, FormatOneWalksAreShortestPaths) {
   EXPECT_EQ(longest, asset.MaxPathFrames());
 }
 
-// Every walk of the golden asset `bytes` (`aligned` its aligned copy, `name` its file; opened at
-// kFull) reaches its target in no more frames than the exact format 1 asset `exact_bytes` and
-// costs at most the shortest plus
+// Every walk of `asset` (opened at kFull, its contents `c`) reaches its target in no more frames
+// than the exact `exact` (the upgraded format 1 golden) and costs at most the shortest plus
 // StepSlack() per step; the longest is MaxPathFrames(). Returns how many walks are not shortest.
-int ExpectWalksWithinTheSlack(const std::string& bytes, const test::Bytes& aligned,
-                              const test::Bytes& exact_bytes, const char* name) {
-  const bake::AssetContents c = bake::ParseAssetBytes(bytes, name);
+int ExpectWalksWithinTheSlack(const Asset& asset, const bake::AssetContents& c,
+                              const Asset& exact) {
   const std::vector<double> dist = test::ShortestDistances(c);
-  Asset exact, asset;
-  EXPECT_TRUE(exact.Open(exact_bytes.span(), Verification::kFull).IsOk());
-  EXPECT_TRUE(asset.Open(aligned.span(), Verification::kFull).IsOk());
-  if (!exact.IsOpen() || !asset.IsOpen()) return 0;
   const int n = asset.FrameCount();
   const double slack = asset.StepSlack();
   int longest = 0, off_shortest = 0;
@@ -288,16 +332,23 @@ int ExpectWalksWithinTheSlack(const std::string& bytes, const test::Bytes& align
   return off_shortest;
 }
 
-TEST_F(GoldenTest, FormatTwoWalksStayWithinTheSlack) {
-  const int off_shortest = ExpectWalksWithinTheSlack(*v2_bytes_, v2_, v1_, "sprite_v2.ctex");
+TEST_F(GoldenTest, UpgradedFormatTwoWalksStayWithinTheSlack) {
+  Asset exact, asset;
+  ASSERT_TRUE(OpenUpgraded(1, &exact, Verification::kFull).IsOk());
+  ASSERT_TRUE(OpenUpgraded(2, &asset, Verification::kFull).IsOk());
+  const int off_shortest = ExpectWalksWithinTheSlack(asset, Contents(2), exact);
   // The slack is used (543 of the 2304 walks when this was written), so the bounds above bite.
   EXPECT_GT(off_shortest, 0);
   RecordProperty("walks_off_the_shortest_path", off_shortest);
 }
 
 TEST_F(GoldenTest, FormatThreeWalksStayWithinTheSlack) {
-  // The same walks as format 2's (FormatThreeMovesAreFormatTwos), held to format 1 directly.
-  const int off_shortest = ExpectWalksWithinTheSlack(*v3_bytes_, v3_, v1_, "sprite_v3.ctex");
+  // The same walks as format 2's (UpgradedFormatTwoHasTheMovesOfFormatThree), held to format 1
+  // directly.
+  Asset exact, asset;
+  ASSERT_TRUE(OpenUpgraded(1, &exact, Verification::kFull).IsOk());
+  ASSERT_TRUE(OpenGolden(&asset, Verification::kFull).IsOk());
+  const int off_shortest = ExpectWalksWithinTheSlack(asset, Contents(3), exact);
   EXPECT_GT(off_shortest, 0);
   RecordProperty("walks_off_the_shortest_path", off_shortest);
 }

@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MIT
 // FindPath and FindPathThrough against brute force (Floyd-Warshall or Dijkstra over the same
-// graph) and against the baker's own reading of its tables, in both formats, for all three packed
-// run widths, and with slack (walks near the shortest, within the documented bounds).
+// graph) and against the baker's own reading of its tables, for narrow and wide edge fields, and
+// with slack (walks near the shortest, within the documented bounds).
 #include "ctex/path.h"
 
 #include <gtest/gtest.h>
 
 #include <queue>
-#include <tuple>
 
-#include "ctex/bake/paths.h"
+#include "ctex/bake/path_tables.h"
 #include "test_assets.h"
 
 namespace ctex {
@@ -43,11 +42,6 @@ std::vector<int> BakerWalk(const bake::AssetContents& a, int from, int to) {
     walk.push_back(next);
   }
   return walk.back() == to ? walk : std::vector<int>();
-}
-
-// The run width the asset stores, read from its bytes.
-int StoredRunBytes(const test::Bytes& bytes) {
-  return schema::GetAsset(bytes.data())->paths()->run_bytes();
 }
 
 // Every pair of `a` (exact tables) through FindPath on `bytes`: the walk the baker's reading of
@@ -93,60 +87,46 @@ void ExpectExactWalks(const bake::AssetContents& a, const test::Bytes& bytes,
   }
 }
 
-// Seeds x format: random graphs with exact tables, in format 3 (the baker's writer), format 2
-// (2-byte runs) and format 1 (the raw table).
-class PathTest : public ::testing::TestWithParam<std::tuple<std::uint32_t, std::uint32_t>> {};
+// Seeds: random graphs with exact tables, as the baker writes them.
+class PathTest : public ::testing::TestWithParam<std::uint32_t> {};
 
 TEST_P(PathTest, EveryPairIsTheBakersWalkAndAShortestPath) {
-  const auto [seed, format] = GetParam();
+  const std::uint32_t seed = GetParam();
   const std::vector<int> clips = {int(5 + seed % 7), int(3 + seed % 5), int(8 + seed % 3)};
   const bake::AssetContents a = test::RandomContents(seed, clips, int(4 + seed % 10));
-  test::Bytes bytes(format == 3 ? bake::BuildAssetBytes(a) : test::BuildUnchecked(a, format));
-  if (format == 2) {
-    EXPECT_EQ(StoredRunBytes(bytes), 2);
-  }
-  ExpectExactWalks(a, bytes, FloydWarshall(a));
-}
-
-INSTANTIATE_TEST_SUITE_P(Seeds, PathTest,
-                         ::testing::Combine(::testing::Range(1u, 13u),
-                                            ::testing::Values(1u, 2u, 3u)));
-
-// A frame of 280 neighbours needs 9 edge bits: with 300 frames (9 position bits) format 2 runs
-// take 3 bytes; format 3 fields low_bits + 9 bits.
-TEST(WidePathTest, ThreeByteRuns) {
-  const bake::AssetContents a = test::StarContents(17, 300, 280);
-  ASSERT_EQ(a.first_moves.edge_bits, 9);
-  test::Bytes bytes(test::BuildUnchecked(a, 2));
-  ASSERT_EQ(StoredRunBytes(bytes), 3);
-  ExpectExactWalks(a, bytes, FloydWarshall(a));
   ExpectExactWalks(a, test::Bytes(bake::BuildAssetBytes(a)), FloydWarshall(a));
 }
 
-// The smallest graph of 4-byte format 2 runs: 4097 frames (13 position bits) and a frame joined
-// to all the others (13 edge bits); format 3 of the same. All N^2 first moves against the baker's;
-// full walks toward a sample of targets against Dijkstra (Floyd-Warshall would be N^3).
-TEST(WidePathTest, FourByteRuns) {
+INSTANTIATE_TEST_SUITE_P(Seeds, PathTest, ::testing::Range(1u, 13u));
+
+// A frame of 280 neighbours needs 9 edge bits: the rows' fields are low_bits + 9 bits.
+TEST(WidePathTest, NineEdgeBits) {
+  const bake::AssetContents a = test::StarContents(17, 300, 280);
+  ASSERT_EQ(a.first_moves.edge_bits, 9);
+  ExpectExactWalks(a, test::Bytes(bake::BuildAssetBytes(a)), FloydWarshall(a));
+}
+
+// 4097 frames and a frame joined to all the others (13 edge bits; the hub's row has fields of up
+// to 13 + 13 bits). All N^2 first moves against the baker's; full walks toward a sample of targets
+// against Dijkstra (Floyd-Warshall would be N^3).
+TEST(WidePathTest, ThirteenEdgeBits) {
   const int n = 4097;
   const bake::AssetContents a = test::StarContents(23, n, n - 1);
   ASSERT_EQ(a.first_moves.edge_bits, 13);
-  const test::Bytes format2(test::BuildUnchecked(a, 2)), format3(bake::BuildAssetBytes(a));
-  ASSERT_EQ(StoredRunBytes(format2), 4);
+  const test::Bytes bytes(bake::BuildAssetBytes(a));
   std::vector<int> targets = {0, 1, 2, n / 2, n - 2, n - 1};
   std::mt19937 rng(5);
   for (int k = 0; k < 10; ++k) targets.push_back(std::uniform_int_distribution<int>(0, n - 1)(rng));
   const std::vector<double> dist = test::ShortestDistances(a, targets);
-  for (const test::Bytes* bytes : {&format2, &format3}) {
-    Asset asset;
-    ASSERT_TRUE(asset.Open(bytes->span()).IsOk());
-    long mismatches = 0;
-    for (int to = 0; to < n; ++to) {
-      for (int from = 0; from < n; ++from)
-        mismatches += asset.FirstMove(from, to) != a.FirstMove(from, to);
-    }
-    EXPECT_EQ(mismatches, 0) << "format " << asset.FormatVersion();
-    ExpectExactWalks(a, *bytes, dist, targets);
+  Asset asset;
+  ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
+  long mismatches = 0;
+  for (int to = 0; to < n; ++to) {
+    for (int from = 0; from < n; ++from)
+      mismatches += asset.FirstMove(from, to) != a.FirstMove(from, to);
   }
+  EXPECT_EQ(mismatches, 0);
+  ExpectExactWalks(a, bytes, dist, targets);
 }
 
 // Tables with slack (ComputePathTables as the baker makes them): walks may leave the shortest path,
@@ -171,7 +151,7 @@ TEST_P(SlackPathTest, WalksStayWithinTheSlack) {
     bake::PathOptions options;
     options.slack = slack;
     const bake::PathTables tables =
-        bake::ComputePathTables(graph, exact.embedding_weight, nullptr, nullptr, options);
+        bake::ComputePathTables(graph, exact.embedding_weight, nullptr, options);
     bake::AssetContents a = exact;
     a.first_moves = tables.moves;
     a.max_path_frames = tables.max_path_frames;
@@ -317,8 +297,8 @@ TEST_F(PathFixture, ThroughKeyframesBufferTooSmall) {
 TEST(PathUnreachable, DisconnectedClipsAreUnreachableNotATeleport) {
   const std::vector<test::Edge> edges = {{0, 1, 1, 1}, {1, 2, 1, 1}, {3, 4, 1, 1}};
   const bake::AssetContents a = test::MakeContents({3, 2}, edges);
-  for (std::uint32_t format : {1u, 2u}) {
-    test::Bytes bytes(test::BuildUnchecked(a, format));
+  {
+    test::Bytes bytes(bake::BuildAssetBytes(a));
     for (Verification v : {Verification::kStructure, Verification::kFull}) {
       Asset asset;
       ASSERT_TRUE(asset.Open(bytes.span(), v).IsOk());

@@ -321,7 +321,7 @@ TEST_F(PlayerTest, ErrorsNeverTeleport) {
 
 TEST(PlayerUnreachable, UnreachableTargetIsAnError) {
   const std::vector<test::Edge> edges = {{0, 1, 1, 1}, {1, 2, 1, 1}, {3, 4, 1, 1}};
-  test::Bytes bytes(test::BuildUnchecked(test::MakeContents({3, 2}, edges)));
+  test::Bytes bytes(bake::BuildAssetBytes(test::MakeContents({3, 2}, edges)));
   Asset asset;
   ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
   Player p;

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Fixture assets for the runtime tests: small hand-made and random graphs with first moves from a
 // brute-force Dijkstra (compressed as the baker compresses them), built with the baker's
-// BuildAssetBytes (valid) or with the generated FlatBuffers API directly (anything, including
-// invalid, in format 1, 2 or 3).
+// BuildAssetBytes wherever it can build them. Only assets BuildAssetBytes refuses to write
+// (malformed ones, fewer than 3 frames) are built by hand with the generated FlatBuffers API
+// (BuildUnchecked).
 #pragma once
 
 #include <flatbuffers/flatbuffers.h>
@@ -278,109 +279,66 @@ inline bake::AssetContents StarContents(std::uint32_t seed, int n, int hub_degre
   return MakeContents({n}, edges);
 }
 
+/// `bytes`, a whole asset as BuildAssetBytes writes it (every field present), with its
+/// format_version field set to `version`: the tests of the version checks, which read the field
+/// before anything else, need no other change.
+inline std::string WithFormatVersion(std::string bytes, std::uint32_t version) {
+  const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  const auto* root = reinterpret_cast<const flatbuffers::Table*>(schema::GetAsset(data));
+  const std::uint8_t* field = root->GetAddressOf(schema::Asset::VT_FORMAT_VERSION);
+  // Little-endian, as the runtime requires of its host.
+  std::memcpy(bytes.data() + (field - data), &version, sizeof version);
+  return bytes;
+}
+
+/// `bytes` with the file identifier (bytes 4..7) replaced by the 4 characters of `identifier`.
+inline std::string WithIdentifier(std::string bytes, const char* identifier) {
+  std::memcpy(bytes.data() + 4, identifier, 4);
+  return bytes;
+}
+
 /// The path-table fields of an asset as BuildUnchecked writes them, free to be set to anything.
 /// Empty vectors are omitted from the asset (absent fields).
 struct PathFields {
-  std::vector<std::uint16_t> first_move;   ///< format 1: raw N x N, target-major
-  std::vector<std::uint16_t> target_rank;  ///< format 2 from here on
-  std::vector<std::uint32_t> row_offsets;
-  std::vector<std::uint8_t> runs;  ///< format 2: packed, run_bytes each
-  int run_bytes = 0;               ///< format 2
+  std::vector<std::uint16_t> target_rank;
   int edge_bits = 0;
   float step_slack = 0.0f;
-  std::vector<std::uint32_t> row_starts;  ///< format 3: byte offsets of the rows
-  std::vector<std::uint8_t> rows;         ///< format 3: bake::PackRows bytes, padding included
+  std::vector<std::uint32_t> row_starts;  ///< byte offsets of the rows
+  std::vector<std::uint8_t> rows;         ///< bake::PackRows bytes, padding included
 };
 
-/// The fields a format `format` (1, 2 or 3) asset of `a` holds: format 1 the raw table
-/// decompressed from a.first_moves; format 2 its rank, row offsets, bake::PackRuns runs, run
-/// width, edge bits and step slack; format 3 its rank, bake::PackRows rows and starts, edge bits
-/// and step slack. a.first_moves must fit a's graph.
-inline PathFields PathFieldsOf(const bake::AssetContents& a, int format) {
+/// The path fields of `a` as BuildAssetBytes writes them: its rank, bake::PackRows rows and
+/// starts, edge bits and step slack. a.first_moves must fit a's graph.
+inline PathFields PathFieldsOf(const bake::AssetContents& a) {
   PathFields p;
-  if (format == 1) {
-    p.first_move = RawFirstMoves(a);
-    return p;
-  }
   p.target_rank = a.first_moves.target_rank;
   p.edge_bits = a.first_moves.edge_bits;
   p.step_slack = a.first_moves.step_slack;
-  if (format == 2) {
-    p.row_offsets = a.first_moves.row_offsets;
-    p.runs = bake::PackRuns(a.first_moves);
-    p.run_bytes = a.first_moves.RunBytes();
-  } else {
-    bake::PackedRows rows = bake::PackRows(a.first_moves);
-    p.row_starts = std::move(rows.starts);
-    p.rows = std::move(rows.bytes);
-  }
+  bake::PackedRows rows = bake::PackRows(a.first_moves);
+  p.row_starts = std::move(rows.starts);
+  p.rows = std::move(rows.bytes);
   return p;
 }
 
-/// Packed run `r` of `p` as an integer of p.run_bytes little-endian bytes (in [2, 4]).
-inline std::uint32_t PackedRun(const PathFields& p, std::size_t r) {
-  std::uint32_t value = 0;
-  for (int b = 0; b < p.run_bytes; ++b) {
-    value |= std::uint32_t(p.runs[r * std::size_t(p.run_bytes) + std::size_t(b)]) << (8 * b);
-  }
-  return value;
-}
-
-/// Writes packed run `r` of `p` (its low p.run_bytes bytes).
-inline void SetPackedRun(PathFields& p, std::size_t r, std::uint32_t value) {
-  for (int b = 0; b < p.run_bytes; ++b) {
-    p.runs[r * std::size_t(p.run_bytes) + std::size_t(b)] = std::uint8_t(value >> (8 * b));
-  }
-}
-
-/// Packed run `r` of `p` rewritten as (position << edge_bits) | edge.
-inline void SetRun(PathFields& p, std::size_t r, std::uint32_t position, std::uint32_t edge) {
-  SetPackedRun(p, r, position << p.edge_bits | edge);
-}
-/// The position and the edge field of packed run `r` of `p`.
-inline std::uint32_t PackedPosition(const PathFields& p, std::size_t r) {
-  return PackedRun(p, r) >> p.edge_bits;
-}
-inline std::uint32_t PackedEdge(const PathFields& p, std::size_t r) {
-  return PackedRun(p, r) & ((1u << p.edge_bits) - 1u);
-}
-
-/// Repacks every run of `p` into `run_bytes` bytes with an `edge_bits` edge field, keeping each
-/// position and edge (an all-ones "no move" edge stays all ones). Bits that do not fit are lost.
-inline void Repack(PathFields& p, int run_bytes, int edge_bits) {
-  const std::size_t count = p.runs.size() / std::size_t(p.run_bytes);
-  const std::uint32_t old_none = (1u << p.edge_bits) - 1u, new_none = (1u << edge_bits) - 1u;
-  std::vector<std::uint32_t> runs(count);
-  for (std::size_t r = 0; r < count; ++r) runs[r] = PackedRun(p, r);
-  const int old_bits = p.edge_bits;
-  p.run_bytes = run_bytes;
-  p.edge_bits = edge_bits;
-  p.runs.assign(count * std::size_t(run_bytes), 0);
-  for (std::size_t r = 0; r < count; ++r) {
-    const std::uint32_t edge = runs[r] & old_none;
-    SetRun(p, r, runs[r] >> old_bits, edge == old_none ? new_none : edge);
-  }
-}
-
-/// One run of a format 3 row as the decoder sees it: its start position and its raw edge field
+/// One run of a row as the decoder sees it: its start position and its raw edge field
 /// (all ones: no move).
 struct RowRun {
   std::uint32_t position;
   std::uint32_t edge;
 };
 
-/// The targets N of the format 3 fields `p`: row_starts.size() - 1 (so it holds while
+/// The targets N of the fields `p`: row_starts.size() - 1 (so it holds while
 /// target_rank is being corrupted).
 inline std::uint32_t RowTargets(const PathFields& p) {
   return std::uint32_t(p.row_starts.size() - 1);
 }
 
-/// The first byte of row `row` of the format 3 fields `p` (its header).
+/// The first byte of row `row` of the fields `p` (its header).
 inline std::uint8_t* RowAt(PathFields& p, std::size_t row) {
   return p.rows.data() + p.row_starts[row];
 }
 
-/// The runs of row `row` of the format 3 fields `p` (edge fields of p.edge_bits), decoded by
+/// The runs of row `row` of the fields `p` (edge fields of p.edge_bits), decoded by
 /// detail::DecodeRow; empty when the row is not well-formed.
 inline std::vector<RowRun> RowRuns(const PathFields& p, std::size_t row) {
   std::vector<RowRun> runs;
@@ -424,7 +382,7 @@ inline std::vector<std::uint8_t> EncodeRow(const std::vector<RowRun>& runs, std:
   return row;
 }
 
-/// Replaces row `row` of the format 3 fields `p` by `bytes` (of any size), moving the later
+/// Replaces row `row` of the fields `p` by `bytes` (of any size), moving the later
 /// rows' starts by the difference so that the others and the padding stay as they were.
 inline void ReplaceRow(PathFields& p, std::size_t row, const std::vector<std::uint8_t>& bytes) {
   const std::uint32_t begin = p.row_starts[row], end = p.row_starts[row + 1];
@@ -435,7 +393,7 @@ inline void ReplaceRow(PathFields& p, std::size_t row, const std::vector<std::ui
   }
 }
 
-/// Rewrites the header of row `row` of the format 3 fields `p` (nothing else of the row).
+/// Rewrites the header of row `row` of the fields `p` (nothing else of the row).
 inline void SetRowHeader(PathFields& p, std::size_t row, std::uint32_t runs,
                          std::uint32_t low_bits) {
   std::uint8_t* header = RowAt(p, row);
@@ -444,14 +402,14 @@ inline void SetRowHeader(PathFields& p, std::size_t row, std::uint32_t runs,
   header[2] = std::uint8_t(low_bits);
 }
 
-/// Sets bit `bit` of the upper part of row `row` of the format 3 fields `p` to `value`.
+/// Sets bit `bit` of the upper part of row `row` of the fields `p` to `value`.
 inline void SetUpperBit(PathFields& p, std::size_t row, std::uint64_t bit, bool value) {
   std::uint8_t& byte = RowAt(p, row)[detail::kRowHeaderBytes + bit / 8];
   const std::uint8_t mask = std::uint8_t(1u << (bit % 8));
   byte = value ? std::uint8_t(byte | mask) : std::uint8_t(byte & ~mask);
 }
 
-/// Recodes every row of the well-formed format 3 fields `p` with `low_bits` (not the one the
+/// Recodes every row of the well-formed fields `p` with `low_bits` (not the one the
 /// baker picked) and an `edge_bits` edge field, keeping each run's position and edge (the
 /// all-ones "no move" stays all ones; edge bits that do not fit are lost), and sets p.edge_bits.
 inline void RecodeRows(PathFields& p, std::uint32_t low_bits, int edge_bits) {
@@ -473,12 +431,12 @@ inline void RecodeRows(PathFields& p, std::uint32_t low_bits, int edge_bits) {
   p.rows.resize(p.rows.size() + detail::kRowPaddingBytes, 0);
 }
 
-/// Serialises `a` with the generated API and no validation, so tests can write anything: the
-/// path tables are `paths` as given, `format_version` is written as given. Empty optional vectors
-/// (and empty graph weights, costs and temporal flags, unless `keep_empty_graph`: a graph without
-/// edges has them empty) are omitted.
+/// Serialises `a` with the generated API and no validation, for the assets BuildAssetBytes refuses
+/// to write (malformed contents or path fields, fewer than 3 frames): the path tables are `paths`
+/// as given, the format version is kFormatVersion. Empty optional vectors (and empty graph
+/// weights, costs and temporal flags, unless `keep_empty_graph`: a graph without edges has them
+/// empty) are omitted. Each frame names its own source file.
 inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields& paths,
-                                  std::uint32_t format_version, const char* identifier = "CTEX",
                                   bool keep_empty_graph = false) {
   namespace s = ctex::schema;
   flatbuffers::FlatBufferBuilder b(1024);
@@ -509,32 +467,23 @@ inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields
       a.transition_cost.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.transition_cost),
       a.temporal.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.temporal));
   const auto paths_table = s::CreatePathTables(
-      b, paths.first_move.empty() ? 0 : b.CreateVector(paths.first_move), a.max_path_frames,
-      paths.target_rank.empty() ? 0 : b.CreateVector(paths.target_rank),
-      paths.row_offsets.empty() ? 0 : b.CreateVector(paths.row_offsets),
-      paths.runs.empty() ? 0 : b.CreateVector(paths.runs), std::uint8_t(paths.run_bytes),
-      std::uint8_t(paths.edge_bits), paths.step_slack,
+      b, 0, a.max_path_frames, paths.target_rank.empty() ? 0 : b.CreateVector(paths.target_rank), 0,
+      0, 0, std::uint8_t(paths.edge_bits), paths.step_slack,
       paths.row_starts.empty() ? 0 : b.CreateVector(paths.row_starts),
       paths.rows.empty() ? 0 : b.CreateVector(paths.rows));
   const auto thresholds = s::CreateThresholds(b, a.good_threshold, a.abrupt_threshold,
                                               b.CreateString(a.threshold_rule));
   const auto root =
-      s::CreateAsset(b, format_version, b.CreateString("test"), params, b.CreateVector(clips),
+      s::CreateAsset(b, kFormatVersion, b.CreateString("test"), params, b.CreateVector(clips),
                      b.CreateVectorOfStructs(records), b.CreateVector(files), embedding, graph,
                      paths_table, thresholds);
-  b.Finish(root, identifier);
+  s::FinishAssetBuffer(b, root);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }
 
-/// BuildUnchecked with the path tables of `a` in format 1 or 2 when `format_version` is 1 or 2
-/// and in format 3 otherwise (so a version 0 or 4 asset carries format 3 tables). a.first_moves
-/// must fit a's graph.
-inline std::string BuildUnchecked(const bake::AssetContents& a,
-                                  std::uint32_t format_version = kFormatVersion,
-                                  const char* identifier = "CTEX") {
-  return BuildUnchecked(
-      a, PathFieldsOf(a, format_version == 1 || format_version == 2 ? int(format_version) : 3),
-      format_version, identifier);
+/// BuildUnchecked with the path tables of `a` (PathFieldsOf). a.first_moves must fit a's graph.
+inline std::string BuildUnchecked(const bake::AssetContents& a, bool keep_empty_graph = false) {
+  return BuildUnchecked(a, PathFieldsOf(a), keep_empty_graph);
 }
 
 }  // namespace ctex::test

@@ -6,18 +6,15 @@
 #include <vector>
 
 #include <optional>
+#include "ctex/asset.h"
 #include "ctex/bake/distances.h"
 #include "ctex/bake/embedding.h"
+#include "ctex/bake/graph.h"
 
 #include "ctex/bake/first_moves.h"
 #include "ctex/bake/frameset.h"
 
 namespace ctex::bake {
-
-/// The .ctex format version this baker writes (schemas/ctex.fbs, docs/FORMAT.md). Format 3 stores
-/// the first-move rows Elias-Fano coded; ParseAssetBytes still reads formats 1 (raw) and 2 (runs
-/// of 2-4 bytes).
-inline constexpr std::uint32_t kAssetFormatVersion = 3;
 
 /// Everything a .ctex asset holds, as plain data (raw -> builder -> bytes). Sizes are tied to
 /// N = frames.size(); Validate() checks every one of them.
@@ -64,9 +61,10 @@ struct AssetContents {
   float abrupt_threshold = 0.0f;
   std::string threshold_rule;
 
-  /// The format version of the file it was read from (ParseAssetBytes); BuildAssetBytes always
-  /// writes kAssetFormatVersion.
-  std::uint32_t format_version = kAssetFormatVersion;
+  /// The format version of the file it was read from (ReadAssetForUpgrade: 1, 2 or 3; ReadAsset
+  /// and ParseAssetBytes read only ctex::kFormatVersion); BuildAssetBytes always writes
+  /// ctex::kFormatVersion.
+  std::uint32_t format_version = kFormatVersion;
 
   /// The next frame from `from` toward `to` (both in range): `to` when equal, `from` when `to`
   /// cannot be reached.
@@ -90,14 +88,26 @@ std::string BuildAssetBytes(const AssetContents& contents);
 /// BuildAssetBytes, written to `path` through a temporary file renamed into place.
 void WriteAsset(const std::string& path, const AssetContents& contents);
 
-/// Parses .ctex bytes back into contents (for tools: info, path, report; the game-side reader is
-/// the runtime's). Checks the identifier, refuses format versions other than 1 to 3 (a format 1
-/// table is compressed on reading, in the default frame order), runs the FlatBuffers
-/// verifier and AssetContents::Validate. Throws Error prefixed with `name` on any problem.
+/// Parses .ctex bytes back into contents (for tools: info, path, report) through the runtime's
+/// reader: ctex::Asset::Open at the default level (copying the bytes first when they are not
+/// 4-byte aligned), so the tools accept exactly what a game accepts, and refuse what it refuses,
+/// older formats included (kOlderFormat: ReadAssetForUpgrade reads those). Throws Error
+/// "<name>: <the runtime's message>" when Open fails. Then AssetContents::Validate, the invariant
+/// the tools index by (every table the baker writes, sized to N): an asset a game could play but
+/// that lacks one (a hand-made file without coordinates, say) is refused naming the field.
 AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name);
 
-/// Reads and parses the asset at `path`; errors name the path.
+/// Reads and parses (ParseAssetBytes) the asset at `path`; errors name the path.
 AssetContents ReadAsset(const std::string& path);
+
+/// Reads the asset at `path` in any format ctex-bake has written, for `ctex-bake upgrade`: the
+/// current one as ReadAsset does, formats 1 and 2 (which the runtime no longer opens) through the
+/// FlatBuffers verifier and their own tables (a format 1 raw table is compressed exactly, in the
+/// default frame order, as a bake would; format 2's fixed-width runs are unpacked as stored).
+/// Then AssetContents::Validate, so the result can be written with BuildAssetBytes.
+/// contents.format_version says which format was read. Throws Error naming `path` on any problem.
+/// Implemented in baker/core/asset_upgrade.cpp.
+AssetContents ReadAssetForUpgrade(const std::string& path);
 
 /// The CSR position of the edge u -> v in `contents`, or -1 when u and v are not neighbours.
 long FindEdge(const AssetContents& contents, int u, int v);

@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: MIT
+// The whole bake as one call (DESIGN.md "Rooms"): frames in, .ctex bytes out. Every tool that
+// bakes (the CLI, a game's asset pipeline, tests) calls Bake; the stages it runs are the other
+// headers of ctex/bake/.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,12 +13,13 @@
 #include "ctex/bake/distances.h"
 #include "ctex/bake/embedding.h"
 #include "ctex/bake/frameset.h"
-#include "ctex/bake/paths.h"
+#include "ctex/bake/graph.h"
+#include "ctex/bake/path_tables.h"
 #include "ctex/bake/progress.h"
 
 namespace ctex::bake {
 
-/// Everything `ctex-bake bake` can be told.
+/// Everything a bake can be told besides its inputs.
 struct BakeOptions {
   LoadOptions load;
   DistanceOptions distance;
@@ -24,27 +28,73 @@ struct BakeOptions {
   /// Also embed with plain Isomap (temporal = 0, same k, grown until connected) to store its
   /// residual-variance curve beside ST-Isomap's, as the paper's Figure 4 compares them.
   bool isomap_curve = true;
-  std::optional<float> good;    ///< overrides the derived good threshold
-  std::optional<float> abrupt;  ///< overrides the derived abrupt threshold
+  std::optional<float> good;    ///< overrides the derived good threshold; finite, >= 0
+  std::optional<float> abrupt;  ///< overrides the derived abrupt threshold; finite, >= good
   PathOptions paths;            ///< slack and frame order of the first-move tables
+
+  /// Throws Error naming the first option out of range for `frame_count` frames.
+  void Validate(int frame_count) const;
 };
 
-/// What the bake found besides the asset, for the CLI to report.
+/// Turns a model file (a rigged, animated character) into clips of decoded frames for Bake. The
+/// core baker reads no model format itself: ctex_bake_tools implements this for glTF
+/// (ctex/bake/tools/render.h, GltfModelRenderer), and a pipeline may bring its own.
+class ModelRenderer {
+ public:
+  virtual ~ModelRenderer() = default;
+  /// True when `path` names a file this renderer reads (by its extension; nothing is opened).
+  virtual bool IsModel(const std::string& path) const = 0;
+  /// Renders the model at `path` into one clip per animation, frames at `fps`, in memory
+  /// (ClipSource::images). Throws Error naming the file.
+  virtual std::vector<ClipSource> Render(const std::string& path, float fps,
+                                         ProgressSink* progress) const = 0;
+};
+
+/// What a bake reads.
+struct BakeInputs {
+  /// Folders, image files and multi-frame files (DiscoverClips' rules), and model files when
+  /// `models` is set, in this order: the clips keep it.
+  std::vector<std::string> paths;
+  /// Clips already decoded in memory (ClipSource::images) or found on disk, after those of
+  /// `paths`.
+  std::vector<ClipSource> clips;
+  /// Renders the model files among `paths`; null: every path is read as frames.
+  const ModelRenderer* models = nullptr;
+  /// A distance matrix computed earlier for the same frames (`ctex-bake distances`, .npy): read
+  /// before any frame is loaded and checked against the frames (CheckDistancesMatch) instead of
+  /// computing distances. Empty: computed.
+  std::string distances_file;
+};
+
+/// What the bake found besides the asset, for a person.
 struct BakeReport {
-  int k_used = 0;
-  int components_before = 1;
-  int bridges_added = 0;
+  std::string frames;     ///< DescribeFrameSet of the loaded frames
   int isomap_k_used = 0;  ///< k plain Isomap needed for one component (0 if not computed)
-  std::vector<StageTiming> timings;
 };
 
-/// Runs the bake's second half on loaded frames and their N x N distance matrix: ST-Isomap graph
-/// (connectivity per options.graph.connect), geodesics, MDS and residual variance, path tables
-/// over the graph re-weighted in the chosen embedding, thresholds. Deterministic. Throws Error for
-/// bad options or a matrix that does not match the frames.
-AssetContents BakeAsset(const FrameSet& frames, const Eigen::MatrixXf& distances,
-                        const BakeOptions& options, ProgressSink* progress = nullptr,
-                        BakeReport* report = nullptr);
+/// A finished bake.
+struct BakeResult {
+  AssetContents contents;  ///< the asset as plain data
+  std::string bytes;       ///< the .ctex file: BuildAssetBytes(contents)
+  BakeReport report;
+};
+
+/// The whole bake: finds and loads the frames of `inputs` (rendering models in memory), computes
+/// their distances (or reads `inputs.distances_file`), then BakeFromDistances, then the bytes.
+/// Reports stages and notes (held drawings, how the graph was connected) to `progress`, which may
+/// be null. Deterministic: the same inputs and options give the same bytes whatever the thread
+/// count. Throws Error naming the input, option or file at fault; writes nothing anywhere.
+BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options,
+                ProgressSink* progress = nullptr);
+
+/// The bake's steps after the distances (paper 3.2, 3.4, 3.5, 3.5.2) on loaded frames and their
+/// N x N distance matrix: ST-Isomap graph (connectivity per options.graph.connect), geodesics,
+/// MDS and residual variance, path tables over the graph re-weighted in the chosen embedding,
+/// thresholds. Deterministic. Throws Error for bad options or a matrix that does not match the
+/// frames. `report`, when given, receives isomap_k_used.
+AssetContents BakeFromDistances(const FrameSet& frames, const Eigen::MatrixXf& distances,
+                                const BakeOptions& options, ProgressSink* progress = nullptr,
+                                BakeReport* report = nullptr);
 
 /// Checks that a distance matrix read from `path` (ReadNpy) fits `frames`: square, N x N, finite,
 /// and, when the `<stem>.frames.csv` that `ctex-bake distances` writes beside it exists, computed

@@ -19,11 +19,11 @@ enum class Metric {
   kHausdorff,    ///< max of the two directed mean edge distances, in working pixels
 };
 
-/// The metric's command-line name: "l2", "corr" or "hausdorff".
+/// The metric's name: "l2", "corr" or "hausdorff".
 const char* MetricName(Metric metric);
 
-/// Parses a command-line metric name ("l2", "corr", "hausdorff"); throws Error naming the option
-/// and the accepted names otherwise.
+/// The metric of a name MetricName gives; throws Error naming the text and the accepted names
+/// otherwise.
 Metric ParseMetric(const std::string& name);
 
 /// Options for ComputeDistances.
@@ -39,8 +39,7 @@ struct DistanceOptions {
 /// over all pairs, multi-threaded. The result is exactly symmetric with a zero diagonal, and exact
 /// duplicate frames (FrameSet::duplicates) are at distance exactly 0. Throws Error on bad options.
 Eigen::MatrixXf ComputeDistances(const FrameSet& frames, const DistanceOptions& options,
-                                 ProgressSink* progress = nullptr,
-                                 std::vector<StageTiming>* timings = nullptr);
+                                 ProgressSink* progress = nullptr);
 
 /// L2 distances between the columns of `images` (P x N): sqrt(|a|^2 + |b|^2 - 2 a.b) from the Gram
 /// matrix, clamped at 0. All-zero rows are skipped, so sparse ink images cost what they cover.
@@ -69,8 +68,7 @@ struct EdgeFeatures {
 /// `silhouette_edges` (and FrameSet::coverage present) a frame's edge map is the union of the
 /// Canny edges of its luminance and of its coverage.
 EdgeFeatures ComputeEdgeFeatures(const FrameSet& frames, const CannyOptions& canny,
-                                 bool silhouette_edges = true, ProgressSink* progress = nullptr,
-                                 std::vector<StageTiming>* timings = nullptr);
+                                 bool silhouette_edges = true, ProgressSink* progress = nullptr);
 
 /// The directed means h(i, j) = mean over the edges of i of frame j's distance map, as the sparse
 /// edge matrix times the distance-map matrix; entry (i, j) of the result. A frame without edges

@@ -111,11 +111,20 @@ struct FrameSource {
   int subimage = 0;
 };
 
-/// A clip as found on disk, before loading.
+/// A clip before loading: frames on disk (`frames`, as DiscoverClips finds them) or already
+/// decoded in memory (`images`, as a renderer or a test makes them); exactly one of the two is
+/// non-empty.
 struct ClipSource {
   std::string name;
-  std::string origin;
+  std::string origin;  ///< the folder, file or model the clip came from
   std::vector<FrameSource> frames;
+  std::vector<RgbaImage> images;
+  /// For `images`: the alpha channel is the coverage; false: the key colour is found at each
+  /// image's border (the fourth byte is not read).
+  bool images_have_alpha = true;
+
+  /// The number of frames, whichever kind.
+  int FrameCount() const { return int(frames.empty() ? images.size() : frames.size()); }
 };
 
 /// Finds the clips in `inputs` without decoding pixels. Each input is:
@@ -126,20 +135,35 @@ struct ClipSource {
 /// - an image file: a multi-frame file (GIF, video) is one clip of all its frames; a still is a
 ///   one-frame clip.
 /// Image files are those OpenImageIO has a reader for (by extension); other files and hidden files
-/// are ignored. Clip names are made unique by prefixing the folder name where two collide.
-/// Throws Error naming the input when it does not exist, holds no images, or cannot be opened.
+/// are ignored. Clip names are made unique (MakeClipNamesUnique). Throws Error naming the input
+/// when it does not exist, holds no images, or cannot be opened.
 std::vector<ClipSource> DiscoverClips(const std::vector<std::string>& inputs);
+
+/// DiscoverClips for one input, without making names unique across inputs.
+std::vector<ClipSource> DiscoverInputClips(const std::string& input);
+
+/// Makes clip names unique: colliding names are prefixed with their origin's file or folder name
+/// ("Walk" from two folders becomes "a/Walk" and "b/Walk"), then numbered ("#2") if still taken.
+void MakeClipNamesUnique(std::vector<ClipSource>& clips);
 
 /// Compares file names in natural order: digit runs compare by value, the rest bytewise.
 bool NaturalLess(const std::string& a, const std::string& b);
 
-/// Loads, segments and registers every frame of `clips` (DiscoverClips' result) in parallel.
-/// Throws Error naming the file for an unreadable or corrupt image, a frame whose mask is empty,
-/// a flat background that cannot be found, or files of mixed channel layouts (grey / RGB / with
-/// alpha); and naming the inputs when there are fewer than 3 frames in all. `progress` may be null.
+/// Loads, segments and registers every frame of `clips` (DiscoverClips' result, or clips of
+/// decoded images, or both) in parallel. Throws Error naming the file (or "<clip>[<index>]" for
+/// a decoded frame) for an unreadable or corrupt image, a frame whose mask is empty, a flat
+/// background that cannot be found, or frames of mixed channel layouts (grey / RGB / with alpha);
+/// and naming the inputs when there are fewer than 3 frames in all. `progress` may be null.
 FrameSet LoadFrameSet(const std::vector<ClipSource>& clips, const LoadOptions& options,
-                      ProgressSink* progress = nullptr,
-                      std::vector<StageTiming>* timings = nullptr);
+                      ProgressSink* progress = nullptr);
+
+/// One line that describes a loaded set for a person: frames and clips (with their sizes),
+/// working size and scale, and how frames were segmented.
+std::string DescribeFrameSet(const FrameSet& set);
+
+/// One line naming the held drawings LoadFrameSet found (the first few of them), or "" when
+/// there are none.
+std::string DescribeHeldDrawings(const FrameSet& set);
 
 /// Pre-processes frames already decoded in memory (tests, the synthetic set, a renderer) exactly
 /// as LoadFrameSet does: `clips[c]` holds clip c's frames in order and `clip_names[c]` its name.

@@ -27,19 +27,38 @@ class ProgressSink {
   virtual void Note(const std::string& text) { (void)text; }
 };
 
-/// One stage's wall time, as recorded by StageTimer.
+/// One stage's wall time, as a sink saw it in EndStage.
 struct StageTiming {
   std::string name;
   double seconds = 0.0;
 };
 
+/// A sink that records every stage's wall time (in the order the stages ended) and passes all
+/// calls on to `next` (may be null). For benchmarks and tools that want the timings as data.
+class TimingRecorder : public ProgressSink {
+ public:
+  explicit TimingRecorder(ProgressSink* next = nullptr) : next_(next) {}
+  void BeginStage(const std::string& name, std::int64_t total) override;
+  void Advance(std::int64_t done) override;
+  void EndStage(const std::string& name, double seconds) override;
+  void Note(const std::string& text) override;
+
+  /// The stages ended so far.
+  const std::vector<StageTiming>& timings() const { return timings_; }
+  /// Total seconds of the stages named `name` (0 when none ended).
+  double Seconds(const std::string& name) const;
+
+ private:
+  ProgressSink* next_;
+  std::vector<StageTiming> timings_;
+};
+
 /// Scoped stage: reports BeginStage on construction and EndStage on Finish() or destruction, and
 /// throttles Advance calls from parallel loops so the sink sees at most ~100 updates per stage.
-/// `sink` may be null (then it only measures). `timings`, when given, receives the stage's time.
+/// `sink` may be null (then it only measures).
 class StageTimer {
  public:
-  StageTimer(ProgressSink* sink, std::string name, std::int64_t total,
-             std::vector<StageTiming>* timings = nullptr);
+  StageTimer(ProgressSink* sink, std::string name, std::int64_t total);
   ~StageTimer();
   StageTimer(const StageTimer&) = delete;
   StageTimer& operator=(const StageTimer&) = delete;
@@ -53,7 +72,6 @@ class StageTimer {
   ProgressSink* sink_;
   std::string name_;
   std::int64_t total_;
-  std::vector<StageTiming>* timings_;
   std::chrono::steady_clock::time_point start_;
   std::atomic<std::int64_t> done_{0};
   std::atomic<std::int64_t> next_report_{0};

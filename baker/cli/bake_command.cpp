@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+// `ctex-bake bake`: the whole bake (ctex/bake/bake.h) from the command line.
+#include <cstdio>
+#include <cstdlib>
+
+#include "command.h"
+#include "ctex/bake/bake.h"
+#include "ctex/bake/file_util.h"
+#include "ctex/bake/tools/render.h"
+#include "options.h"
+#include "render_command.h"
+#include "terminal_progress.h"
+
+namespace ctex::bake::cli {
+namespace {
+
+GraphOptions ParseGraphOptions(Args& args) {
+  GraphOptions graph;
+  if (auto v = args.Int("--k", 1, 65534)) graph.k = *v;
+  if (auto v = args.Int("--temporal", 0, 65534)) graph.temporal = *v;
+  if (auto v = args.Float("--temporal-factor", 1.0f, 1e6f)) graph.temporal_factor = *v;
+  if (auto v = args.String("--connect")) {
+    if (*v == "grow") {
+      graph.connect = ConnectMode::kGrow;
+    } else if (*v == "bridge") {
+      graph.connect = ConnectMode::kBridge;
+    } else if (*v == "auto") {
+      graph.connect = ConnectMode::kAuto;
+    } else {
+      throw UsageError("bake: --connect expects auto, grow or bridge, got '" + *v + "'");
+    }
+  }
+  return graph;
+}
+
+int ParseDims(Args& args) {
+  const auto v = args.String("--dims");
+  if (!v || *v == "auto") return 0;
+  char* end = nullptr;
+  const long dims = std::strtol(v->c_str(), &end, 10);
+  if (v->empty() || *end != '\0' || dims < 1 || dims > 10) {
+    throw UsageError("bake: --dims expects auto or an integer in [1, 10], got '" + *v + "'");
+  }
+  return int(dims);
+}
+
+PathOptions ParsePathOptions(Args& args) {
+  PathOptions paths;
+  if (auto v = args.Float("--path-slack", 0.0f, 1.0f)) paths.slack = *v;
+  if (auto v = args.String("--path-order")) {
+    bool known = false;
+    std::string names;
+    for (FrameOrder order : kAllFrameOrders) {
+      if (*v == FrameOrderName(order)) paths.order = order, known = true;
+      names += (names.empty() ? "" : ", ") + std::string(FrameOrderName(order));
+    }
+    if (!known) {
+      throw UsageError("bake: --path-order expects one of " + names + ", got '" + *v + "'");
+    }
+  }
+  return paths;
+}
+
+int RunBake(Args& args) {
+  BakeOptions options;
+  options.distance = ParseDistanceOptions(args);
+  options.graph = ParseGraphOptions(args);
+  options.embedding.dims = ParseDims(args);
+  if (auto v = args.Float("--good", 0.0f, 1e30f)) options.good = *v;
+  if (auto v = args.Float("--abrupt", 0.0f, 1e30f)) options.abrupt = *v;
+  options.isomap_curve = !args.Flag("--no-isomap-curve");
+  options.paths = ParsePathOptions(args);
+  const RenderOptions render = ParseRenderOptions(args, /*with_fps=*/false);
+  BakeInputs inputs;
+  if (auto v = args.String("--distances")) inputs.distances_file = *v;
+  const auto output = args.String("-o");
+  const bool quiet = args.Flag("--quiet");
+  options.load = ParseLoadOptions(args);
+  ApplyThreadsOption(args);
+  inputs.paths = args.Finish(1, -1, "bake INPUTS... -o sprite.ctex");
+  if (!output) throw UsageError("bake: -o sprite.ctex is required");
+  if (options.good && options.abrupt && *options.good > *options.abrupt) {
+    throw UsageError("bake: --good " + std::to_string(*options.good) + " exceeds --abrupt " +
+                     std::to_string(*options.abrupt));
+  }
+  // A glTF model among the inputs is toon-rendered in memory first (bake takes --fps itself).
+  const GltfModelRenderer models(render);
+  inputs.models = &models;
+
+  TerminalProgress progress(quiet);
+  const BakeResult result = Bake(inputs, options, &progress);
+  StageTimer write_stage(&progress, "write asset", 0);
+  WriteFileAtomically(*output, result.bytes);
+  write_stage.Finish();
+  if (quiet) return 0;
+  const AssetContents& asset = result.contents;
+  std::printf("%s\n", result.report.frames.c_str());
+  std::printf("baked %d frames (%s, k %d, t %d, c %g, %d dimensions) into %s\n",
+              int(asset.frames.size()), MetricName(asset.metric), asset.k_used,
+              asset.graph_options.temporal, asset.graph_options.temporal_factor, asset.dimension,
+              output->c_str());
+  std::printf("thresholds: good < %.4g, abrupt > %.4g (%s)\n", asset.good_threshold,
+              asset.abrupt_threshold, asset.threshold_rule.c_str());
+  progress.PrintTimings();
+  return 0;
+}
+
+}  // namespace
+
+const Command kBakeCommand = {
+    "bake",
+    "  bake INPUTS... -o sprite.ctex [--k 7] [--temporal 2] [--temporal-factor C]\n"
+    "       [--dims auto|N] [--connect auto|grow|bridge] [--distances D.npy] [--good G]\n"
+    "       [--abrupt A] [--path-slack S] [--path-order bake|dfs|dfs-nearest|bfs|spt|mst]\n"
+    "       [--no-isomap-curve] [load options] [render options for .glb inputs]\n"
+    "      ST-Isomap embedding, path tables and thresholds into a .ctex asset; an input may\n"
+    "      be a folder, an image or multi-frame file, or a glTF model (toon-rendered first)\n",
+    RunBake};
+
+}  // namespace ctex::bake::cli

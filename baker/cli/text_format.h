@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: MIT
+// Small text formatters the commands share: JSON and CSV fields, byte counts.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace ctex::bake::cli {
+
+/// `text` as a JSON string literal, quotes included; control characters as \u00XX.
+std::string JsonString(const std::string& text);
+/// `value` as a JSON number with 9 significant digits; "null" when not finite.
+std::string JsonNumber(double value);
+/// `values` as a JSON array of JsonNumber.
+std::string JsonArray(const std::vector<float>& values);
+/// `text` as one CSV field: quoted (with "" for ") when it holds a comma, quote or newline.
+std::string CsvField(const std::string& text);
+/// A byte count for a person: "812 B", "3.4 KiB", "1.25 MiB".
+std::string FormatBytes(std::size_t bytes);
+
+}  // namespace ctex::bake::cli

@@ -1,0 +1,316 @@
+// SPDX-License-Identifier: MIT
+#include <flatbuffers/flatbuffers.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "asset_fields.h"
+#include "ctex/bake/asset.h"
+#include "ctex/bake/error.h"
+#include "ctex/bake/file_util.h"
+#include "ctex/ctex_generated.h"
+#include "ctex/version.h"
+
+namespace ctex::bake {
+
+namespace {
+
+void Require(bool condition, const std::string& message) {
+  if (!condition) throw Error("asset: " + message);
+}
+
+std::string Sizes(std::size_t got, std::size_t expected) {
+  return std::to_string(got) + " entries, expected " + std::to_string(expected);
+}
+
+}  // namespace
+
+void AssetContents::ValidateExceptPaths() const {
+  const std::size_t n = frames.size();
+  Require(n >= 3, "frames: " + std::to_string(n) + " frames, at least 3 are needed");
+  Require(n <= 65535, "frames: " + std::to_string(n) +
+                          " frames; at most 65535 fit the 16-bit first-move tables");
+  Require(!clips.empty(), "clips: none");
+  std::size_t covered = 0;
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    Require(clips[c].first_frame == int(covered) && clips[c].frame_count > 0,
+            "clips[" + std::to_string(c) + "]: frames are not contiguous from " +
+                std::to_string(covered));
+    covered += clips[c].frame_count;
+  }
+  Require(covered == n,
+          "clips: cover " + std::to_string(covered) + " of " + std::to_string(n) + " frames");
+  for (std::size_t i = 0; i < n; ++i) {
+    Require(frames[i].clip >= 0 && std::size_t(frames[i].clip) < clips.size(),
+            "frames[" + std::to_string(i) + "].clip out of range");
+  }
+  Require(stored_dims >= 1 && dimension >= 1 && dimension <= stored_dims,
+          "embedding: dimension " + std::to_string(dimension) + " of " +
+              std::to_string(stored_dims) + " stored");
+  Require(coordinates.size() == n * std::size_t(stored_dims),
+          "embedding.coordinates: " + Sizes(coordinates.size(), n * stored_dims));
+  Require(offsets.size() == n + 1, "graph.offsets: " + Sizes(offsets.size(), n + 1));
+  Require(offsets[0] == 0, "graph.offsets[0] is not 0");
+  for (std::size_t i = 0; i < n; ++i) {
+    Require(offsets[i] <= offsets[i + 1],
+            "graph.offsets are not ascending at " + std::to_string(i));
+  }
+  const std::size_t edges = offsets[n];
+  Require(neighbours.size() == edges, "graph.neighbours: " + Sizes(neighbours.size(), edges));
+  Require(embedding_weight.size() == edges,
+          "graph.embedding_weight: " + Sizes(embedding_weight.size(), edges));
+  Require(transition_cost.size() == edges,
+          "graph.transition_cost: " + Sizes(transition_cost.size(), edges));
+  Require(temporal.size() == edges, "graph.temporal: " + Sizes(temporal.size(), edges));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+      Require(neighbours[e] < n, "graph.neighbours: index out of range");
+      Require(e == offsets[i] || neighbours[e - 1] < neighbours[e],
+              "graph.neighbours of frame " + std::to_string(i) + " are not strictly ascending");
+    }
+  }
+}
+
+void AssetContents::Validate() const {
+  ValidateExceptPaths();
+  const std::size_t n = frames.size();
+  try {
+    first_moves.Validate(offsets);
+  } catch (const Error& error) {
+    throw Error(std::string("asset: ") + error.what());
+  }
+  Require(max_path_frames >= 1 && max_path_frames <= n,
+          "paths.max_path_frames " + std::to_string(max_path_frames) + " outside [1, N]");
+  Require(std::isfinite(good_threshold) && std::isfinite(abrupt_threshold) &&
+              good_threshold <= abrupt_threshold,
+          "thresholds: good " + std::to_string(good_threshold) + " must not exceed abrupt " +
+              std::to_string(abrupt_threshold));
+}
+
+std::string BuildAssetBytes(const AssetContents& a) {
+  a.Validate();
+  namespace s = ctex::schema;
+  flatbuffers::FlatBufferBuilder b(1 << 16);
+  // Defaults are written too, so every field is present whatever its value.
+  b.ForceDefaults(true);
+
+  std::vector<flatbuffers::Offset<s::Clip>> clips;
+  for (const ClipInfo& clip : a.clips) {
+    clips.push_back(s::CreateClip(b, b.CreateString(clip.name), std::uint32_t(clip.first_frame),
+                                  std::uint32_t(clip.frame_count), clip.fps,
+                                  b.CreateString(clip.origin)));
+  }
+  // Source files, each named once, in first-use order.
+  std::vector<std::string> files;
+  std::vector<s::FrameRecord> records;
+  for (const FrameInfo& f : a.frames) {
+    std::uint32_t file = 0;
+    while (file < files.size() && files[file] != f.source_file) ++file;
+    if (file == files.size()) files.push_back(f.source_file);
+    records.emplace_back(std::uint32_t(f.clip), std::uint32_t(f.index_in_clip), file,
+                         std::uint32_t(f.subimage), std::uint32_t(f.source_width),
+                         std::uint32_t(f.source_height), s::Vec2(f.centroid_x, f.centroid_y),
+                         s::Vec2(f.velocity_x, f.velocity_y), f.pixel_volume,
+                         s::Box(f.bbox_x0, f.bbox_y0, f.bbox_x1, f.bbox_y1));
+  }
+  std::vector<flatbuffers::Offset<flatbuffers::String>> file_names;
+  for (const auto& file : files) file_names.push_back(b.CreateString(file));
+
+  const auto params = s::CreateBakeParams(
+      b, static_cast<s::Metric>(a.metric), std::uint32_t(a.graph_options.k),
+      std::uint32_t(a.k_used), std::uint32_t(a.graph_options.temporal),
+      a.graph_options.temporal_factor,
+      a.graph_options.connect == ConnectMode::kGrow     ? s::ConnectMode::Grow
+      : a.graph_options.connect == ConnectMode::kBridge ? s::ConnectMode::Bridge
+                                                        : s::ConnectMode::Auto,
+      std::uint32_t(a.components_before), std::uint32_t(a.bridges_added),
+      std::uint32_t(a.dims_requested), std::uint32_t(a.load_options.working_size),
+      std::uint32_t(a.working_width), std::uint32_t(a.working_height), a.working_scale,
+      a.load_options.key_tolerance, a.canny_sigma, a.path_slack,
+      std::uint8_t(a.silhouette_edges ? (*a.silhouette_edges ? 1 : 2) : 0));
+  const auto embedding =
+      s::CreateEmbedding(b, std::uint32_t(a.dimension), std::uint32_t(a.stored_dims),
+                         b.CreateVector(a.coordinates), b.CreateVector(a.residual_variance),
+                         b.CreateVector(a.residual_variance_isomap), b.CreateVector(a.eigenvalues));
+  const auto graph = s::CreateGraph(b, b.CreateVector(a.offsets), b.CreateVector(a.neighbours),
+                                    b.CreateVector(a.embedding_weight),
+                                    b.CreateVector(a.transition_cost), b.CreateVector(a.temporal));
+  const PackedRows rows = PackRows(a.first_moves);
+  const auto paths =
+      s::CreatePathTables(b, 0, a.max_path_frames, b.CreateVector(a.first_moves.target_rank), 0, 0,
+                          0, std::uint8_t(a.first_moves.edge_bits), a.first_moves.step_slack,
+                          b.CreateVector(rows.starts), b.CreateVector(rows.bytes));
+  const auto thresholds = s::CreateThresholds(b, a.good_threshold, a.abrupt_threshold,
+                                              b.CreateString(a.threshold_rule));
+  const auto asset =
+      s::CreateAsset(b, kFormatVersion, b.CreateString(std::string("ctex-bake ") + VersionString()),
+                     params, b.CreateVector(clips), b.CreateVectorOfStructs(records),
+                     b.CreateVector(file_names), embedding, graph, paths, thresholds);
+  s::FinishAssetBuffer(b, asset);
+  return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
+}
+
+void WriteAsset(const std::string& path, const AssetContents& contents) {
+  WriteFileAtomically(path, BuildAssetBytes(contents));
+}
+
+}  // namespace ctex::bake
+
+namespace ctex::bake {
+
+namespace {
+
+template <typename T>
+std::vector<T> ToVector(const flatbuffers::Vector<T>* v) {
+  return v ? std::vector<T>(v->begin(), v->end()) : std::vector<T>();
+}
+
+}  // namespace
+
+namespace internal {
+
+AssetContents ContentsOf(const ctex::Asset& asset) {
+  namespace s = ctex::schema;
+  const s::Asset* root = s::GetAsset(asset.Bytes().data());
+  AssetContents a;
+  a.format_version = asset.FormatVersion();
+  internal::ReadFieldsTheRuntimeDoesNotExpose(*root, &a);
+  for (int c = 0; c < asset.ClipCount(); ++c) {
+    const ctex::ClipRecord clip = asset.Clip(c);
+    a.clips.push_back({std::string(clip.name), std::string(clip.origin), clip.first_frame,
+                       clip.frame_count, clip.fps});
+  }
+  const int n = asset.FrameCount();
+  a.frames.reserve(std::size_t(n));
+  a.offsets.assign(1, 0);
+  for (int i = 0; i < n; ++i) {
+    const ctex::FrameRecord r = asset.Frame(i);
+    FrameInfo f;
+    f.clip = r.clip;
+    f.index_in_clip = r.index_in_clip;
+    f.source_file = std::string(asset.SourceFile(r.source_file));
+    f.subimage = r.subimage;
+    f.source_width = r.source_width;
+    f.source_height = r.source_height;
+    f.centroid_x = r.centroid.x, f.centroid_y = r.centroid.y;
+    f.velocity_x = r.velocity.x, f.velocity_y = r.velocity.y;
+    f.pixel_volume = r.pixel_volume;
+    f.bbox_x0 = r.bounds.x0, f.bbox_y0 = r.bounds.y0;
+    f.bbox_x1 = r.bounds.x1, f.bbox_y1 = r.bounds.y1;
+    a.frames.push_back(std::move(f));
+    const auto neighbours = asset.Neighbours(i);
+    const auto costs = asset.NeighbourCosts(i);
+    a.neighbours.insert(a.neighbours.end(), neighbours.begin(), neighbours.end());
+    a.transition_cost.insert(a.transition_cost.end(), costs.begin(), costs.end());
+    a.offsets.push_back(std::uint32_t(a.neighbours.size()));
+  }
+  a.dimension = asset.EmbeddingDimension();
+  a.stored_dims = asset.StoredDimensions();
+  const auto coordinates = asset.EmbeddingCoordinates();
+  a.coordinates.assign(coordinates.begin(), coordinates.end());
+  const s::PathTables* paths = root->paths();
+  a.first_moves.target_rank = ToVector(paths->target_rank());
+  a.first_moves.edge_bits = paths->edge_bits();
+  a.first_moves.step_slack = asset.StepSlack();
+  // Open decoded every row already, so this cannot throw.
+  UnpackRows(ToVector(paths->row_starts()), paths->rows()->data(), paths->rows()->size(),
+             &a.first_moves);
+  a.max_path_frames = std::uint32_t(asset.MaxPathFrames());
+  a.good_threshold = asset.DefaultThresholds().good;
+  a.abrupt_threshold = asset.DefaultThresholds().abrupt;
+  a.threshold_rule = std::string(asset.ThresholdRule());
+  return a;
+}
+
+void ReadFieldsTheRuntimeDoesNotExpose(const schema::Asset& root, AssetContents* a) {
+  namespace s = ctex::schema;
+  const s::BakeParams* p = root.params();
+  a->metric = static_cast<Metric>(p->metric());
+  a->graph_options.k = int(p->k());
+  a->graph_options.temporal = int(p->temporal());
+  a->graph_options.temporal_factor = p->temporal_factor();
+  a->graph_options.connect = p->connect() == s::ConnectMode::Grow     ? ConnectMode::kGrow
+                             : p->connect() == s::ConnectMode::Bridge ? ConnectMode::kBridge
+                                                                      : ConnectMode::kAuto;
+  a->k_used = int(p->k_used());
+  a->components_before = int(p->components_before());
+  a->bridges_added = int(p->bridges_added());
+  a->dims_requested = int(p->dims_requested());
+  a->load_options.working_size = int(p->working_size());
+  a->load_options.key_tolerance = p->key_tolerance();
+  a->canny_sigma = p->canny_sigma();
+  a->path_slack = p->path_slack();
+  if (p->silhouette_edges() == 1 || p->silhouette_edges() == 2) {
+    a->silhouette_edges = p->silhouette_edges() == 1;
+  }
+  a->working_width = int(p->working_width());
+  a->working_height = int(p->working_height());
+  a->working_scale = p->working_scale();
+  const s::Embedding* e = root.embedding();
+  a->residual_variance = ToVector(e->residual_variance());
+  a->residual_variance_isomap = ToVector(e->residual_variance_isomap());
+  a->eigenvalues = ToVector(e->eigenvalues());
+  const s::Graph* g = root.graph();
+  a->embedding_weight = ToVector(g->embedding_weight());
+  a->temporal = ToVector(g->temporal());
+}
+
+std::string ReadAssetFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open");
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace internal
+
+AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name) {
+  // The runtime reads the FlatBuffer in place and needs 4-byte alignment; a string's heap buffer
+  // has it, a short (in-object) or offset one may not.
+  std::vector<std::uint32_t> aligned;
+  const void* data = bytes.data();
+  if (reinterpret_cast<std::uintptr_t>(data) % alignof(std::uint32_t) != 0) {
+    aligned.resize((bytes.size() + 3) / 4);
+    std::memcpy(aligned.data(), bytes.data(), bytes.size());
+    data = aligned.data();
+  }
+  ctex::Asset asset;
+  if (const ctex::Status status = asset.Open(data, bytes.size()); !status.IsOk()) {
+    throw Error(name + ": " + status.Message());
+  }
+  AssetContents contents = internal::ContentsOf(asset);
+  // What the tools draw (embeddings, graphs, curves) needs every table the baker writes; an asset
+  // that plays but lacks one is refused here, with the field named, rather than read past.
+  try {
+    contents.Validate();
+  } catch (const Error& e) {
+    throw Error(name + ": " + e.what());
+  }
+  return contents;
+}
+
+AssetContents ReadAsset(const std::string& path) {
+  return ParseAssetBytes(internal::ReadAssetFile(path), path);
+}
+
+int AssetContents::FirstMove(int from, int to) const {
+  return first_moves.Next(offsets, neighbours, from, to);
+}
+
+std::size_t AssetContents::StoredFirstMoveBytes() const {
+  if (format_version == 1) return frames.size() * frames.size() * sizeof(std::uint16_t);
+  return format_version == 2 ? first_moves.FormatTwoBytes() : first_moves.Bytes();
+}
+
+long FindEdge(const AssetContents& contents, int u, int v) {
+  if (u < 0 || std::size_t(u) + 1 >= contents.offsets.size()) return -1;
+  const auto begin = contents.neighbours.begin() + contents.offsets[u];
+  const auto end = contents.neighbours.begin() + contents.offsets[u + 1];
+  const auto it = std::lower_bound(begin, end, std::uint32_t(v));
+  return it != end && *it == std::uint32_t(v) ? long(it - contents.neighbours.begin()) : -1;
+}
+
+}  // namespace ctex::bake

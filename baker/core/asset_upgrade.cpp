@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: MIT
+// ReadAssetForUpgrade: the one reader of formats 1 and 2, which the runtime no longer opens, so
+// that `ctex-bake upgrade` can rewrite them in the current format.
+#include <flatbuffers/flatbuffers.h>
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "asset_fields.h"
+#include "ctex/asset.h"
+#include "ctex/bake/asset.h"
+#include "ctex/bake/error.h"
+#include "ctex/bake/first_moves.h"
+#include "ctex/ctex_generated.h"
+
+namespace ctex::bake {
+
+namespace {
+
+namespace s = ctex::schema;
+
+template <typename T>
+std::vector<T> ToVector(const flatbuffers::Vector<T>* v) {
+  return v ? std::vector<T>(v->begin(), v->end()) : std::vector<T>();
+}
+
+// Everything of a format 1 or 2 asset but its path tables. `root` passed the FlatBuffers
+// verifier, which proves offsets and sizes but no index: the one index read here is checked.
+void ReadLegacyFields(const s::Asset& root, const std::string& name, AssetContents* a) {
+  internal::ReadFieldsTheRuntimeDoesNotExpose(root, a);
+  for (const s::Clip* clip : *root.clips()) {
+    a->clips.push_back({clip->name()->str(), clip->origin() ? clip->origin()->str() : "",
+                        int(clip->first_frame()), int(clip->frame_count()), clip->fps()});
+  }
+  const auto* files = root.source_files();
+  for (const s::FrameRecord* r : *root.frames()) {
+    FrameInfo f;
+    f.clip = int(r->clip());
+    f.index_in_clip = int(r->index_in_clip());
+    if (r->source_file() >= files->size()) {
+      throw Error(name + ": corrupt .ctex asset (a frame names source file " +
+                  std::to_string(r->source_file()) + " of " + std::to_string(files->size()) + ")");
+    }
+    f.source_file = files->Get(r->source_file())->str();
+    f.subimage = int(r->subimage());
+    f.source_width = int(r->source_width());
+    f.source_height = int(r->source_height());
+    f.centroid_x = r->centroid().x(), f.centroid_y = r->centroid().y();
+    f.velocity_x = r->velocity().x(), f.velocity_y = r->velocity().y();
+    f.pixel_volume = r->pixel_volume();
+    f.bbox_x0 = r->bounds().x0(), f.bbox_y0 = r->bounds().y0();
+    f.bbox_x1 = r->bounds().x1(), f.bbox_y1 = r->bounds().y1();
+    a->frames.push_back(std::move(f));
+  }
+  const s::Embedding* e = root.embedding();
+  a->dimension = int(e->dimension());
+  a->stored_dims = int(e->stored_dims());
+  a->coordinates = ToVector(e->coordinates());
+  const s::Graph* g = root.graph();
+  a->offsets = ToVector(g->offsets());
+  a->neighbours = ToVector(g->neighbours());
+  a->transition_cost = ToVector(g->transition_cost());
+  a->max_path_frames = root.paths()->max_path_frames();
+  a->good_threshold = root.thresholds()->good();
+  a->abrupt_threshold = root.thresholds()->abrupt();
+  a->threshold_rule = root.thresholds()->rule() ? root.thresholds()->rule()->str() : "";
+}
+
+// The first moves of a format 1 or 2 asset as a FirstMoveTable; throws Error (unprefixed).
+void ReadLegacyPaths(const s::PathTables& paths, std::uint32_t version, AssetContents* a) {
+  if (version == 1) {
+    // Format 1 stored the raw N x N table; compress it as a bake would, over a checked graph.
+    a->ValidateExceptPaths();
+    a->first_moves = CompressFirstMoves(
+        a->offsets, a->neighbours, ToVector(paths.first_move()),
+        RankFrames(a->offsets, a->neighbours, a->embedding_weight, kDefaultFrameOrder));
+    return;
+  }
+  a->first_moves.target_rank = ToVector(paths.target_rank());
+  a->first_moves.edge_bits = paths.edge_bits();
+  a->first_moves.step_slack = paths.step_slack();
+  a->first_moves.row_offsets = ToVector(paths.row_offsets());
+  if (!paths.runs()) throw Error("paths.runs: missing");
+  UnpackRuns(paths.runs()->data(), paths.runs()->size(), paths.run_bytes(), &a->first_moves);
+}
+
+// Formats 1 and 2: the FlatBuffers verifier, the fields, then Validate (the runtime's semantic
+// checks do not run on these, so Validate is what keeps a bad table out of the rewritten file).
+AssetContents ParseLegacyAsset(const std::string& bytes, const std::string& name) {
+  const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  flatbuffers::Verifier verifier(data, bytes.size());
+  if (!s::VerifyAssetBuffer(verifier)) {
+    throw Error(name + ": corrupt .ctex asset (FlatBuffers verification failed)");
+  }
+  const s::Asset* root = s::GetAsset(data);
+  AssetContents a;
+  a.format_version = root->format_version();  // 1 or 2: the runtime said older, and not 0
+  ReadLegacyFields(*root, name, &a);
+  try {
+    ReadLegacyPaths(*root->paths(), a.format_version, &a);
+    a.Validate();
+  } catch (const Error& error) {
+    throw Error(name + ": corrupt .ctex asset (" + error.what() + ")");
+  }
+  return a;
+}
+
+}  // namespace
+
+AssetContents ReadAssetForUpgrade(const std::string& path) {
+  const std::string bytes = internal::ReadAssetFile(path);
+  // The runtime tells the formats apart (it reads the version before verifying the rest) and
+  // reads the current one; only an older format comes here instead of failing.
+  std::vector<std::uint32_t> aligned((bytes.size() + 3) / 4);
+  if (!bytes.empty()) std::memcpy(aligned.data(), bytes.data(), bytes.size());
+  ctex::Asset asset;
+  const ctex::Status status = asset.Open(aligned.data(), bytes.size());
+  if (status.Code() == ctex::StatusCode::kOlderFormat) return ParseLegacyAsset(bytes, path);
+  if (!status.IsOk()) throw Error(path + ": " + status.Message());
+  AssetContents a = internal::ContentsOf(asset);
+  try {
+    a.Validate();
+  } catch (const Error& error) {
+    throw Error(path + ": " + error.what());
+  }
+  return a;
+}
+
+}  // namespace ctex::bake

@@ -1,0 +1,269 @@
+// SPDX-License-Identifier: MIT
+// The whole bake: inputs -> frames -> distances -> graph -> embedding -> path tables -> asset.
+#include "ctex/bake/bake.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "ctex/bake/error.h"
+#include "ctex/bake/npy.h"
+
+namespace ctex::bake {
+
+namespace {
+
+std::vector<int> ClipOfFrame(const FrameSet& frames) {
+  std::vector<int> clip_of(frames.FrameCount());
+  for (int i = 0; i < frames.FrameCount(); ++i) clip_of[i] = frames.frames[i].clip;
+  return clip_of;
+}
+
+// Splits one CSV line (fields may be quoted with "").
+std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else if (c != '\r') {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+}  // namespace
+
+void CheckDistancesMatch(const std::string& path, const Eigen::MatrixXf& distances,
+                         const FrameSet& frames) {
+  const int n = frames.FrameCount();
+  if (distances.rows() != n || distances.cols() != n) {
+    throw Error(path + ": matrix is " + std::to_string(distances.rows()) + "x" +
+                std::to_string(distances.cols()) + " but the inputs have " + std::to_string(n) +
+                " frames");
+  }
+  if (!distances.allFinite()) throw Error(path + ": matrix has non-finite entries");
+  std::string stem = path;
+  if (stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".npy") == 0)
+    stem.resize(stem.size() - 4);
+  const std::string list = stem + ".frames.csv";
+  std::ifstream in(list);
+  if (!in) return;  // no frame list beside it: only the size can be checked
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = CsvFields(line);
+  int file_column = -1, subimage_column = -1;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    if (header[c] == "source_file") file_column = int(c);
+    if (header[c] == "subimage") subimage_column = int(c);
+  }
+  if (file_column < 0) throw Error(list + ": no source_file column");
+  for (int i = 0; i < n; ++i) {
+    if (!std::getline(in, line)) {
+      throw Error(list + ": lists fewer frames than the " + std::to_string(n) + " inputs");
+    }
+    const std::vector<std::string> fields = CsvFields(line);
+    const std::string file = int(fields.size()) > file_column ? fields[file_column] : "";
+    const bool same_file = std::filesystem::path(file).filename() ==
+                           std::filesystem::path(frames.frames[i].source_file).filename();
+    const bool same_subimage =
+        subimage_column < 0 ||
+        (int(fields.size()) > subimage_column &&
+         fields[subimage_column] == std::to_string(frames.frames[i].subimage));
+    if (!same_file || !same_subimage) {
+      throw Error(path + ": computed for other frames: row " + std::to_string(i) + " of " + list +
+                  " is " + file + ", the inputs give " + frames.frames[i].source_file);
+    }
+  }
+}
+
+void BakeOptions::Validate(int frame_count) const {
+  load.Validate();
+  distance.canny.Validate();
+  graph.Validate(frame_count);
+  embedding.Validate(frame_count);
+  for (const auto* value : {&good, &abrupt}) {
+    if (*value && (!std::isfinite(**value) || **value < 0)) {
+      throw Error(std::string(value == &good ? "good" : "abrupt") +
+                  " threshold: must be finite and >= 0, got " + std::to_string(**value));
+    }
+  }
+  if (good && abrupt && *good > *abrupt) {
+    throw Error("thresholds: good " + std::to_string(*good) + " exceeds abrupt " +
+                std::to_string(*abrupt));
+  }
+}
+
+BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSink* progress) {
+  options.load.Validate();
+  options.distance.canny.Validate();
+  if (inputs.paths.empty() && inputs.clips.empty()) {
+    throw Error("inputs: no input folders, files or clips given");
+  }
+  // Fail fast on a bad matrix file, before the frames are loaded.
+  Eigen::MatrixXf distances;
+  if (!inputs.distances_file.empty()) distances = ReadNpy(inputs.distances_file);
+
+  std::vector<ClipSource> clips;
+  for (const std::string& path : inputs.paths) {
+    std::vector<ClipSource> found = inputs.models && inputs.models->IsModel(path)
+                                        ? inputs.models->Render(path, options.load.fps, progress)
+                                        : DiscoverInputClips(path);
+    for (ClipSource& clip : found) clips.push_back(std::move(clip));
+  }
+  clips.insert(clips.end(), inputs.clips.begin(), inputs.clips.end());
+  MakeClipNamesUnique(clips);
+
+  const FrameSet frames = LoadFrameSet(clips, options.load, progress);
+  clips.clear();  // decoded model frames are large; the frame set holds what is needed
+  BakeResult result;
+  result.report.frames = DescribeFrameSet(frames);
+  if (progress) {
+    if (const std::string held = DescribeHeldDrawings(frames); !held.empty()) {
+      progress->Note(held);
+    }
+  }
+  options.Validate(frames.FrameCount());
+  if (!inputs.distances_file.empty()) {
+    CheckDistancesMatch(inputs.distances_file, distances, frames);
+  } else {
+    distances = ComputeDistances(frames, options.distance, progress);
+  }
+  result.contents = BakeFromDistances(frames, distances, options, progress, &result.report);
+  StageTimer stage(progress, "asset bytes", 0);
+  result.bytes = BuildAssetBytes(result.contents);
+  return result;
+}
+
+AssetContents BakeFromDistances(const FrameSet& frames, const Eigen::MatrixXf& distances,
+                                const BakeOptions& options, ProgressSink* progress,
+                                BakeReport* report) {
+  const int n = frames.FrameCount();
+  options.Validate(n);
+  if (distances.rows() != n || distances.cols() != n) {
+    throw Error("distances: " + std::to_string(distances.rows()) + "x" +
+                std::to_string(distances.cols()) + " matrix for " + std::to_string(n) + " frames");
+  }
+  const std::vector<int> clip_of = ClipOfFrame(frames);
+
+  NeighbourGraph graph;
+  {
+    StageTimer stage(progress, "neighbourhood graph", 0);
+    graph = BuildNeighbourGraph(distances, clip_of, options.graph);
+  }
+  if (progress && graph.components_before > 1) {
+    std::string what;
+    if (graph.k_used > options.graph.k) what = "grew k to " + std::to_string(graph.k_used);
+    if (graph.bridges_added > 0) {
+      what += (what.empty() ? "added " : ", then added ") + std::to_string(graph.bridges_added) +
+              " bridging edges";
+    }
+    progress->Note("graph: " + std::to_string(graph.components_before) +
+                   " components with k = " + std::to_string(options.graph.k) + " (connect " +
+                   ConnectModeName(options.graph.connect) + "); " + what + " for one component");
+  }
+  Embedding embedding;
+  {
+    Eigen::MatrixXf geodesic;
+    {
+      StageTimer stage(progress, "geodesics", 0);
+      geodesic = GeodesicDistances(graph);
+    }
+    StageTimer stage(progress, "mds + residual variance", 0);
+    embedding = EmbedGeodesics(geodesic, options.embedding);
+  }
+  std::vector<float> isomap_curve;
+  if (options.isomap_curve) {
+    StageTimer stage(progress, "plain isomap curve", 0);
+    GraphOptions plain = options.graph;
+    plain.temporal = 0;
+    plain.connect = ConnectMode::kGrow;
+    const NeighbourGraph plain_graph = BuildNeighbourGraph(distances, clip_of, plain);
+    if (report) report->isomap_k_used = plain_graph.k_used;
+    if (progress && plain_graph.k_used > options.graph.k) {
+      progress->Note("plain Isomap (no temporal edges) needed k = " +
+                     std::to_string(plain_graph.k_used) + " for one component");
+    }
+    EmbeddingOptions plain_embedding = options.embedding;
+    plain_embedding.dims = 0;
+    isomap_curve =
+        EmbedGeodesics(GeodesicDistances(plain_graph), plain_embedding).residual_variance;
+  }
+  const int dims = embedding.dimension;
+  const std::vector<float> weights = EmbeddingEdgeWeights(graph, embedding, dims);
+  PathTables tables = ComputePathTables(graph, weights, progress, options.paths);
+
+  std::vector<std::pair<int, int>> ranges;
+  for (const ClipInfo& clip : frames.clips) ranges.push_back({clip.first_frame, clip.frame_count});
+  DerivedThresholds thresholds = DeriveThresholds(distances, ranges);
+  if (options.good || options.abrupt) {
+    if (options.good) thresholds.good = *options.good;
+    if (options.abrupt) thresholds.abrupt = *options.abrupt;
+    if (thresholds.good > thresholds.abrupt) {
+      throw Error("thresholds: good " + std::to_string(thresholds.good) + " exceeds abrupt " +
+                  std::to_string(thresholds.abrupt) + "; give both");
+    }
+    thresholds.rule = std::string("given") + (options.good && options.abrupt ? "" : " in part; ") +
+                      (options.good && options.abrupt ? "" : thresholds.rule);
+  }
+
+  AssetContents a;
+  a.metric = options.distance.metric;
+  a.graph_options = options.graph;
+  a.k_used = graph.k_used;
+  a.components_before = graph.components_before;
+  a.bridges_added = graph.bridges_added;
+  a.dims_requested = options.embedding.dims;
+  a.load_options = options.load;
+  a.canny_sigma = options.distance.canny.sigma;
+  a.silhouette_edges = options.distance.silhouette_edges;
+  a.path_slack = options.paths.slack;
+  a.working_width = frames.working_width;
+  a.working_height = frames.working_height;
+  a.working_scale = frames.working_scale;
+  a.clips = frames.clips;
+  a.frames = frames.frames;
+  a.dimension = dims;
+  a.stored_dims = int(embedding.coordinates.cols());
+  a.coordinates.resize(std::size_t(n) * a.stored_dims);
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < a.stored_dims; ++d) {
+      a.coordinates[std::size_t(i) * a.stored_dims + d] = embedding.coordinates(i, d);
+    }
+  }
+  a.residual_variance = embedding.residual_variance;
+  a.residual_variance_isomap = isomap_curve;
+  a.eigenvalues = embedding.eigenvalues;
+  a.offsets = graph.offsets;
+  a.neighbours = graph.neighbours;
+  a.embedding_weight = weights;
+  a.transition_cost.resize(graph.neighbours.size());
+  for (int u = 0; u < n; ++u) {
+    for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
+      a.transition_cost[e] = distances(u, graph.neighbours[e]);
+    }
+  }
+  a.temporal = graph.is_temporal;
+  a.first_moves = std::move(tables.moves);
+  a.max_path_frames = tables.max_path_frames;
+  a.good_threshold = thresholds.good;
+  a.abrupt_threshold = thresholds.abrupt;
+  a.threshold_rule = thresholds.rule;
+  return a;
+}
+
+}  // namespace ctex::bake

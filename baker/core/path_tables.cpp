@@ -1,0 +1,320 @@
+// SPDX-License-Identifier: MIT
+#include "ctex/bake/path_tables.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+
+#include "ctex/bake/error.h"
+
+namespace ctex::bake {
+
+std::vector<float> EmbeddingEdgeWeights(const NeighbourGraph& graph, const Embedding& embedding,
+                                        int dims) {
+  const int n = graph.FrameCount();
+  const Eigen::MatrixXf& x = embedding.coordinates;
+  if (x.rows() != n) {
+    throw Error("embedding: has " + std::to_string(x.rows()) + " frames but the graph has " +
+                std::to_string(n));
+  }
+  if (dims < 1 || dims > x.cols()) {
+    throw Error("dims: " + std::to_string(dims) + " is out of range [1, " +
+                std::to_string(x.cols()) + "]");
+  }
+  std::vector<float> weights(graph.neighbours.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    for (std::uint32_t e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) {
+      const int j = int(graph.neighbours[e]);
+      // Same summation order for (i, j) and (j, i): by axis, on |difference|, so both match.
+      float sum = 0.0f;
+      for (int d = 0; d < dims; ++d) {
+        const float diff = x(i, d) - x(j, d);
+        sum += diff * diff;
+      }
+      weights[e] = std::sqrt(sum);
+    }
+  }
+  return weights;
+}
+
+
+PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<float>& weights,
+                             ProgressSink* progress,
+                             const PathOptions& options) {
+  const int n = graph.FrameCount();
+  if (n > 65535) {
+    throw Error("paths: " + std::to_string(n) +
+                " frames; at most 65535 fit the 16-bit first-move tables");
+  }
+  if (n < 1) throw Error("paths: the graph has no frames");
+  if (weights.size() != graph.neighbours.size()) {
+    throw Error("paths: " + std::to_string(weights.size()) + " edge weights for " +
+                std::to_string(graph.neighbours.size()) + " edges");
+  }
+  for (float w : weights) {
+    if (!std::isfinite(w) || w < 0) throw Error("paths: an edge weight is negative or not finite");
+  }
+  if (!(options.slack >= 0.0f && options.slack <= 1.0f)) {
+    throw Error("paths: slack " + std::to_string(options.slack) + " is outside [0, 1]");
+  }
+  // The slack's unit: the median edge weight (of the non-zero ones: held drawings weigh 0).
+  double step_slack = 0.0;
+  if (options.slack > 0.0f) {
+    std::vector<float> positive;
+    for (float w : weights) {
+      if (w > 0.0f) positive.push_back(w);
+    }
+    if (!positive.empty()) {
+      std::nth_element(positive.begin(), positive.begin() + positive.size() / 2, positive.end());
+      step_slack = double(options.slack) * positive[positive.size() / 2];
+    }
+  }
+  // For the edge u -> v at CSR position e, the index of u among v's neighbours: Dijkstra from a
+  // target reaches v from u, and v's first move is then that edge of v's own row.
+  std::vector<std::uint16_t> back_edge(graph.neighbours.size());
+  for (int u = 0; u < n; ++u) {
+    for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
+      const std::uint32_t v = graph.neighbours[e];
+      const auto begin = graph.neighbours.begin() + graph.offsets[v];
+      const auto end = graph.neighbours.begin() + graph.offsets[v + 1];
+      const auto it = std::lower_bound(begin, end, std::uint32_t(u));
+      if (it == end || *it != std::uint32_t(u)) {
+        throw Error("paths: the graph is not symmetric (" + std::to_string(u) + " -> " +
+                    std::to_string(v) + " has no way back)");
+      }
+      back_edge[e] = std::uint16_t(it - begin);
+    }
+  }
+  std::vector<std::uint16_t> rank =
+      RankFrames(graph.offsets, graph.neighbours, weights, options.order);
+  std::vector<int> target_at(static_cast<std::size_t>(n));
+  for (int t = 0; t < n; ++t) target_at[rank[std::size_t(t)]] = t;
+  FirstMoveRowBuilder builder(graph.offsets, std::move(rank));
+
+  // Targets go block by block (in rank order) through Dijkstra, then into the rows; a block keeps
+  // each target's exact moves, distances and tree depths, block x N entries, far below N x N.
+  const int block = std::min(n, 256);
+  const std::size_t block_entries = std::size_t(block) * std::size_t(n);
+  std::vector<std::uint16_t> moves(block_entries);
+  std::vector<double> block_distance(step_slack > 0.0 ? block_entries : 0);
+  std::vector<std::uint32_t> block_depth(step_slack > 0.0 ? block_entries : 0);
+  std::vector<std::uint32_t> depth_of_target(static_cast<std::size_t>(n), 0);
+  bool disconnected = false;
+  StageTimer stage(progress, "path tables", n);
+#pragma omp parallel
+  {
+    std::vector<double> distance(static_cast<std::size_t>(n));
+    std::vector<std::uint16_t> parent_edge(static_cast<std::size_t>(n));
+    std::vector<std::uint32_t> depth(static_cast<std::size_t>(n));
+    std::vector<char> done(static_cast<std::size_t>(n));
+    using Entry = std::pair<double, int>;  // (distance, node): pops in (distance, index) order
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    for (int first = 0; first < n; first += block) {
+      const int count = std::min(block, n - first);
+#pragma omp for schedule(dynamic, 4)
+      for (int b = 0; b < count; ++b) {
+        const int target = target_at[std::size_t(first + b)];
+        std::fill(distance.begin(), distance.end(), std::numeric_limits<double>::infinity());
+        std::fill(done.begin(), done.end(), 0);
+        std::fill(parent_edge.begin(), parent_edge.end(), kNoMove);
+        distance[std::size_t(target)] = 0;
+        depth[std::size_t(target)] = 1;
+        queue.push({0.0, target});
+        int reached = 0;
+        std::uint32_t deepest = 1;
+        while (!queue.empty()) {
+          const auto [d, u] = queue.top();
+          queue.pop();
+          if (done[std::size_t(u)]) continue;
+          done[std::size_t(u)] = 1;
+          ++reached;
+          deepest = std::max(deepest, depth[std::size_t(u)]);
+          for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
+            const std::size_t v = graph.neighbours[e];
+            const double candidate = d + weights[e];
+            if (candidate < distance[v]) {
+              distance[v] = candidate;
+              parent_edge[v] = back_edge[e];  // from v, the first move toward target is u
+              depth[v] = depth[std::size_t(u)] + 1;
+              queue.push({candidate, int(v)});
+            }
+          }
+        }
+        if (reached != n) {
+#pragma omp atomic write
+          disconnected = true;
+        }
+        std::copy(parent_edge.begin(), parent_edge.end(), moves.begin() + std::size_t(b) * n);
+        if (step_slack > 0.0) {
+          std::copy(distance.begin(), distance.end(), block_distance.begin() + std::size_t(b) * n);
+          std::copy(depth.begin(), depth.end(), block_depth.begin() + std::size_t(b) * n);
+        }
+        depth_of_target[std::size_t(target)] = deepest;
+        stage.Add();
+      }
+#pragma omp for schedule(static)
+      for (int source = 0; source < n; ++source) {
+        const std::uint32_t row = graph.offsets[std::size_t(source)];
+        for (int b = 0; b < count; ++b) {
+          const std::size_t at = std::size_t(b) * n;
+          const std::uint16_t exact = moves[at + std::size_t(source)];
+          if (step_slack == 0.0) {
+            builder.Add(source, std::uint32_t(first + b), exact);
+            continue;
+          }
+          // Any neighbour fewer steps from the target (in its shortest-path tree) whose step costs
+          // at most step_slack more than the best: walks then never take more frames than the
+          // shortest path, and each frame costs at most step_slack extra.
+          const double* d = block_distance.data() + at;
+          const std::uint32_t* h = block_depth.data() + at;
+          const double budget = d[source] + step_slack;
+          const std::uint32_t here_depth = h[source];
+          builder.Add(source, std::uint32_t(first + b), exact, [&](std::uint32_t e) {
+            const std::uint32_t v = graph.neighbours[row + e];
+            return h[v] < here_depth && d[v] + weights[row + e] <= budget;
+          });
+        }
+      }
+    }
+  }
+  if (disconnected) throw Error("paths: the graph is not connected; some frames cannot be reached");
+  PathTables tables;
+  tables.frame_count = n;
+  tables.offsets = graph.offsets;
+  tables.neighbours = graph.neighbours;
+  tables.moves = builder.Finish();
+  tables.moves.step_slack = float(step_slack);
+  if (step_slack == 0.0) {
+    tables.max_path_frames = *std::max_element(depth_of_target.begin(), depth_of_target.end());
+  } else {
+    tables.max_path_frames = LongestWalk(tables);  // walks may take more steps than the tree's
+  }
+  return tables;
+}
+
+std::uint32_t LongestWalk(const PathTables& tables) {
+  const int n = tables.frame_count;
+  std::uint32_t longest = 1;
+  bool broken = false;
+#pragma omp parallel
+  {
+    // frames[s]: frames of the walk from s to the current target; 0 = not yet known,
+    // kUnreachable = no path.
+    constexpr std::uint32_t kUnknown = 0, kUnreachable = 0xFFFFFFFFu;
+    std::vector<std::uint32_t> frames(static_cast<std::size_t>(n));
+    std::vector<int> stack;
+    std::uint32_t local = 1;
+#pragma omp for schedule(dynamic, 16)
+    for (int target = 0; target < n; ++target) {
+      std::fill(frames.begin(), frames.end(), kUnknown);
+      frames[std::size_t(target)] = 1;
+      for (int source = 0; source < n && !broken; ++source) {
+        int at = source;
+        stack.clear();
+        while (frames[std::size_t(at)] == kUnknown && stack.size() <= std::size_t(n)) {
+          stack.push_back(at);
+          const int next = tables.Next(at, target);
+          if (next == at) {
+            frames[std::size_t(at)] = kUnreachable;
+            stack.pop_back();
+            break;
+          }
+          at = next;
+        }
+        std::uint32_t known = frames[std::size_t(at)];
+        if (stack.size() > std::size_t(n) || (known == kUnreachable && !stack.empty())) {
+#pragma omp atomic write
+          broken = true;
+          break;
+        }
+        while (!stack.empty()) {
+          frames[std::size_t(stack.back())] = ++known;
+          stack.pop_back();
+        }
+        if (known != kUnreachable) local = std::max(local, known);
+      }
+    }
+#pragma omp critical
+    longest = std::max(longest, local);
+  }
+  if (broken) throw Error("paths: a first-move walk does not reach its target (corrupt tables)");
+  return longest;
+}
+
+int PathTables::Next(int source, int target) const {
+  return moves.Next(offsets, neighbours, source, target);
+}
+
+std::vector<int> WalkPath(const PathTables& tables, int source, int target) {
+  const int n = tables.frame_count;
+  if (source < 0 || source >= n || target < 0 || target >= n) {
+    throw Error("path: frame " + std::to_string(source < 0 || source >= n ? source : target) +
+                " is outside [0, " + std::to_string(n - 1) + "]");
+  }
+  std::vector<int> path{source};
+  int at = source;
+  while (at != target) {
+    const int next = tables.Next(at, target);
+    if (next == at)
+      throw Error("path: no path from " + std::to_string(source) + " to " + std::to_string(target));
+    at = next;
+    path.push_back(at);
+    if (int(path.size()) > n) throw Error("path: first moves loop; the tables are corrupt");
+  }
+  return path;
+}
+
+namespace {
+
+float Median(std::vector<float> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t m = values.size() / 2;
+  return values.size() % 2 ? values[m] : 0.5f * (values[m - 1] + values[m]);
+}
+
+}  // namespace
+
+DerivedThresholds DeriveThresholds(const Eigen::MatrixXf& distances,
+                            const std::vector<std::pair<int, int>>& clip_ranges) {
+  std::vector<float> consecutive;
+  for (const auto& [first, count] : clip_ranges) {
+    for (int k = first; k + 1 < first + count; ++k) {
+      const float cost = distances(k, k + 1);
+      if (cost > 0.0f) consecutive.push_back(cost);
+    }
+  }
+  DerivedThresholds t;
+  std::ostringstream rule;
+  if (consecutive.size() >= 2) {
+    const float m = Median(consecutive);
+    std::sort(consecutive.begin(), consecutive.end());
+    const float q = consecutive[std::min(consecutive.size() - 1,
+                                         std::size_t(kAbruptQuantile * consecutive.size()))];
+    t.abrupt = kAbruptFactor * q;
+    t.good = std::min(kGoodFactor * m, t.abrupt);
+    rule << consecutive.size() << " consecutive-frame costs, median m = " << m
+         << ", 95th percentile q = " << q << "; good < " << kGoodFactor << " m, abrupt > "
+         << kAbruptFactor << " q";
+  } else {
+    // No animation to learn from (stills, or everything held): use the spread of all pairs.
+    std::vector<float> all;
+    for (Eigen::Index j = 0; j < distances.cols(); ++j) {
+      for (Eigen::Index i = j + 1; i < distances.rows(); ++i) {
+        if (distances(i, j) > 0.0f) all.push_back(distances(i, j));
+      }
+    }
+    if (all.empty()) all.push_back(1.0f);
+    std::sort(all.begin(), all.end());
+    t.good = all[all.size() / 10];
+    t.abrupt = all[all.size() / 4];
+    rule << "too few consecutive frames; 10th and 25th percentiles of all " << all.size()
+         << " pair costs";
+  }
+  t.rule = rule.str();
+  return t;
+}
+
+}  // namespace ctex::bake

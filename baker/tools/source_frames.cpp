@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: MIT
+// Source frames, paths and re-sequencing for the pictures (source_frames.h).
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "ctex/bake/error.h"
+#include "ctex/bake/tools/source_frames.h"
+#include "ctex/path.h"
+
+namespace ctex::bake {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string FrameLabel(const AssetContents& a, int frame) {
+  const FrameInfo& f = a.frames[frame];
+  return "frame " + std::to_string(frame) + " (" + a.clips[f.clip].name + ":" +
+         std::to_string(f.index_in_clip) + ")";
+}
+
+}  // namespace
+
+SourceFrames::SourceFrames(const AssetContents* contents, std::string asset_path, std::string root)
+    : contents_(contents),
+      asset_path_(std::move(asset_path)),
+      root_(std::move(root)),
+      cache_(contents->frames.size()) {}
+
+std::string SourceFrames::Resolve(int frame) const {
+  if (frame < 0 || frame >= int(contents_->frames.size())) {
+    throw Error(asset_path_ + ": frame " + std::to_string(frame) + " out of range");
+  }
+  const fs::path stored = contents_->frames[frame].source_file;
+  const fs::path asset_dir = fs::path(asset_path_).parent_path();
+  std::vector<fs::path> candidates{stored};
+  if (!root_.empty() && stored.is_relative()) candidates.push_back(fs::path(root_) / stored);
+  if (stored.is_relative()) candidates.push_back(asset_dir / stored);
+  if (!root_.empty()) candidates.push_back(fs::path(root_) / stored.filename());
+  candidates.push_back(asset_dir / stored.filename());
+  for (const fs::path& p : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) return p.string();
+  }
+  throw Error(asset_path_ + ": " + FrameLabel(*contents_, frame) + ": source image '" +
+              stored.string() + "' not found (also looked beside the asset" +
+              (root_.empty() ? std::string("; a frames root adds a folder to search")
+                             : " and in " + root_) +
+              ")");
+}
+
+const RgbaImage& SourceFrames::Load(int frame) {
+  const std::string file = Resolve(frame);
+  Entry& entry = cache_[frame];
+  if (entry.loaded) return entry.image;
+  const FrameInfo& info = contents_->frames[frame];
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(file, &config);
+  if (!in) throw Error(file + ": cannot read image: " + OIIO::geterror());
+  if (info.subimage > 0 && !in->seek_subimage(info.subimage, 0)) {
+    throw Error(file + ": has no subimage " + std::to_string(info.subimage));
+  }
+  const OIIO::ImageSpec spec = in->spec();
+  if (spec.width != info.source_width || spec.height != info.source_height) {
+    throw Error(file + ": is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                ", the asset recorded " + std::to_string(info.source_width) + "x" +
+                std::to_string(info.source_height) + " for " + FrameLabel(*contents_, frame));
+  }
+  const int channels = std::clamp(spec.nchannels, 1, 4);
+  std::vector<std::uint8_t> raw(std::size_t(spec.width) * spec.height * channels);
+  if (!in->read_image(info.subimage, 0, 0, channels, OIIO::TypeDesc::UINT8, raw.data())) {
+    throw Error(file + ": cannot decode: " + in->geterror());
+  }
+  in->close();
+  RgbaImage image(spec.width, spec.height);
+  const bool has_alpha = channels == 2 || channels == 4;
+  bool real_alpha = false;
+  for (std::size_t i = 0, n = std::size_t(spec.width) * spec.height; i < n; ++i) {
+    const std::uint8_t* s = &raw[i * channels];
+    std::uint8_t* d = &image.pixels[i * 4];
+    if (channels >= 3) {
+      d[0] = s[0], d[1] = s[1], d[2] = s[2];
+    } else {
+      d[0] = d[1] = d[2] = s[0];
+    }
+    d[3] = has_alpha ? s[channels - 1] : 255;
+    real_alpha = real_alpha || d[3] != 255;
+  }
+  if (real_alpha) {
+    entry.background = {0, 0, 0, 0};
+  } else {
+    // The key colour: the most common border colour (5-bit bins), as the baker segments.
+    std::map<int, std::array<long, 4>> bins;
+    auto add = [&](int x, int y) {
+      const std::uint8_t* p = image.At(x, y);
+      auto& bin = bins[(p[0] >> 3) << 10 | (p[1] >> 3) << 5 | (p[2] >> 3)];
+      bin[0] += p[0], bin[1] += p[1], bin[2] += p[2], bin[3] += 1;
+    };
+    for (int x = 0; x < image.width; ++x) add(x, 0), add(x, image.height - 1);
+    for (int y = 1; y + 1 < image.height; ++y) add(0, y), add(image.width - 1, y);
+    const auto best = std::max_element(bins.begin(), bins.end(), [](const auto& a, const auto& b) {
+      return a.second[3] < b.second[3];
+    });
+    const auto& s = best->second;
+    const float key[3] = {float(s[0]) / s[3], float(s[1]) / s[3], float(s[2]) / s[3]};
+    entry.background = {std::uint8_t(std::lround(key[0])), std::uint8_t(std::lround(key[1])),
+                        std::uint8_t(std::lround(key[2])), 255};
+    const float tolerance = contents_->load_options.key_tolerance;
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) {
+        std::uint8_t* p = image.At(x, y);
+        float d2 = 0;
+        for (int c = 0; c < 3; ++c) d2 += (p[c] - key[c]) * (p[c] - key[c]);
+        const float distance = std::sqrt(d2) / (255.0f * std::sqrt(3.0f));
+        const float coverage = std::clamp((distance - tolerance) / tolerance, 0.0f, 1.0f);
+        p[3] = std::uint8_t(std::lround(coverage * 255.0f));
+      }
+    }
+  }
+  entry.image = std::move(image);
+  entry.loaded = true;
+  return entry.image;
+}
+
+plot::Colour SourceFrames::Background(int frame) {
+  Load(frame);
+  return cache_[frame].background;
+}
+
+std::unique_ptr<OpenedAsset> OpenAsset(const std::string& path) {
+  auto opened = std::make_unique<OpenedAsset>();
+  opened->path = path;
+  opened->contents = ReadAsset(path);
+  const Status status = opened->file.Open(path.c_str());
+  if (!status.IsOk()) {
+    throw Error(path + ": the runtime refuses the asset: " + StatusCodeName(status.Code()) + ": " +
+                status.Message());
+  }
+  return opened;
+}
+
+plot::Colour QualityColour(TransitionQuality quality) {
+  switch (quality) {
+    case TransitionQuality::kGood:
+      return {46, 160, 67};
+    case TransitionQuality::kInspect:
+      return {230, 160, 20};
+    case TransitionQuality::kAbrupt:
+      return {214, 39, 40};
+  }
+  return {128, 128, 128};
+}
+
+std::vector<int> PathThrough(const ctex::Asset& asset, const std::vector<int>& keyframes,
+                             std::vector<PathTransition>* transitions) {
+  if (keyframes.empty()) throw Error("path: no keyframes");
+  std::vector<int> path(
+      std::size_t(std::max(1, MaxPathThroughFrames(asset, int(keyframes.size())))));
+  int count = 0;
+  const Status status = FindPathThrough(asset, keyframes, path, &count);
+  if (!status.IsOk()) {
+    std::string keys;
+    for (int k : keyframes) {
+      if (!keys.empty()) keys += ',';
+      keys += std::to_string(k);
+    }
+    throw Error("path " + keys + ": " + StatusCodeName(status.Code()) + ": " + status.Message());
+  }
+  path.resize(std::size_t(count));
+  if (transitions) {
+    transitions->clear();
+    const ctex::Thresholds thresholds = asset.DefaultThresholds();
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      PathTransition t;
+      t.from = path[i - 1];
+      t.to = path[i];
+      t.cost = asset.TransitionCost(t.from, t.to);
+      t.quality = Classify(t.cost, thresholds);
+      transitions->push_back(t);
+    }
+  }
+  return path;
+}
+
+std::vector<SequenceFrame> ResequencePath(const ctex::Asset& asset, const std::vector<int>& path,
+                                          const ResequenceOptions& options) {
+  std::vector<SequenceFrame> out(
+      std::size_t(std::max(1, ResequenceCapacity(int(path.size()), options))));
+  int count = 0;
+  const Status status = Resequence(asset, path, options, out, &count);
+  if (!status.IsOk()) {
+    throw Error(std::string("resequence: ") + StatusCodeName(status.Code()) + ": " +
+                status.Message());
+  }
+  out.resize(std::size_t(count));
+  return out;
+}
+
+}  // namespace ctex::bake

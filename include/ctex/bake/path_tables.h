@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ctex/bake/embedding.h"
+#include "ctex/bake/first_moves.h"
+#include "ctex/bake/graph.h"
+#include "ctex/bake/progress.h"
+
+namespace ctex::bake {
+
+/// Per-edge weights for a later Dijkstra in embedding space: for each CSR entry of `graph`, the
+/// Euclidean distance between its two frames using the first `dims` axes of `embedding`. Same
+/// layout as graph.neighbours. Throws Error if the frame counts differ or dims is not in
+/// [1, embedding.coordinates.cols()].
+std::vector<float> EmbeddingEdgeWeights(const NeighbourGraph& graph, const Embedding& embedding,
+                                        int dims);
+
+/// All-pairs shortest paths over a graph, as compressed first moves (paper 3.5, docs/FORMAT.md).
+struct PathTables {
+  int frame_count = 0;
+  /// The graph the moves index into (CSR, as given to ComputePathTables).
+  std::vector<std::uint32_t> offsets;
+  std::vector<std::uint32_t> neighbours;
+  /// For each source, the out-edge toward every target, run-length encoded.
+  FirstMoveTable moves;
+  /// Frames on the longest of all shortest paths, both ends included.
+  std::uint32_t max_path_frames = 1;
+
+  /// The next frame from `source` on its shortest path to `target` (both in range); `target`
+  /// when source == target.
+  int Next(int source, int target) const;
+};
+
+/// How the path tables are made.
+struct PathOptions {
+  /// How far a walked path may be from the shortest, as a fraction of the median edge weight of
+  /// the traversal graph: each step toward a target may cost up to slack x median more than the
+  /// best step, so a walk of h steps costs at most the shortest + h x slack x median. 0 keeps
+  /// exactly shortest paths. Near-equal routes are common in cartoon data (repeated cycles give
+  /// nearly identical frames), and letting one first move serve them all is what makes the rows
+  /// compress: docs/FORMAT.md has the measurements behind the default. In [0, 1].
+  float slack = 0.1f;
+  /// The target order of the compressed rows.
+  FrameOrder order = kDefaultFrameOrder;
+};
+
+/// Runs Dijkstra from every target over `graph` with edge weights `weights` (CSR order, finite,
+/// >= 0), in parallel. Targets go in blocks, in `options.order`'s rank order, into the compressed
+/// rows as they come, so memory stays O(N x block + runs), not N^2. A source's first move toward
+/// a target is the parent in the target's shortest-path tree, or, within options.slack, any
+/// neighbour closer to the target whose step costs at most the slack more; each row keeps one move
+/// for as many consecutive targets as it can (FirstMoveRowBuilder). Every walk strictly
+/// approaches its target (by distance, then by tree depth), so none can cycle; all N^2 walks are
+/// then measured for max_path_frames, which also proves each reaches its target. Deterministic:
+/// ties go by (distance, index) and nothing depends on thread count. Throws Error when the graph
+/// has more than 65535 frames, is not connected or not symmetric, or weights or options are bad.
+PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<float>& weights,
+                             ProgressSink* progress = nullptr, const PathOptions& options = {});
+
+/// Frames on the longest walk in `tables` (both ends included), walking every pair once with
+/// memoisation (O(N^2) lookups, parallel). Throws Error when a walk does not reach its target
+/// within N frames or an unreachable mark is inconsistent (a corrupt table).
+std::uint32_t LongestWalk(const PathTables& tables);
+
+/// Walks first moves from `source` to `target`; the frames visited, both ends included. Throws
+/// Error if the walk does not arrive within frame_count steps (a corrupt table).
+std::vector<int> WalkPath(const PathTables& tables, int source, int target);
+
+/// Transition-cost thresholds (paper 3.5.2).
+struct DerivedThresholds {
+  float good = 0;    ///< cost < good: a good transition
+  float abrupt = 0;  ///< cost > abrupt: an abrupt one; in between: inspect
+  std::string rule;  ///< how they were set, for the asset and the report
+};
+
+/// Derives thresholds from the data: the costs between consecutive frames of the source clips
+/// (held drawings, cost 0, excluded) describe how far apart frames may be and still play as the
+/// artist drew them. With m their median and q their 95th percentile:
+///   good = min(kGoodFactor * m, abrupt),   abrupt = kAbruptFactor * q,
+/// so a transition like a typical drawn step is good, and one clearly beyond nearly all drawn
+/// steps is abrupt (docs/FORMAT.md tells how these were chosen). `distances` is the N x N
+/// frame-distance matrix, `clip_ranges` the (first frame, frame count) of each clip. With fewer
+/// than 2 non-zero consecutive costs (stills only), falls back to the 10th and 25th percentiles
+/// of all pair distances.
+DerivedThresholds DeriveThresholds(const Eigen::MatrixXf& distances,
+                                   const std::vector<std::pair<int, int>>& clip_ranges);
+
+inline constexpr float kGoodFactor = 1.5f;
+inline constexpr float kAbruptFactor = 1.25f;
+inline constexpr float kAbruptQuantile = 0.95f;
+
+}  // namespace ctex::bake
