@@ -60,10 +60,10 @@ std::string MakeAssetBytes() {
       fr.source_file = clip.name + "/" + std::to_string(i) + ".png";
       fr.source_width = 320;
       fr.source_height = 240;
-      fr.centroid_x = 160.0f + 40.0f * p[0];
-      fr.centroid_y = 120.0f + 20.0f * p[1];
-      fr.velocity_x = -40.0f * std::sin(t) * 6.2831853f / 125.0f;
-      fr.velocity_y = 20.0f * std::cos(t) * 6.2831853f / 125.0f;
+      fr.centroid.x = 160.0f + 40.0f * p[0];
+      fr.centroid.y = 120.0f + 20.0f * p[1];
+      fr.velocity.x = -40.0f * std::sin(t) * 6.2831853f / 125.0f;
+      fr.velocity.y = 20.0f * std::cos(t) * 6.2831853f / 125.0f;
       fr.pixel_volume = 3000.0f + 500.0f * p[2];
       a.frames.push_back(fr);
     }

@@ -23,9 +23,10 @@ std::string FrameListCsv(const FrameSet& set) {
   for (int i = 0; i < set.FrameCount(); ++i) {
     const FrameInfo& f = set.frames[i];
     out << i << ',' << CsvField(set.clips[f.clip].name) << ',' << f.index_in_clip << ','
-        << CsvField(f.source_file) << ',' << f.subimage << ',' << f.centroid_x << ','
-        << f.centroid_y << ',' << f.velocity_x << ',' << f.velocity_y << ',' << f.pixel_volume
-        << ',' << f.bbox_x0 << ',' << f.bbox_y0 << ',' << f.bbox_x1 << ',' << f.bbox_y1 << '\n';
+        << CsvField(f.source_file) << ',' << f.subimage << ',' << f.centroid.x << ','
+        << f.centroid.y << ',' << f.velocity.x << ',' << f.velocity.y << ',' << f.pixel_volume
+        << ',' << f.bounds.x0 << ',' << f.bounds.y0 << ',' << f.bounds.x1 << ',' << f.bounds.y1
+        << '\n';
   }
   return out.str();
 }

@@ -113,9 +113,9 @@ std::string BuildAssetBytes(const AssetContents& a) {
     if (file == files.size()) files.push_back(f.source_file);
     records.emplace_back(std::uint32_t(f.clip), std::uint32_t(f.index_in_clip), file,
                          std::uint32_t(f.subimage), std::uint32_t(f.source_width),
-                         std::uint32_t(f.source_height), s::Vec2(f.centroid_x, f.centroid_y),
-                         s::Vec2(f.velocity_x, f.velocity_y), f.pixel_volume,
-                         s::Box(f.bbox_x0, f.bbox_y0, f.bbox_x1, f.bbox_y1));
+                         std::uint32_t(f.source_height), s::Vec2(f.centroid.x, f.centroid.y),
+                         s::Vec2(f.velocity.x, f.velocity.y), f.pixel_volume,
+                         s::Box(f.bounds.x0, f.bounds.y0, f.bounds.x1, f.bounds.y1));
   }
   std::vector<flatbuffers::Offset<flatbuffers::String>> file_names;
   for (const auto& file : files) file_names.push_back(b.CreateString(file));
@@ -196,11 +196,11 @@ AssetContents ContentsOf(const ctex::Asset& asset) {
     f.subimage = r.subimage;
     f.source_width = r.source_width;
     f.source_height = r.source_height;
-    f.centroid_x = r.centroid.x, f.centroid_y = r.centroid.y;
-    f.velocity_x = r.velocity.x, f.velocity_y = r.velocity.y;
+    f.centroid.x = r.centroid.x, f.centroid.y = r.centroid.y;
+    f.velocity.x = r.velocity.x, f.velocity.y = r.velocity.y;
     f.pixel_volume = r.pixel_volume;
-    f.bbox_x0 = r.bounds.x0, f.bbox_y0 = r.bounds.y0;
-    f.bbox_x1 = r.bounds.x1, f.bbox_y1 = r.bounds.y1;
+    f.bounds.x0 = r.bounds.x0, f.bounds.y0 = r.bounds.y0;
+    f.bounds.x1 = r.bounds.x1, f.bounds.y1 = r.bounds.y1;
     a.frames.push_back(std::move(f));
     const auto neighbours = asset.Neighbours(i);
     const auto costs = asset.NeighbourCosts(i);

@@ -47,11 +47,11 @@ void ReadLegacyFields(const s::Asset& root, const std::string& name, AssetConten
     f.subimage = int(r->subimage());
     f.source_width = int(r->source_width());
     f.source_height = int(r->source_height());
-    f.centroid_x = r->centroid().x(), f.centroid_y = r->centroid().y();
-    f.velocity_x = r->velocity().x(), f.velocity_y = r->velocity().y();
+    f.centroid.x = r->centroid().x(), f.centroid.y = r->centroid().y();
+    f.velocity.x = r->velocity().x(), f.velocity.y = r->velocity().y();
     f.pixel_volume = r->pixel_volume();
-    f.bbox_x0 = r->bounds().x0(), f.bbox_y0 = r->bounds().y0();
-    f.bbox_x1 = r->bounds().x1(), f.bbox_y1 = r->bounds().y1();
+    f.bounds.x0 = r->bounds().x0(), f.bounds.y0 = r->bounds().y0();
+    f.bounds.x1 = r->bounds().x1(), f.bounds.y1 = r->bounds().y1();
     a->frames.push_back(std::move(f));
   }
   const s::Embedding* e = root.embedding();

@@ -1000,14 +1000,14 @@ std::uint64_t HashBytes(const void* data, std::size_t size) {
   return hash ^ (hash >> 29);
 }
 
-struct FrameRecord {
+struct PendingFrame {
   int clip = 0;
   int index_in_clip = 0;
   std::string name;    // for messages
   FrameSource source;  // empty file for in-memory frames
 };
 
-FrameSet BuildFrameSet(const std::vector<FrameRecord>& records, std::vector<ClipInfo> clips,
+FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<ClipInfo> clips,
                        const std::function<void(int, Decoded&)>& decode, const LoadOptions& options,
                        ProgressSink* progress) {
   options.Validate();
@@ -1088,11 +1088,11 @@ FrameSet BuildFrameSet(const std::vector<FrameRecord>& records, std::vector<Clip
       info.subimage = records[i].source.subimage;
       info.source_width = s.source_width;
       info.source_height = s.source_height;
-      info.centroid_x = float(s.centroid_x);
-      info.centroid_y = float(s.centroid_y);
+      info.centroid.x = float(s.centroid_x);
+      info.centroid.y = float(s.centroid_y);
       info.pixel_volume = float(s.volume);
-      info.bbox_x0 = s.bbox_x0, info.bbox_y0 = s.bbox_y0;
-      info.bbox_x1 = s.bbox_x1, info.bbox_y1 = s.bbox_y1;
+      info.bounds.x0 = s.bbox_x0, info.bounds.y0 = s.bbox_y0;
+      info.bounds.x1 = s.bbox_x1, info.bounds.y1 = s.bbox_y1;
       stage.Add();
     });
   }
@@ -1107,8 +1107,8 @@ FrameSet BuildFrameSet(const std::vector<FrameRecord>& records, std::vector<Clip
       const FrameInfo& prev = set.frames[clip.first_frame + std::max(0, k - 1)];
       const FrameInfo& next = set.frames[clip.first_frame + std::min(clip.frame_count - 1, k + 1)];
       const float steps = float(std::min(clip.frame_count - 1, k + 1) - std::max(0, k - 1));
-      f.velocity_x = (next.centroid_x - prev.centroid_x) / steps;
-      f.velocity_y = (next.centroid_y - prev.centroid_y) / steps;
+      f.velocity.x = (next.centroid.x - prev.centroid.x) / steps;
+      f.velocity.y = (next.centroid.y - prev.centroid.y) / steps;
     }
   }
 
@@ -1175,7 +1175,7 @@ FrameSet LoadFrameSet(const std::vector<ClipSource>& clips, const LoadOptions& o
   // Frames are decoded in parallel already; OpenImageIO's own worker pool would only contend
   // with ours (measured: 2.5x slower with both).
   OIIO::attribute("threads", 1);
-  std::vector<FrameRecord> records;
+  std::vector<PendingFrame> records;
   std::vector<ClipInfo> infos;
   std::vector<const RgbaImage*> images;  // per record: the decoded frame, or null for a file
   std::vector<bool> image_alpha;

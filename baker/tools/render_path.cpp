@@ -24,9 +24,9 @@ std::vector<RgbaImage> RenderSequence(SourceFrames& sources, const AssetContents
     const FrameInfo& f = contents.frames[s.frame];
     x1 = std::max(x1, double(f.source_width));
     y1 = std::max(y1, double(f.source_height));
-    const double cx = f.centroid_x, cy = f.centroid_y;
-    const double bx[2] = {double(f.bbox_x0), double(f.bbox_x1)};
-    const double by[2] = {double(f.bbox_y0), double(f.bbox_y1)};
+    const double cx = f.centroid.x, cy = f.centroid.y;
+    const double bx[2] = {double(f.bounds.x0), double(f.bounds.x1)};
+    const double by[2] = {double(f.bounds.y0), double(f.bounds.y1)};
     for (double bxv : bx) {
       const double x = cx + s.offset.x + s.scale * (bxv - cx);
       x0 = std::min(x0, x), x1 = std::max(x1, x);
@@ -59,16 +59,16 @@ std::vector<RgbaImage> RenderSequence(SourceFrames& sources, const AssetContents
       out.pixels[i] = background.r, out.pixels[i + 1] = background.g;
       out.pixels[i + 2] = background.b, out.pixels[i + 3] = 255;
     }
-    const double cx = f.centroid_x, cy = f.centroid_y, scale = s.scale;
+    const double cx = f.centroid.x, cy = f.centroid.y, scale = s.scale;
     // Canvas pixels the placed box can touch.
     const int px0 =
-        std::max(0, int(std::floor(cx + s.offset.x + scale * (f.bbox_x0 - 1 - cx))) - ox);
+        std::max(0, int(std::floor(cx + s.offset.x + scale * (f.bounds.x0 - 1 - cx))) - ox);
     const int px1 =
-        std::min(width, int(std::ceil(cx + s.offset.x + scale * (f.bbox_x1 + 1 - cx))) - ox);
+        std::min(width, int(std::ceil(cx + s.offset.x + scale * (f.bounds.x1 + 1 - cx))) - ox);
     const int py0 =
-        std::max(0, int(std::floor(cy + s.offset.y + scale * (f.bbox_y0 - 1 - cy))) - oy);
+        std::max(0, int(std::floor(cy + s.offset.y + scale * (f.bounds.y0 - 1 - cy))) - oy);
     const int py1 =
-        std::min(height, int(std::ceil(cy + s.offset.y + scale * (f.bbox_y1 + 1 - cy))) - oy);
+        std::min(height, int(std::ceil(cy + s.offset.y + scale * (f.bounds.y1 + 1 - cy))) - oy);
     for (int y = py0; y < py1; ++y) {
       for (int x = px0; x < px1; ++x) {
         // The source point this canvas pixel centre shows, and a bilinear premultiplied sample.

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // ctex-bake report: the paper's figures for a baked asset, and an index.html (report.h).
-#include "ctex/bake/tools/render_path.h"
 #include "ctex/bake/tools/report.h"
+#include "ctex/bake/tools/render_path.h"
 
 #include <algorithm>
 #include <cmath>
@@ -297,8 +297,8 @@ void DrawFilmstrip(const AssetContents& a, SourceFrames& sources, const std::vec
   int bx0 = 1 << 30, by0 = 1 << 30, bx1 = -(1 << 30), by1 = -(1 << 30);
   for (int f : path) {
     const FrameInfo& info = a.frames[f];
-    bx0 = std::min(bx0, info.bbox_x0), by0 = std::min(by0, info.bbox_y0);
-    bx1 = std::max(bx1, info.bbox_x1), by1 = std::max(by1, info.bbox_y1);
+    bx0 = std::min(bx0, info.bounds.x0), by0 = std::min(by0, info.bounds.y0);
+    bx1 = std::max(bx1, info.bounds.x1), by1 = std::max(by1, info.bounds.y1);
   }
   const double side = std::max(bx1 - bx0, by1 - by0) * 1.16 + 4;
   const double ccx = (bx0 + bx1) / 2.0, ccy = (by0 + by1) / 2.0;

@@ -9,7 +9,8 @@
  * ctex_player_update (which calls the event callback, if set). Frame indices are int32_t in
  * [0, frame count). Handles are not thread-safe, except that a ctex_asset may be read by any
  * number of threads at once. Units are those of docs/FORMAT.md: source pixels, seconds, the
- * metric's units for costs. */
+ * metric's units for costs. Structs flatten the C++ records' fields, one spelling for each:
+ * ctex::FrameRecord's centroid.x is ctex_frame_info's centroid_x, bounds.x0 is bounds_x0. */
 #ifndef CTEX_CTEX_H_
 #define CTEX_CTEX_H_
 

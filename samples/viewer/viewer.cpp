@@ -162,7 +162,7 @@ void Viewer::DrawStage(Box box) {
     view_scale_ = std::min(avail.x / f.source_width, avail.y / f.source_height);
     // Where the frame's centroid is in the game world; keep it on stage by panning whole
     // screens (the camera never follows smoothly, so the motion stays visible).
-    const glm::vec2 c{f.centroid_x, f.centroid_y};
+    const glm::vec2 c{f.centroid.x, f.centroid.y};
     const glm::vec2 world = object_ + c + s.offset;
     const glm::vec2 view{avail.x / view_scale_, avail.y / view_scale_};
     if (world.x < camera_.x || world.x > camera_.x + view.x || world.y < camera_.y ||
@@ -361,8 +361,8 @@ void Viewer::DrawFilmstrip(Box box) {
   float bx0 = 1e30f, by0 = 1e30f, bx1 = -1e30f, by1 = -1e30f;
   for (const SequenceFrame& f : plan) {
     const bake::FrameInfo& info = a.frames[f.frame];
-    bx0 = std::min(bx0, float(info.bbox_x0)), by0 = std::min(by0, float(info.bbox_y0));
-    bx1 = std::max(bx1, float(info.bbox_x1)), by1 = std::max(by1, float(info.bbox_y1));
+    bx0 = std::min(bx0, float(info.bounds.x0)), by0 = std::min(by0, float(info.bounds.y0));
+    bx1 = std::max(bx1, float(info.bounds.x1)), by1 = std::max(by1, float(info.bounds.y1));
   }
   const float side = std::max(bx1 - bx0, by1 - by0) * 1.1f + 4;
   const float ccx = (bx0 + bx1) / 2, ccy = (by0 + by1) / 2;

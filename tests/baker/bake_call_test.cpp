@@ -121,7 +121,7 @@ TEST(Bake, DecodedClipsGiveTheFramesTheirPngsWould) {
   const BakeResult memory = Bake(from_memory, options);
   ASSERT_EQ(memory.contents.frames.size(), files.contents.frames.size());
   for (std::size_t i = 0; i < files.contents.frames.size(); ++i) {
-    EXPECT_EQ(memory.contents.frames[i].centroid_x, files.contents.frames[i].centroid_x) << i;
+    EXPECT_EQ(memory.contents.frames[i].centroid.x, files.contents.frames[i].centroid.x) << i;
     EXPECT_EQ(memory.contents.frames[i].pixel_volume, files.contents.frames[i].pixel_volume) << i;
     EXPECT_TRUE(memory.contents.frames[i].source_file.empty());
   }

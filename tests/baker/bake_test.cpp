@@ -224,7 +224,8 @@ TEST(Thresholds, ComeFromConsecutiveFrameCosts) {
   const DerivedThresholds f = DeriveThresholds(flat, {{0, 4}});
   EXPECT_LE(f.good, f.abrupt);
   // Stills only (one-frame clips): quantiles of all pairs instead.
-  const DerivedThresholds stills = DeriveThresholds(d, {{0, 1}, {1, 1}, {2, 1}, {3, 1}, {4, 1}, {5, 1}});
+  const DerivedThresholds stills =
+      DeriveThresholds(d, {{0, 1}, {1, 1}, {2, 1}, {3, 1}, {4, 1}, {5, 1}});
   EXPECT_GT(stills.abrupt, 0.0f);
   EXPECT_LE(stills.good, stills.abrupt);
 }
@@ -377,7 +378,7 @@ TEST(Bake, AssetRoundTripsAndRebakesAreByteIdentical) {
   EXPECT_EQ(parsed.format_version, ctex::kFormatVersion);
   EXPECT_EQ(parsed.coordinates, first.asset.coordinates);
   EXPECT_EQ(parsed.residual_variance, first.asset.residual_variance);
-  EXPECT_EQ(parsed.frames[5].centroid_x, first.asset.frames[5].centroid_x);
+  EXPECT_EQ(parsed.frames[5].centroid.x, first.asset.frames[5].centroid.x);
   EXPECT_EQ(parsed.clips[1].name, first.asset.clips[1].name);
   EXPECT_EQ(parsed.threshold_rule, first.asset.threshold_rule);
   // A second bake of the same inputs, with another thread count, gives the same bytes.

@@ -218,8 +218,8 @@ TEST_F(DiscoverTest, MultiFrameFilesAreOneClipEach) {
     const FrameSet set = LoadFrameSet(clips, LoadOptions{});
     ASSERT_EQ(set.FrameCount(), 4);
     // GIF's palette costs a little accuracy at the rim.
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(set.frames[i].centroid_x, 14 + 5 * i, 0.3) << name;
-    EXPECT_NEAR(set.frames[1].velocity_x, 5.0, 0.3) << name;
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(set.frames[i].centroid.x, 14 + 5 * i, 0.3) << name;
+    EXPECT_NEAR(set.frames[1].velocity.x, 5.0, 0.3) << name;
   }
 }
 
@@ -258,13 +258,13 @@ TEST(LoadFrameSet, RegistersCentroidsAtTheCentreAcrossCanvasSizes) {
     EXPECT_NEAR(x, set.working_width / 2.0, 0.5) << "frame " << i;
     EXPECT_NEAR(y, set.working_height / 2.0, 0.5) << "frame " << i;
   }
-  EXPECT_NEAR(set.frames[0].centroid_x, 20.3, 0.02);
-  EXPECT_NEAR(set.frames[0].centroid_y, 17.8, 0.02);
-  EXPECT_NEAR(set.frames[4].centroid_x, 70.5, 0.02);
+  EXPECT_NEAR(set.frames[0].centroid.x, 20.3, 0.02);
+  EXPECT_NEAR(set.frames[0].centroid.y, 17.8, 0.02);
+  EXPECT_NEAR(set.frames[4].centroid.x, 70.5, 0.02);
   EXPECT_NEAR(set.frames[3].pixel_volume, std::numbers::pi * 144, 1.0);
   // The bounding box of the binary mask surrounds the disc.
-  EXPECT_EQ(set.frames[3].bbox_x0, 38);
-  EXPECT_EQ(set.frames[3].bbox_x1, 62);
+  EXPECT_EQ(set.frames[3].bounds.x0, 38);
+  EXPECT_EQ(set.frames[3].bounds.x1, 62);
   // Same disc, different canvas and place: the same registered image (one common scale), exactly
   // at the same sub-pixel phase, up to anti-aliasing at another.
   auto rms = [&](int a, int b) {
@@ -285,11 +285,11 @@ TEST(LoadFrameSet, VelocityIsCentralInsideAClipAndOneSidedAtItsEnds) {
   clips[1] = {Disc(80, 40, 40, 20, 6, true)};
   const FrameSet set = LoadFrameSetFromImages(clips, {"move", "still"}, LoadOptions{}, true);
   // x = 10 + 3 k^2: central difference at k is ((k+1)^2 - (k-1)^2) * 3 / 2 = 6k.
-  EXPECT_NEAR(set.frames[0].velocity_x, 3.0, 0.05);   // one-sided: x1 - x0
-  EXPECT_NEAR(set.frames[2].velocity_x, 12.0, 0.05);  // central
-  EXPECT_NEAR(set.frames[4].velocity_x, 21.0, 0.05);  // one-sided: x4 - x3
-  EXPECT_NEAR(set.frames[2].velocity_y, 0.0, 0.01);
-  EXPECT_EQ(set.frames[5].velocity_x, 0.0f);  // a one-frame clip does not move
+  EXPECT_NEAR(set.frames[0].velocity.x, 3.0, 0.05);   // one-sided: x1 - x0
+  EXPECT_NEAR(set.frames[2].velocity.x, 12.0, 0.05);  // central
+  EXPECT_NEAR(set.frames[4].velocity.x, 21.0, 0.05);  // one-sided: x4 - x3
+  EXPECT_NEAR(set.frames[2].velocity.y, 0.0, 0.01);
+  EXPECT_EQ(set.frames[5].velocity.x, 0.0f);  // a one-frame clip does not move
 }
 
 TEST(LoadFrameSet, KeyColourSegmentationMatchesAlpha) {
@@ -303,8 +303,8 @@ TEST(LoadFrameSet, KeyColourSegmentationMatchesAlpha) {
   EXPECT_EQ(keyed.segmentation, Segmentation::kKeyColour);
   EXPECT_EQ(alpha.segmentation, Segmentation::kAlpha);
   for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(keyed.frames[i].centroid_x, 24 + 4 * i, 0.1);
-    EXPECT_NEAR(keyed.frames[i].centroid_y, 30, 0.1);
+    EXPECT_NEAR(keyed.frames[i].centroid.x, 24 + 4 * i, 0.1);
+    EXPECT_NEAR(keyed.frames[i].centroid.y, 30, 0.1);
     // The soft matte loses a little of the anti-aliased rim, never more than the rim itself.
     EXPECT_NEAR(keyed.frames[i].pixel_volume, alpha.frames[i].pixel_volume,
                 2 * std::numbers::pi * 12 * 0.5);
@@ -338,10 +338,10 @@ void ExpectSameFrames(const FrameSet& a, const FrameSet& b) {
   EXPECT_TRUE(a.ink == b.ink);
   EXPECT_TRUE(a.coverage == b.coverage);
   for (int i = 0; i < a.FrameCount(); ++i) {
-    EXPECT_EQ(a.frames[i].centroid_x, b.frames[i].centroid_x) << i;
-    EXPECT_EQ(a.frames[i].centroid_y, b.frames[i].centroid_y) << i;
+    EXPECT_EQ(a.frames[i].centroid.x, b.frames[i].centroid.x) << i;
+    EXPECT_EQ(a.frames[i].centroid.y, b.frames[i].centroid.y) << i;
     EXPECT_EQ(a.frames[i].pixel_volume, b.frames[i].pixel_volume) << i;
-    EXPECT_EQ(a.frames[i].bbox_x1, b.frames[i].bbox_x1) << i;
+    EXPECT_EQ(a.frames[i].bounds.x1, b.frames[i].bounds.x1) << i;
   }
 }
 
@@ -384,8 +384,8 @@ TEST(LoadFrameSet, SyntheticGroundTruthCentroidsAreRecovered) {
   const FrameSet set = test::LoadSynthetic(synthetic);
   ASSERT_EQ(set.FrameCount(), synth.frames);
   for (int i = 0; i < set.FrameCount(); ++i) {
-    EXPECT_NEAR(set.frames[i].centroid_x, truth[i].centroid_x, 0.5) << truth[i].file;
-    EXPECT_NEAR(set.frames[i].centroid_y, truth[i].centroid_y, 0.5) << truth[i].file;
+    EXPECT_NEAR(set.frames[i].centroid.x, truth[i].centroid_x, 0.5) << truth[i].file;
+    EXPECT_NEAR(set.frames[i].centroid.y, truth[i].centroid_y, 0.5) << truth[i].file;
     double x, y;
     WorkingCentroid(set, i, &x, &y);
     EXPECT_NEAR(x, set.working_width / 2.0, 0.5);

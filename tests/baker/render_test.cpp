@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "ctex/bake/tools/gltf_pose.h"
-#include "ctex/bake/tools/rasterise.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/frameset.h"
+#include "ctex/bake/tools/gltf_pose.h"
+#include "ctex/bake/tools/rasterise.h"
 #include "ctex/bake/tools/render.h"
 #include "gltf_test_model.h"
 #include "test_images.h"

@@ -292,7 +292,7 @@ TEST_F(ReportTest, RenderPathGifShowsTheSpriteWhereTheResequencerPutsIt) {
       }
     }
     ASSERT_GT(count, 100) << "frame " << k;
-    const double want_x = f.centroid_x + s.offset.x - ox, want_y = f.centroid_y + s.offset.y - oy;
+    const double want_x = f.centroid.x + s.offset.x - ox, want_y = f.centroid.y + s.offset.y - oy;
     EXPECT_NEAR(sx / count, want_x, 2.0) << "frame " << k << " (asset frame " << s.frame << ")";
     EXPECT_NEAR(sy / count, want_y, 2.0) << "frame " << k << " (asset frame " << s.frame << ")";
     some_offset = some_offset || std::hypot(s.offset.x, s.offset.y) > 5;

@@ -435,8 +435,8 @@ TEST_F(PlayerTest, RootMotionInPlaceAndExtractAgreeOnScreen) {
   // Give the clips different motions so jumps move the offset.
   for (std::size_t i = 0; i < contents_.frames.size(); ++i) {
     auto& f = contents_.frames[i];
-    f.centroid_y = 50.0f + float(f.clip) * 30.0f + float(f.index_in_clip) * 0.5f;
-    f.velocity_y = 0.5f;
+    f.centroid.y = 50.0f + float(f.clip) * 30.0f + float(f.index_in_clip) * 0.5f;
+    f.velocity.y = 0.5f;
   }
   Load(contents_);
   PlayerOptions in_place, extract;

@@ -95,7 +95,7 @@ class Measured : public ::testing::Test {
     const float vol[] = {400, 400, 400, 100, 100, 100};
     for (int i = 0; i < 6; ++i) {
       auto& f = contents_.frames[std::size_t(i)];
-      f.centroid_x = cx[i], f.centroid_y = cy[i], f.velocity_x = vx[i], f.velocity_y = vy[i];
+      f.centroid.x = cx[i], f.centroid.y = cy[i], f.velocity.x = vx[i], f.velocity.y = vy[i];
       f.pixel_volume = vol[i];
     }
     bytes_ = test::Bytes(bake::BuildAssetBytes(contents_));

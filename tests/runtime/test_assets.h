@@ -186,12 +186,12 @@ inline bake::AssetContents MakeContents(const std::vector<int>& clip_sizes,
       f.source_file = clip.name + "/" + std::to_string(i) + ".png";
       f.source_width = 200;
       f.source_height = 100;
-      f.centroid_x = 100.0f + float(first + i);
-      f.centroid_y = 50.0f;
-      f.velocity_x = 1.0f;
-      f.velocity_y = 0.0f;
+      f.centroid.x = 100.0f + float(first + i);
+      f.centroid.y = 50.0f;
+      f.velocity.x = 1.0f;
+      f.velocity.y = 0.0f;
       f.pixel_volume = 1000.0f;
-      f.bbox_x0 = 90, f.bbox_y0 = 40, f.bbox_x1 = 110, f.bbox_y1 = 60;
+      f.bounds.x0 = 90, f.bounds.y0 = 40, f.bounds.x1 = 110, f.bounds.y1 = 60;
       a.frames.push_back(f);
     }
     first += clip_sizes[c];
@@ -453,9 +453,9 @@ inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields
     const auto& f = a.frames[i];
     records.emplace_back(std::uint32_t(f.clip), std::uint32_t(f.index_in_clip), std::uint32_t(i),
                          std::uint32_t(f.subimage), std::uint32_t(f.source_width),
-                         std::uint32_t(f.source_height), s::Vec2(f.centroid_x, f.centroid_y),
-                         s::Vec2(f.velocity_x, f.velocity_y), f.pixel_volume,
-                         s::Box(f.bbox_x0, f.bbox_y0, f.bbox_x1, f.bbox_y1));
+                         std::uint32_t(f.source_height), s::Vec2(f.centroid.x, f.centroid.y),
+                         s::Vec2(f.velocity.x, f.velocity.y), f.pixel_volume,
+                         s::Box(f.bounds.x0, f.bounds.y0, f.bounds.x1, f.bounds.y1));
     files.push_back(b.CreateString(f.source_file));
   }
   const auto params = s::CreateBakeParams(b);

@@ -4,9 +4,11 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <string>
 #include <vector>
 
+#include "ctex/asset.h"
 #include "ctex/bake/image.h"
 #include "ctex/bake/progress.h"
 
@@ -51,7 +53,8 @@ struct ClipInfo {
   float fps = 24.0f;
 };
 
-/// What pre-processing keeps about one frame, for later stages and the runtime. Source-pixel
+/// What pre-processing keeps about one frame, for later stages and the runtime; the fields are
+/// spelled as the runtime's ctex::FrameRecord, which reads them back from the asset. Source-pixel
 /// coordinates put the image's top-left corner at (0, 0) and pixel (x, y)'s centre at
 /// (x + 0.5, y + 0.5); y grows downwards.
 struct FrameInfo {
@@ -61,13 +64,13 @@ struct FrameInfo {
   int subimage = 0;  ///< frame number inside a multi-frame file (GIF, video); 0 for stills
   int source_width = 0;
   int source_height = 0;
-  float centroid_x = 0, centroid_y = 0;  ///< coverage-weighted centroid, source pixels
+  glm::vec2 centroid{0.0f};  ///< coverage-weighted centroid, source pixels
   /// Centroid velocity in source pixels per frame: (next - previous) / 2 inside a clip, one-sided
   /// at clip ends, zero for a one-frame clip.
-  float velocity_x = 0, velocity_y = 0;
+  glm::vec2 velocity{0.0f};
   float pixel_volume = 0;  ///< sum of coverage (mask area), source pixels
   /// Bounding box of the binary mask in source pixels, half-open: [x0, x1) x [y0, y1).
-  int bbox_x0 = 0, bbox_y0 = 0, bbox_x1 = 0, bbox_y1 = 0;
+  PixelBox bounds;
 };
 
 /// Frames whose registered images (ink and coverage) are equal (exact) or nearly so (held
