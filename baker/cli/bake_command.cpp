@@ -76,6 +76,7 @@ int RunBake(Args& args) {
   const auto output = args.String("-o");
   const bool quiet = args.Flag("--quiet");
   options.load = ParseLoadOptions(args);
+  inputs.discovery = ParseDiscoverOptions(args);
   ApplyThreadsOption(args);
   inputs.paths = args.Finish(1, -1, "bake INPUTS... -o sprite.ctex");
   if (!output) throw UsageError("bake: -o sprite.ctex is required");

@@ -45,14 +45,16 @@ int RunDistances(Args& args) {
   const auto output = args.String("-o");
   const bool quiet = args.Flag("--quiet");
   const LoadOptions load_options = ParseLoadOptions(args);
+  const DiscoverOptions discover_options = ParseDiscoverOptions(args);
   ApplyThreadsOption(args);
   const std::vector<std::string> inputs = args.Finish(1, -1, "distances INPUTS... -o D.npy");
   if (!output) throw UsageError("distances: -o D.npy is required");
 
   TerminalProgress progress(quiet);
-  const FrameSet set = LoadFrameSet(DiscoverClips(inputs), load_options, &progress);
-  if (!quiet) std::printf("%s\n", DescribeFrameSet(set).c_str());
-  if (const std::string held = DescribeHeldDrawings(set); !held.empty()) progress.Note(held);
+  std::vector<std::string> left_out;
+  const FrameSet set = LoadFrameSet(DiscoverClips(inputs, discover_options, &progress, &left_out),
+                                    load_options, &progress);
+  if (!quiet) std::printf("%s\n", DescribeFrameSet(set, int(left_out.size())).c_str());
   const Eigen::MatrixXf d = ComputeDistances(set, distance_options, &progress);
 
   const std::string stem = StemOf(*output);

@@ -14,6 +14,9 @@ const char kLoadOptionsUsage[] =
     "  --working-size N     longest side of the registered working image (default 160)\n"
     "  --key-tolerance T    key-colour distance treated as background, (0, 0.5] (default 0.08)\n"
     "  --fps F              frame rate given to the clips (default 24)\n"
+    "  --strict             refuse a folder where some images follow no motion pattern\n"
+    "                       (<Motion> (<n>) or <motion>_<n>) beside ones that do (default:\n"
+    "                       leave them out with a note)\n"
     "  --metric M           hausdorff, l2 or corr (default hausdorff)\n"
     "  --canny-sigma S      Gaussian sigma of the edge detector, pixels (default 1)\n"
     "  --no-silhouette-edges  hausdorff: luminance edges only, not the coverage outline\n";
@@ -34,6 +37,12 @@ LoadOptions ParseLoadOptions(Args& args) {
   if (auto v = args.Float("--key-tolerance", 0.0f, 0.5f, true)) options.key_tolerance = *v;
   if (auto v = args.Float("--fps", 0.0f, 1000.0f, true)) options.fps = *v;
   options.Validate();
+  return options;
+}
+
+DiscoverOptions ParseDiscoverOptions(Args& args) {
+  DiscoverOptions options;
+  options.strict = args.Flag("--strict");
   return options;
 }
 

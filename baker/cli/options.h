@@ -23,6 +23,9 @@ void ApplyThreadsOption(Args& args);
 /// them. Throws UsageError naming the option.
 LoadOptions ParseLoadOptions(Args& args);
 
+/// Reads --strict (refuse folders that mix motion frames with other images).
+DiscoverOptions ParseDiscoverOptions(Args& args);
+
 /// Reads --metric, --canny-sigma and --no-silhouette-edges. Throws UsageError naming the option.
 DistanceOptions ParseDistanceOptions(Args& args);
 

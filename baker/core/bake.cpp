@@ -46,6 +46,41 @@ std::vector<std::string> CsvFields(const std::string& line) {
   return fields;
 }
 
+// A set whose frames are all one drawing has nothing to embed or to travel between (and its
+// geodesics would be all zero, which the eigensolver cannot decompose).
+void RequireDifferentDrawings(const FrameSet& frames) {
+  const int n = frames.FrameCount();
+  int copies = 0;
+  for (const DuplicatePair& d : frames.duplicates) copies += d.exact ? 1 : 0;
+  if (n - copies >= 2) return;
+  throw Error("inputs: all " + std::to_string(n) +
+              " frames are one drawing (exact duplicates); a bake needs at least 3 frames and "
+              "at least 2 different drawings");
+}
+
+// Small sets: the neighbourhood sizes asked for (defaults meant for dozens of frames and more)
+// are capped to what the set allows, with a note, instead of failing.
+BakeOptions FitToFrameCount(const BakeOptions& options, int frame_count, ProgressSink* progress) {
+  BakeOptions fitted = options;
+  const int most = frame_count - 1;
+  if (fitted.graph.k > most) {
+    fitted.graph.k = most;
+    if (progress) {
+      progress->Note("graph: k " + std::to_string(options.graph.k) + " capped to " +
+                     std::to_string(most) + ", the most a set of " + std::to_string(frame_count) +
+                     " frames allows");
+    }
+  }
+  if (fitted.graph.temporal > most) {
+    fitted.graph.temporal = most;
+    if (progress) {
+      progress->Note("graph: temporal " + std::to_string(options.graph.temporal) + " capped to " +
+                     std::to_string(most) + " for " + std::to_string(frame_count) + " frames");
+    }
+  }
+  return fitted;
+}
+
 }  // namespace
 
 void CheckDistancesMatch(const std::string& path, const Eigen::MatrixXf& distances,
@@ -119,10 +154,12 @@ BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSi
   if (!inputs.distances_file.empty()) distances = ReadNpy(inputs.distances_file);
 
   std::vector<ClipSource> clips;
+  std::vector<std::string> left_out;
   for (const std::string& path : inputs.paths) {
-    std::vector<ClipSource> found = inputs.models && inputs.models->IsModel(path)
-                                        ? inputs.models->Render(path, options.load.fps, progress)
-                                        : DiscoverInputClips(path);
+    std::vector<ClipSource> found =
+        inputs.models && inputs.models->IsModel(path)
+            ? inputs.models->Render(path, options.load.fps, progress)
+            : DiscoverInputClips(path, inputs.discovery, progress, &left_out);
     for (ClipSource& clip : found) clips.push_back(std::move(clip));
   }
   clips.insert(clips.end(), inputs.clips.begin(), inputs.clips.end());
@@ -130,20 +167,17 @@ BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSi
 
   const FrameSet frames = LoadFrameSet(clips, options.load, progress);
   clips.clear();  // decoded model frames are large; the frame set holds what is needed
+  RequireDifferentDrawings(frames);
   BakeResult result;
-  result.report.frames = DescribeFrameSet(frames);
-  if (progress) {
-    if (const std::string held = DescribeHeldDrawings(frames); !held.empty()) {
-      progress->Note(held);
-    }
-  }
-  options.Validate(frames.FrameCount());
+  result.report.frames = DescribeFrameSet(frames, int(left_out.size()));
+  const BakeOptions fitted = FitToFrameCount(options, frames.FrameCount(), progress);
+  fitted.Validate(frames.FrameCount());
   if (!inputs.distances_file.empty()) {
     CheckDistancesMatch(inputs.distances_file, distances, frames);
   } else {
-    distances = ComputeDistances(frames, options.distance, progress);
+    distances = ComputeDistances(frames, fitted.distance, progress);
   }
-  result.contents = BakeFromDistances(frames, distances, options, progress, &result.report);
+  result.contents = BakeFromDistances(frames, distances, fitted, progress, &result.report);
   StageTimer stage(progress, "asset bytes", 0);
   result.bytes = BuildAssetBytes(result.contents);
   return result;

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
@@ -139,6 +140,7 @@ bool IsImageFile(const fs::path& path) {
 
 // Counts the frames in a file: subimages for GIF and video, 1 for stills.
 int CountSubimages(const std::string& file) {
+  const auto lock = LockImageOpen();
   auto in = OIIO::ImageInput::open(file);
   if (!in) throw Error(file + ": cannot open image: " + OIIO::geterror());
   int count = 1;
@@ -178,26 +180,43 @@ std::vector<fs::path> SortedEntries(const fs::path& folder) {
 }
 
 // Clips from one folder of image files (see DiscoverClips for the rules).
-std::vector<ClipSource> ClipsFromFolder(const fs::path& folder,
-                                        const std::vector<fs::path>& images) {
-  std::vector<NamedFile> named;
-  bool all_named = true;
+std::vector<ClipSource> ClipsFromFolder(const fs::path& folder, const std::vector<fs::path>& images,
+                                        const DiscoverOptions& options, ProgressSink* progress,
+                                        std::vector<std::string>* left_out) {
+  std::vector<NamedFile> named, unnamed;
   for (const auto& image : images) {
-    named.push_back(ParseName(image));
-    if (named.back().motion.empty()) all_named = false;
+    NamedFile file = ParseName(image);
+    (file.motion.empty() ? unnamed : named).push_back(std::move(file));
   }
   std::vector<ClipSource> clips;
   const std::string folder_name = folder.filename().string();
-  if (!all_named) {
+  // Motion frames only where they are most of the folder: a few stray names among "frame"
+  // names make no motion clips.
+  const bool by_motion = named.size() >= 2 && named.size() > unnamed.size();
+  if (!by_motion) {
     ClipSource clip{folder_name.empty() ? folder.string() : folder_name, folder.string(), {}, {}};
     for (const auto& image : images) clip.frames.push_back({image.string(), 0});
     clips.push_back(std::move(clip));
     return clips;
   }
+  if (!unnamed.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < unnamed.size(); ++i) {
+      list += (i ? ", " : "") + unnamed[i].path.filename().string();
+      if (left_out) left_out->push_back(unnamed[i].path.string());
+    }
+    const std::string what = std::to_string(unnamed.size()) + " file" +
+                             (unnamed.size() == 1 ? "" : "s") +
+                             " that follow no motion pattern (<Motion> (<n>) or <motion>_<n>), "
+                             "beside " +
+                             std::to_string(named.size()) + " that do: " + list;
+    if (options.strict) throw Error(folder.string() + ": " + what);
+    if (progress) progress->Note(folder.string() + ": left out " + what);
+  }
   // Group by motion, keeping the motions in natural order of their names.
-  std::map<std::string, std::vector<NamedFile>, decltype(&NaturalLess)> by_motion(&NaturalLess);
-  for (auto& file : named) by_motion[file.motion].push_back(file);
-  for (auto& [motion, files] : by_motion) {
+  std::map<std::string, std::vector<NamedFile>, decltype(&NaturalLess)> by_name(&NaturalLess);
+  for (auto& file : named) by_name[file.motion].push_back(file);
+  for (auto& [motion, files] : by_name) {
     std::stable_sort(files.begin(), files.end(),
                      [](const NamedFile& a, const NamedFile& b) { return a.number < b.number; });
     for (std::size_t i = 1; i < files.size(); ++i) {
@@ -215,7 +234,9 @@ std::vector<ClipSource> ClipsFromFolder(const fs::path& folder,
 
 }  // namespace
 
-std::vector<ClipSource> DiscoverInputClips(const std::string& input) {
+std::vector<ClipSource> DiscoverInputClips(const std::string& input, const DiscoverOptions& options,
+                                           ProgressSink* progress,
+                                           std::vector<std::string>* left_out) {
   std::vector<ClipSource> clips;
   const fs::path path(input);
   std::error_code ec;
@@ -229,14 +250,16 @@ std::vector<ClipSource> DiscoverInputClips(const std::string& input) {
         images.push_back(entry);
       }
     }
-    if (!images.empty()) return ClipsFromFolder(path, images);
+    if (!images.empty()) return ClipsFromFolder(path, images, options, progress, left_out);
     for (const auto& folder : folders) {
       std::vector<fs::path> sub_images;
       for (const auto& entry : SortedEntries(folder)) {
         if (!fs::is_directory(entry, ec) && IsImageFile(entry)) sub_images.push_back(entry);
       }
       if (sub_images.empty()) continue;
-      for (auto& clip : ClipsFromFolder(folder, sub_images)) clips.push_back(std::move(clip));
+      for (auto& clip : ClipsFromFolder(folder, sub_images, options, progress, left_out)) {
+        clips.push_back(std::move(clip));
+      }
     }
     if (clips.empty()) {
       throw Error(input + ": no image files found (neither in the folder nor in sub-folders)");
@@ -269,11 +292,15 @@ void MakeClipNamesUnique(std::vector<ClipSource>& clips) {
   }
 }
 
-std::vector<ClipSource> DiscoverClips(const std::vector<std::string>& inputs) {
+std::vector<ClipSource> DiscoverClips(const std::vector<std::string>& inputs,
+                                      const DiscoverOptions& options, ProgressSink* progress,
+                                      std::vector<std::string>* left_out) {
   if (inputs.empty()) throw Error("inputs: no input folders or files given");
   std::vector<ClipSource> clips;
   for (const std::string& input : inputs) {
-    for (auto& clip : DiscoverInputClips(input)) clips.push_back(std::move(clip));
+    for (auto& clip : DiscoverInputClips(input, options, progress, left_out)) {
+      clips.push_back(std::move(clip));
+    }
   }
   MakeClipNamesUnique(clips);
   return clips;
@@ -329,21 +356,41 @@ const float* ByteValues() {
   return table.data();
 }
 
+// libpng prints its own lines on stderr (and OpenImageIO more) before failing on a PNG that ends
+// early, the usual corruption of a file copied or downloaded halfway; so such a file is refused
+// here first, with one message. A PNG ends with its 12-byte IEND chunk.
+void RefuseTruncatedPng(const std::string& file, const std::string& where) {
+  const std::string extension = fs::path(file).extension().string();
+  if (Lower(extension) != ".png") return;
+  std::ifstream in(file, std::ios::binary);
+  char head[8] = {};
+  if (!in.read(head, 8) || std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) != 0) return;
+  static const char kEnd[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', '\xae', 'B', '`', '\x82'};
+  char tail[12] = {};
+  in.seekg(-12, std::ios::end);
+  if (!in.read(tail, 12) || std::memcmp(tail, kEnd, 12) != 0) {
+    throw Error(where + ": truncated or damaged PNG (the file does not end with its IEND chunk)");
+  }
+}
+
 // Decodes into `decoded`, reusing its buffers: frames are large and a fresh allocation per frame
 // (mmap, page faults, zeroing) cost more than decoding itself.
 void DecodeFile(const FrameSource& source, Decoded& decoded) {
   const std::string where = source.subimage
                                 ? source.file + " (frame " + std::to_string(source.subimage) + ")"
                                 : source.file;
+  RefuseTruncatedPng(source.file, where);
   // Straight (unassociated) colour, as PNG stores it: OpenImageIO would otherwise premultiply.
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
+  std::unique_lock<std::mutex> lock = LockImageOpen();
   auto in = OIIO::ImageInput::open(source.file, &config);
   if (!in) throw Error(where + ": cannot read image: " + OIIO::geterror());
   if (!in->seek_subimage(source.subimage, 0)) {
     throw Error(where + ": frame is missing from the file: " + in->geterror());
   }
   const OIIO::ImageSpec spec = in->spec();
+  lock.unlock();  // the header (and its ICC profile) is decoded; pixels read in parallel
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
     throw Error(where + ": image has no pixels");
   }
@@ -1201,7 +1248,7 @@ FrameSet LoadFrameSet(const std::vector<ClipSource>& clips, const LoadOptions& o
       image_alpha.push_back(clip.images_have_alpha);
     }
   }
-  return BuildFrameSet(
+  FrameSet set = BuildFrameSet(
       records, std::move(infos),
       [&](int i, Decoded& out) {
         if (images[i]) {
@@ -1211,6 +1258,11 @@ FrameSet LoadFrameSet(const std::vector<ClipSource>& clips, const LoadOptions& o
         }
       },
       options, progress);
+  if (progress) {
+    if (const std::string held = DescribeHeldDrawings(set); !held.empty()) progress->Note(held);
+    for (const std::string& line : DescribeSizeOutliers(set)) progress->Note(line);
+  }
+  return set;
 }
 
 FrameSet LoadFrameSetFromImages(const std::vector<std::vector<RgbaImage>>& clips,
@@ -1231,19 +1283,54 @@ FrameSet LoadFrameSetFromImages(const std::vector<std::vector<RgbaImage>>& clips
   return LoadFrameSet(sources, options, progress);
 }
 
-std::string DescribeFrameSet(const FrameSet& set) {
+std::string DescribeFrameSet(const FrameSet& set, int left_out_files) {
   std::ostringstream text;
   text << set.FrameCount() << " frames in " << set.clips.size() << " clips (";
   for (std::size_t c = 0; c < set.clips.size(); ++c) {
     text << (c ? ", " : "") << set.clips[c].name << " " << set.clips[c].frame_count;
   }
+  text << ")";
+  if (left_out_files > 0) {
+    text << ", " << left_out_files << " file" << (left_out_files == 1 ? "" : "s") << " left out";
+  }
   char scale[32];
   std::snprintf(scale, sizeof scale, "%.4f", set.working_scale);
-  text << "); working images " << set.working_width << "x" << set.working_height << " (scale "
+  text << "; working images " << set.working_width << "x" << set.working_height << " (scale "
        << scale << "), "
        << (set.segmentation == Segmentation::kAlpha ? "segmented by alpha"
                                                     : "segmented by key colour");
   return text.str();
+}
+
+std::vector<std::string> DescribeSizeOutliers(const FrameSet& set) {
+  constexpr double kFar = 1.5;  // a clip's frames are drawn on one canvas, give or take a trim
+  std::vector<std::string> lines;
+  for (const ClipInfo& clip : set.clips) {
+    if (clip.frame_count < 3) continue;
+    std::vector<int> widths, heights;
+    for (int i = clip.first_frame; i < clip.first_frame + clip.frame_count; ++i) {
+      widths.push_back(set.frames[i].source_width);
+      heights.push_back(set.frames[i].source_height);
+    }
+    std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
+    std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+    const int w = widths[widths.size() / 2], h = heights[heights.size() / 2];
+    auto far = [&](int value, int median) {
+      return value > kFar * median || value * kFar < median;
+    };
+    for (int i = clip.first_frame; i < clip.first_frame + clip.frame_count; ++i) {
+      const FrameInfo& f = set.frames[i];
+      if (!far(f.source_width, w) && !far(f.source_height, h)) continue;
+      const std::string name = f.source_file.empty()
+                                   ? clip.name + "[" + std::to_string(f.index_in_clip) + "]"
+                                   : f.source_file;
+      lines.push_back(name + ": " + std::to_string(f.source_width) + "x" +
+                      std::to_string(f.source_height) + ", far from the " + std::to_string(w) +
+                      "x" + std::to_string(h) + " of the other frames of clip " + clip.name +
+                      "; is it part of the clip?");
+    }
+  }
+  return lines;
 }
 
 std::string DescribeHeldDrawings(const FrameSet& set) {

@@ -10,6 +10,11 @@
 
 namespace ctex::bake {
 
+std::unique_lock<std::mutex> LockImageOpen() {
+  static std::mutex mutex;
+  return std::unique_lock<std::mutex>(mutex);
+}
+
 namespace {
 
 void WritePixels(const std::string& path, int width, int height, int channels,

@@ -60,11 +60,13 @@ const RgbaImage& SourceFrames::Load(int frame) {
   const FrameInfo& info = contents_->frames[frame];
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
+  std::unique_lock<std::mutex> lock = LockImageOpen();
   auto in = OIIO::ImageInput::open(file, &config);
   if (!in) throw Error(file + ": cannot read image: " + OIIO::geterror());
   if (info.subimage > 0 && !in->seek_subimage(info.subimage, 0)) {
     throw Error(file + ": has no subimage " + std::to_string(info.subimage));
   }
+  lock.unlock();
   const OIIO::ImageSpec spec = in->spec();
   if (spec.width != info.source_width || spec.height != info.source_height) {
     throw Error(file + ": is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +

@@ -10,6 +10,7 @@
 
 #include "ctex/bake/bake.h"
 #include "ctex/bake/error.h"
+#include "ctex/bake/image.h"
 #include "ctex/bake/npy.h"
 #include "ctex/bake/tools/synth.h"
 #include "test_images.h"
@@ -177,6 +178,42 @@ TEST(Bake, RendersModelsInMemoryInTheOrderOfTheInputs) {
   }
 }
 
+TEST(Bake, SmallSetsCapKAndOneDrawingIsReportedAsSuch) {
+  // Four different drawings (registration removes position, so they differ in size): the
+  // default k 7 cannot be met; it is capped with a note.
+  const std::string four = test::ScratchDir("bake_call_four");
+  for (int n = 0; n < 4; ++n) {
+    WriteImage(four + "/Hop (" + std::to_string(n + 1) + ").png",
+               test::Disc(48, 40, 20, 20, 6 + 3 * n, true));
+  }
+  BakeInputs inputs;
+  inputs.paths = {four};
+  NoteRecorder notes;
+  const BakeResult result = Bake(inputs, FastOptions(), &notes);
+  EXPECT_EQ(result.contents.frames.size(), 4u);
+  EXPECT_EQ(result.contents.graph_options.k, 3);
+  bool capped = false;
+  for (const std::string& note : notes.notes)
+    capped |= note.find("k 7 capped to 3") != std::string::npos;
+  EXPECT_TRUE(capped);
+
+  // Five copies of one drawing: nothing to travel between, said in those words.
+  const std::string same = test::ScratchDir("bake_call_same");
+  for (int n = 1; n <= 5; ++n) {
+    WriteImage(same + "/Still (" + std::to_string(n) + ").png",
+               test::Disc(48, 40, 20, 20, 8, true));
+  }
+  inputs.paths = {same};
+  try {
+    Bake(inputs, FastOptions());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("one drawing"), std::string::npos) << message;
+    EXPECT_NE(message.find("at least 3 frames"), std::string::npos) << message;
+  }
+}
+
 TEST(Bake, RefusesNoInputsAndBadOptionsInLibraryTerms) {
   EXPECT_THROW(Bake(BakeInputs{}, FastOptions()), Error);
   BakeInputs inputs;
@@ -193,7 +230,7 @@ TEST(Bake, RefusesNoInputsAndBadOptionsInLibraryTerms) {
     EXPECT_EQ(message.find("--"), std::string::npos) << "names a CLI flag: " << message;
   }
   options = FastOptions();
-  options.graph.k = 500;
+  options.graph.temporal_factor = 0.5f;
   try {
     Bake(inputs, options);
     FAIL() << "no error";

@@ -272,7 +272,6 @@ TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
       {"--distances " + Quote(dir + "/garbage.npy"), "garbage.npy", 1},
       {"--distances " + Quote(dir + "/none.npy"), "none.npy", 1},
       {"--k 0", "--k", 2},
-      {"--k 500", "k", 1},
       {"--temporal -1", "--temporal", 2},
       {"--dims 11", "--dims", 2},
       {"--dims many", "--dims", 2},
@@ -292,6 +291,10 @@ TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
     EXPECT_TRUE(ReadAll(asset) == reused) << c.arguments << ": the earlier asset was touched";
   }
   EXPECT_FALSE(HasPartialFiles(dir));
+  // A k the set cannot meet is capped, with a note, rather than refused.
+  run = Bake("bake " + frames + " --k 500 -o " + Quote(asset));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("note: graph: k 500 capped to"), std::string::npos) << run.output;
 }
 
 TEST(Cli, InfoAndPathRefuseOlderFormatsNamingUpgrade) {

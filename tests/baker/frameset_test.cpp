@@ -83,6 +83,83 @@ TEST_F(DiscoverTest, MotionNamesSplitIntoClipsInNumericOrder) {
   }
 }
 
+// Records the notes a stage gives, so tests can read what the user would.
+class Notes : public ProgressSink {
+ public:
+  void Note(const std::string& text) override { lines.push_back(text); }
+  std::vector<std::string> lines;
+};
+
+TEST_F(DiscoverTest, MixedDownloadFoldersKeepTheMotionFramesAndNameTheRest) {
+  // Shaped like a sprite pack as people download it: frames, one-file previews of each motion and
+  // an unrelated tileset.
+  const std::string dir = ScratchDir("discover_mixed");
+  for (const char* motion : {"Dead", "Run"}) {
+    for (int n = 1; n <= 8; ++n) WriteDisc(dir + "/" + motion + " (" + std::to_string(n) + ").png");
+    WriteDisc(dir + "/" + motion + ".png");
+  }
+  WriteImage(dir + "/Mapa Tileset.png", Disc(180, 103, 90, 50, 40, true));
+  Notes notes;
+  std::vector<std::string> left_out;
+  const auto clips = DiscoverClips({dir}, {}, &notes, &left_out);
+  ASSERT_EQ(clips.size(), 2u);
+  EXPECT_EQ(clips[0].name, "Dead");
+  EXPECT_EQ(clips[1].name, "Run");
+  EXPECT_EQ(clips[0].frames.size(), 8u);
+  EXPECT_EQ(clips[1].frames.size(), 8u);
+  ASSERT_EQ(left_out.size(), 3u);
+  EXPECT_EQ(fs::path(left_out[0]).filename(), "Dead.png");
+  EXPECT_EQ(fs::path(left_out[1]).filename(), "Mapa Tileset.png");
+  EXPECT_EQ(fs::path(left_out[2]).filename(), "Run.png");
+  ASSERT_EQ(notes.lines.size(), 1u) << "one note per folder";
+  const std::string& note = notes.lines[0];
+  EXPECT_NE(note.find("left out 3 files that follow no motion pattern"), std::string::npos) << note;
+  for (const char* name : {"Dead.png", "Mapa Tileset.png", "Run.png"}) {
+    EXPECT_NE(note.find(name), std::string::npos) << note;
+  }
+
+  // Strict discovery refuses the folder instead, listing the same files.
+  try {
+    DiscoverClips({dir}, DiscoverOptions{true});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("follow no motion pattern"), std::string::npos) << message;
+    EXPECT_NE(message.find("Mapa Tileset.png"), std::string::npos) << message;
+  }
+
+  // When the motion names are not most of the folder, it stays one clip of every file, as before.
+  const std::string few = ScratchDir("discover_few_named");
+  for (const char* name : {"a.png", "b.png", "c.png", "Walk (1).png", "Walk (2).png"}) {
+    WriteDisc(few + "/" + name);
+  }
+  left_out.clear();
+  const auto one = DiscoverClips({few}, {}, nullptr, &left_out);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].frames.size(), 5u);
+  EXPECT_TRUE(left_out.empty());
+}
+
+TEST_F(DiscoverTest, AFrameOfAnotherCanvasSizeIsNamedInANote) {
+  const std::string dir = ScratchDir("discover_sizes");
+  for (int n = 1; n <= 5; ++n) WriteDisc(dir + "/Walk (" + std::to_string(n) + ").png");
+  WriteImage(dir + "/Walk (6).png", Disc(180, 103, 90, 50, 12, true));
+  Notes notes;
+  const FrameSet set = LoadFrameSet(DiscoverClips({dir}), LoadOptions{}, &notes);
+  const std::vector<std::string> outliers = DescribeSizeOutliers(set);
+  ASSERT_EQ(outliers.size(), 1u);
+  EXPECT_NE(outliers[0].find("Walk (6).png: 180x103"), std::string::npos) << outliers[0];
+  EXPECT_NE(outliers[0].find("48x40"), std::string::npos) << outliers[0];
+  bool noted = false;
+  for (const std::string& line : notes.lines) noted |= line == outliers[0];
+  EXPECT_TRUE(noted) << "LoadFrameSet tells the user";
+  // Canvases within 1.5x of the clip's median are not odd.
+  const std::string fine = ScratchDir("discover_sizes_fine");
+  for (int n = 1; n <= 5; ++n) WriteDisc(fine + "/Walk (" + std::to_string(n) + ").png");
+  WriteImage(fine + "/Walk (6).png", Disc(60, 50, 20, 20, 8, true));
+  EXPECT_TRUE(DescribeSizeOutliers(LoadFrameSet(DiscoverClips({fine}), LoadOptions{})).empty());
+}
+
 TEST_F(DiscoverTest, UnderscoreNamesAndPlainFoldersAndSubfolders) {
   const std::string dir = ScratchDir("discover_underscore");
   for (int n : {1, 2, 10, 11}) WriteDisc(dir + "/jump_" + std::to_string(n) + ".png");

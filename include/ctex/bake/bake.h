@@ -60,6 +60,8 @@ struct BakeInputs {
   std::vector<ClipSource> clips;
   /// Renders the model files among `paths`; null: every path is read as frames.
   const ModelRenderer* models = nullptr;
+  /// How folders that mix motion frames with other images are treated (DiscoverClips).
+  DiscoverOptions discovery;
   /// A distance matrix computed earlier for the same frames (`ctex-bake distances`, .npy): read
   /// before any frame is loaded and checked against the frames (CheckDistancesMatch) instead of
   /// computing distances. Empty: computed.
@@ -81,9 +83,12 @@ struct BakeResult {
 
 /// The whole bake: finds and loads the frames of `inputs` (rendering models in memory), computes
 /// their distances (or reads `inputs.distances_file`), then BakeFromDistances, then the bytes.
-/// Reports stages and notes (held drawings, how the graph was connected) to `progress`, which may
-/// be null. Deterministic: the same inputs and options give the same bytes whatever the thread
-/// count. Throws Error naming the input, option or file at fault; writes nothing anywhere.
+/// Small sets are fitted: graph k and temporal above N - 1 are capped to N - 1, with a note. A set
+/// needs at least 3 frames and 2 different drawings (Error otherwise, saying so). Reports stages
+/// and notes (files left out, held drawings, odd canvas sizes, capped options, how the graph was
+/// connected) to `progress`, which may be null. Deterministic: the same inputs and options give
+/// the same bytes whatever the thread count. Throws Error naming the input, option or file at
+/// fault; writes nothing anywhere.
 BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options,
                 ProgressSink* progress = nullptr);
 

@@ -130,9 +130,20 @@ struct ClipSource {
   int FrameCount() const { return int(frames.empty() ? images.size() : frames.size()); }
 };
 
+/// How DiscoverClips treats a folder whose image names mix motion frames and other files.
+struct DiscoverOptions {
+  /// Refuse such a folder (Error listing the files that follow no motion pattern) instead of
+  /// leaving those files out with a note.
+  bool strict = false;
+};
+
 /// Finds the clips in `inputs` without decoding pixels. Each input is:
 /// - a folder of images whose names follow `<Motion> (<n>).<ext>` or `<motion>_<n>.<ext>`: one
 ///   clip per motion, frames in numeric order (`Walk (10)` after `Walk (9)`);
+/// - a folder where most image names (more than half, and at least 2) follow those patterns, as
+///   sprite packs are downloaded (frames beside one-file previews `Run.png` and unrelated art):
+///   the same, and the other images are left out: one note per folder through `progress` lists
+///   them, `left_out` (when given) receives their paths; options.strict refuses the folder;
 /// - a folder of other image names: one clip named after the folder, in natural order;
 /// - a folder holding no images but sub-folders: each sub-folder as above;
 /// - an image file: a multi-frame file (GIF, video) is one clip of all its frames; a still is a
@@ -140,10 +151,17 @@ struct ClipSource {
 /// Image files are those OpenImageIO has a reader for (by extension); other files and hidden files
 /// are ignored. Clip names are made unique (MakeClipNamesUnique). Throws Error naming the input
 /// when it does not exist, holds no images, or cannot be opened.
-std::vector<ClipSource> DiscoverClips(const std::vector<std::string>& inputs);
+std::vector<ClipSource> DiscoverClips(const std::vector<std::string>& inputs,
+                                      const DiscoverOptions& options = {},
+                                      ProgressSink* progress = nullptr,
+                                      std::vector<std::string>* left_out = nullptr);
 
-/// DiscoverClips for one input, without making names unique across inputs.
-std::vector<ClipSource> DiscoverInputClips(const std::string& input);
+/// DiscoverClips for one input, without making names unique across inputs; `left_out` (when
+/// given) is appended to.
+std::vector<ClipSource> DiscoverInputClips(const std::string& input,
+                                           const DiscoverOptions& options = {},
+                                           ProgressSink* progress = nullptr,
+                                           std::vector<std::string>* left_out = nullptr);
 
 /// Makes clip names unique: colliding names are prefixed with their origin's file or folder name
 /// ("Walk" from two folders becomes "a/Walk" and "b/Walk"), then numbered ("#2") if still taken.
@@ -153,16 +171,24 @@ void MakeClipNamesUnique(std::vector<ClipSource>& clips);
 bool NaturalLess(const std::string& a, const std::string& b);
 
 /// Loads, segments and registers every frame of `clips` (DiscoverClips' result, or clips of
-/// decoded images, or both) in parallel. Throws Error naming the file (or "<clip>[<index>]" for
-/// a decoded frame) for an unreadable or corrupt image, a frame whose mask is empty, a flat
-/// background that cannot be found, or frames of mixed channel layouts (grey / RGB / with alpha);
-/// and naming the inputs when there are fewer than 3 frames in all. `progress` may be null.
+/// decoded images, or both) in parallel. Tells `progress` in notes about held drawings
+/// (DescribeHeldDrawings) and about each frame whose canvas is far from its clip's others
+/// (DescribeSizeOutliers), which is usually a file that does not belong to the clip. Throws Error
+/// naming the file (or "<clip>[<index>]" for a decoded frame) for an unreadable or corrupt image, a
+/// frame whose mask is empty, a flat background that cannot be found, or frames of mixed channel
+/// layouts (grey / RGB / with alpha); and naming the inputs when there are fewer than 3 frames in
+/// all. `progress` may be null.
 FrameSet LoadFrameSet(const std::vector<ClipSource>& clips, const LoadOptions& options,
                       ProgressSink* progress = nullptr);
 
-/// One line that describes a loaded set for a person: frames and clips (with their sizes),
-/// working size and scale, and how frames were segmented.
-std::string DescribeFrameSet(const FrameSet& set);
+/// One line that describes a loaded set for a person: frames and clips (with their sizes), the
+/// number of files discovery left out (when not 0), working size and scale, and how frames were
+/// segmented.
+std::string DescribeFrameSet(const FrameSet& set, int left_out_files = 0);
+
+/// One line per frame whose canvas is far from the others of its clip (a side over 1.5x or under
+/// 1/1.5x the clip's median; clips of 3 or more frames), naming the file and both sizes.
+std::vector<std::string> DescribeSizeOutliers(const FrameSet& set);
 
 /// One line naming the held drawings LoadFrameSet found (the first few of them), or "" when
 /// there are none.

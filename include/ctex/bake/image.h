@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -42,5 +43,12 @@ void WriteImage(const std::string& path, const RgbaImage& image, bool with_alpha
 
 /// Writes a grey image (values clamped to [0, 1]) as an 8-bit single-channel file, as WriteImage.
 void WriteImage(const std::string& path, const GrayImage& image);
+
+/// The lock every OpenImageIO ImageInput::open and seek_subimage in the baker and its tools holds.
+/// OpenImageIO 2.4 (Debian's 2.4.7) decodes a file's ICC profile while opening it (PNG, JPEG,
+/// TIFF) through state that is not thread-safe, and two threads opening such files at once crash
+/// (OpenImageIO issue #3756); reading the pixels afterwards is safe without it. Opening is a
+/// small part of decoding a frame, so holding it costs little (docs/benchmarks.md).
+std::unique_lock<std::mutex> LockImageOpen();
 
 }  // namespace ctex::bake
