@@ -5,6 +5,7 @@
 #include "command.h"
 #include "ctex/asset.h"
 #include "ctex/bake/asset.h"
+#include "ctex/bake/asset_upgrade.h"
 
 namespace ctex::bake::cli {
 namespace {

@@ -11,6 +11,7 @@
 #include "asset_fields.h"
 #include "ctex/asset.h"
 #include "ctex/bake/asset.h"
+#include "ctex/bake/asset_upgrade.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/first_moves.h"
 #include "ctex/ctex_generated.h"

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "ctex/bake/asset.h"
+#include "ctex/bake/asset_upgrade.h"
 #include "ctex/bake/frameset.h"
 #include "ctex/bake/image.h"
 #include "ctex/bake/npy.h"

@@ -19,6 +19,7 @@
 
 #include "ctex/asset.h"
 #include "ctex/bake/asset.h"
+#include "ctex/bake/asset_upgrade.h"
 #include "ctex/bake/error.h"
 #include "ctex/path.h"
 #include "test_assets.h"

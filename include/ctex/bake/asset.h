@@ -91,7 +91,8 @@ void WriteAsset(const std::string& path, const AssetContents& contents);
 /// Parses .ctex bytes back into contents (for tools: info, path, report) through the runtime's
 /// reader: ctex::Asset::Open at the default level (copying the bytes first when they are not
 /// 4-byte aligned), so the tools accept exactly what a game accepts, and refuse what it refuses,
-/// older formats included (kOlderFormat: ReadAssetForUpgrade reads those). Throws Error
+/// older formats included (kOlderFormat: ReadAssetForUpgrade, asset_upgrade.h, reads those). Throws
+/// Error
 /// "<name>: <the runtime's message>" when Open fails. Then AssetContents::Validate, the invariant
 /// the tools index by (every table the baker writes, sized to N): an asset a game could play but
 /// that lacks one (a hand-made file without coordinates, say) is refused naming the field.
@@ -99,15 +100,6 @@ AssetContents ParseAssetBytes(const std::string& bytes, const std::string& name)
 
 /// Reads and parses (ParseAssetBytes) the asset at `path`; errors name the path.
 AssetContents ReadAsset(const std::string& path);
-
-/// Reads the asset at `path` in any format ctex-bake has written, for `ctex-bake upgrade`: the
-/// current one as ReadAsset does, formats 1 and 2 (which the runtime no longer opens) through the
-/// FlatBuffers verifier and their own tables (a format 1 raw table is compressed exactly, in the
-/// default frame order, as a bake would; format 2's fixed-width runs are unpacked as stored).
-/// Then AssetContents::Validate, so the result can be written with BuildAssetBytes.
-/// contents.format_version says which format was read. Throws Error naming `path` on any problem.
-/// Implemented in baker/core/asset_upgrade.cpp.
-AssetContents ReadAssetForUpgrade(const std::string& path);
 
 /// The CSR position of the edge u -> v in `contents`, or -1 when u and v are not neighbours.
 long FindEdge(const AssetContents& contents, int u, int v);
