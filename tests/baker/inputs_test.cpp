@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -289,6 +291,40 @@ TEST(Inputs, PaletteWithTrnsIsSegmentedByAlpha) {
   const Outcome run = RunBake({"distances", c.Frames(), "-o", c.Out()}, c.Root());
   c.ExpectDistances(run, 4);
   EXPECT_NE(run.out.find("segmented by alpha"), std::string::npos) << Shown(run);
+}
+
+// ImageMagick's convert (Debian's imagemagick, which scripts/setup installs), or "" when this
+// machine has none: OpenImageIO writes no CMYK JPEG, and the tests have no JPEG encoder.
+std::string ImageMagickConvert() {
+  for (const char* candidate : {"/usr/bin/convert-im6.q16", "/usr/bin/convert"}) {
+    if (access(candidate, X_OK) != 0) continue;
+    const std::string probe =
+        std::string(candidate) + " -version 2>/dev/null | grep -q ImageMagick";
+    if (std::system(probe.c_str()) == 0) return candidate;
+  }
+  return "";
+}
+
+TEST(Inputs, CmykJpegsAreReadAsTheirRgbColours) {
+  const std::string convert = ImageMagickConvert();
+  if (convert.empty()) GTEST_SKIP() << "ImageMagick's convert is not installed (scripts/setup)";
+  const InputCase c("cmyk_jpeg");
+  // Four discs of growing size on a flat blue, stored as CMYK (Adobe) JPEGs.
+  for (int n = 1; n <= 4; ++n) {
+    const int r = 6 + 3 * n;
+    const std::string command = convert +
+                                " -size 48x40 xc:'#2a5adc' -fill '#f0c83c' -stroke '#141414' "
+                                "-strokewidth 2 -draw 'circle 24,20 " +
+                                std::to_string(24 + r) + ",20' -colorspace CMYK '" + c.Frames() +
+                                "/Hop_" + std::to_string(n) + ".jpg'";
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  }
+  const Outcome run = RunBake({"distances", c.Frames(), "-o", c.Out()}, c.Root());
+  c.ExpectDistances(run, 4);
+  // Read as RGB (the flat blue is found as the key colour) and registered on the disc's centre.
+  EXPECT_NE(run.out.find("segmented by key colour"), std::string::npos) << Shown(run);
+  const std::string csv = ReadFile(c.Root() + "/out/D.frames.csv");
+  EXPECT_NE(csv.find(",24.5"), std::string::npos) << csv;
 }
 
 TEST(Inputs, LargeCanvasWithASmallCharacterWorks) {
