@@ -119,14 +119,8 @@ AssetContents ReadAssetForUpgrade(const std::string& path) {
   ctex::Asset asset;
   const ctex::Status status = asset.Open(aligned.data(), bytes.size());
   if (status.Code() == ctex::StatusCode::kOlderFormat) return ParseLegacyAsset(bytes, path);
-  if (!status.IsOk()) throw Error(path + ": " + status.Message());
-  AssetContents a = internal::ContentsOf(asset);
-  try {
-    a.Validate();
-  } catch (const Error& error) {
-    throw Error(path + ": " + error.what());
-  }
-  return a;
+  // The current format (or a file that is none): exactly as ReadAsset reads it.
+  return ParseAssetBytes(bytes, path);
 }
 
 }  // namespace ctex::bake
