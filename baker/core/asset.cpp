@@ -162,14 +162,7 @@ void WriteAsset(const std::string& path, const AssetContents& contents) {
 
 namespace ctex::bake {
 
-namespace {
-
-template <typename T>
-std::vector<T> ToVector(const flatbuffers::Vector<T>* v) {
-  return v ? std::vector<T>(v->begin(), v->end()) : std::vector<T>();
-}
-
-}  // namespace
+using internal::ToVector;
 
 namespace internal {
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "ctex/asset.h"
 #include "ctex/bake/asset.h"
@@ -21,6 +22,12 @@ void ReadFieldsTheRuntimeDoesNotExpose(const schema::Asset& root, AssetContents*
 /// The contents of the open `asset` (Open verified it): what the runtime exposes through its
 /// accessors, the rest through ReadFieldsTheRuntimeDoesNotExpose. Opens nothing, checks nothing.
 AssetContents ContentsOf(const ctex::Asset& asset);
+
+/// A FlatBuffers vector copied out; an absent (null) vector gives an empty one.
+template <typename T>
+std::vector<T> ToVector(const flatbuffers::Vector<T>* v) {
+  return v ? std::vector<T>(v->begin(), v->end()) : std::vector<T>();
+}
 
 /// The whole file at `path`; throws Error "<path>: cannot open" when it cannot be read.
 std::string ReadAssetFile(const std::string& path);

@@ -21,11 +21,7 @@ namespace ctex::bake {
 namespace {
 
 namespace s = ctex::schema;
-
-template <typename T>
-std::vector<T> ToVector(const flatbuffers::Vector<T>* v) {
-  return v ? std::vector<T>(v->begin(), v->end()) : std::vector<T>();
-}
+using internal::ToVector;
 
 // Everything of a format 1 or 2 asset but its path tables. `root` passed the FlatBuffers
 // verifier, which proves offsets and sizes but no index: the one index read here is checked.
