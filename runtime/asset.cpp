@@ -234,17 +234,17 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   }
   std::uint32_t version = 0;
   if (Status s = ReadFormatVersion(data, size, &version); !s.IsOk()) return s;
-  static_assert(kFormatVersion == 3, "the messages below name the version");
+  static_assert(kFormatVersion == 4, "the messages below name the version");
   if (version > kFormatVersion) {
     return Status(StatusCode::kNewerFormat,
-                  "asset format is newer than this runtime reads (version 3); update the runtime");
+                  "asset format is newer than this runtime reads (version 4); update the runtime");
   }
   if (version == 0) return Corrupt("format_version is 0 or missing");
   // Older formats are not read here (one layout to verify and look up); the baker still reads
   // them, so the message names the command that rewrites them.
   if (version < kFormatVersion) {
     return Status(StatusCode::kOlderFormat,
-                  "asset format is older than this runtime reads (version 3); rewrite it with "
+                  "asset format is older than this runtime reads (version 4); rewrite it with "
                   "`ctex-bake upgrade old.ctex -o new.ctex`");
   }
   {
@@ -272,6 +272,9 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
       return Corrupt("clips: frames are not covered contiguously in clip order");
     }
     if (!Finite(clip->fps()) || clip->fps() <= 0.0f) return Corrupt("clips: fps is not positive");
+    if (!Finite(clip->draw_scale()) || clip->draw_scale() <= 0.0f) {
+      return Corrupt("clips: draw_scale is not positive");
+    }
     covered += clip->frame_count();
   }
   if (covered != n) return Corrupt("clips: do not cover every frame");
@@ -289,6 +292,12 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
     if (!Finite(f->pixel_volume()) || f->pixel_volume() < 0.0f) {
       return Corrupt("frames: pixel_volume is negative or not finite");
     }
+  }
+
+  const auto* anchors = root->anchors();
+  if (!SizeIs(anchors, n)) return Corrupt("anchors: missing or not one per frame");
+  for (const fbs::Vec2* anchor : *anchors) {
+    if (!Finite(*anchor)) return Corrupt("anchors: not finite");
   }
 
   // Graph, CSR both directions.
@@ -312,6 +321,30 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   }
   if (graph->temporal() && graph->temporal()->size() != edges) {
     return Corrupt("graph.temporal: not one per edge");
+  }
+  if (!SizeIs(graph->continuity(), edges)) {
+    return Corrupt("graph.continuity: missing or not one per edge");
+  }
+  if (!SizeIs(graph->path_cost(), edges)) {
+    return Corrupt("graph.path_cost: missing or not one per edge");
+  }
+  for (std::size_t e = 0; e < edges; ++e) {
+    const float continuity = graph->continuity()->Get(flatbuffers::uoffset_t(e));
+    const float path_cost = graph->path_cost()->Get(flatbuffers::uoffset_t(e));
+    // NaN (unknown) is allowed for continuity; a negative or infinite value is not.
+    if (continuity < 0.0f || std::isinf(continuity)) {
+      return Corrupt("graph.continuity: negative or infinite");
+    }
+    if (!Finite(path_cost) || path_cost < 0.0f) {
+      return Corrupt("graph.path_cost: negative or not finite");
+    }
+  }
+  const fbs::BakeParams* params = root->params();
+  if (!Finite(params->continuity_weight()) || params->continuity_weight() < 0.0f) {
+    return Corrupt("params.continuity_weight: negative or not finite");
+  }
+  if (params->anchor() < fbs::Anchor::MIN || params->anchor() > fbs::Anchor::MAX) {
+    return Corrupt("params.anchor: unknown anchor");
   }
 
   // Paths and thresholds.
@@ -348,6 +381,11 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   view.offsets_ = offsets->data();
   view.neighbours_ = neighbours->data();
   view.costs_ = graph->transition_cost()->data();
+  view.continuity_ = graph->continuity()->data();
+  view.path_costs_ = graph->path_cost()->data();
+  view.anchors_ = anchors->Data();
+  view.continuity_weight_ = params->continuity_weight();
+  view.anchor_mode_ = static_cast<AnchorMode>(params->anchor());
   view.target_rank_ = paths->target_rank()->data();
   view.edge_bits_ = paths->edge_bits();
   view.edge_mask_ = (1u << std::min<std::uint32_t>(view.edge_bits_, 16)) - 1u;
@@ -426,6 +464,8 @@ ClipRecord Asset::Clip(int clip) const {
   r.first_frame = int(c->first_frame());
   r.frame_count = int(c->frame_count());
   r.fps = c->fps();
+  r.loops = c->loops();
+  r.draw_scale = c->draw_scale();
   return r;
 }
 
@@ -443,6 +483,8 @@ FrameRecord Asset::Frame(int frame) const {
   r.velocity = {f.velocity().x(), f.velocity().y()};
   r.pixel_volume = f.pixel_volume();
   r.bounds = {f.bounds().x0(), f.bounds().y0(), f.bounds().x1(), f.bounds().y1()};
+  const fbs::Vec2& anchor = static_cast<const fbs::Vec2*>(anchors_)[frame];
+  r.anchor = {anchor.x(), anchor.y()};
   return r;
 }
 
@@ -462,6 +504,20 @@ int Asset::EdgeIndex(int from, int to) const {
 float Asset::TransitionCost(int from, int to) const {
   const int e = EdgeIndex(from, to);
   return e < 0 ? std::numeric_limits<float>::quiet_NaN() : costs_[offsets_[from] + unsigned(e)];
+}
+
+int Asset::NextFrame(int frame) const {
+  if (frame < 0 || frame >= frame_count_) return -1;
+  const fbs::FrameRecord& f = static_cast<const fbs::FrameRecord*>(frames_)[frame];
+  const fbs::Clip* clip = Root(root_)->clips()->Get(f.clip());
+  if (f.index_in_clip() + 1 < clip->frame_count()) return frame + 1;
+  return clip->loops() && clip->frame_count() > 1 ? int(clip->first_frame()) : -1;
+}
+
+float Asset::ContinuityCost(int from, int to) const {
+  const int e = EdgeIndex(from, to);
+  if (e >= 0) return continuity_[offsets_[from] + unsigned(e)];
+  return to >= 0 && to == NextFrame(from) ? 0.0f : std::numeric_limits<float>::quiet_NaN();
 }
 
 }  // namespace ctex

@@ -66,6 +66,24 @@ void AssetContents::ValidateExceptPaths() const {
   Require(transition_cost.size() == edges,
           "graph.transition_cost: " + Sizes(transition_cost.size(), edges));
   Require(temporal.size() == edges, "graph.temporal: " + Sizes(temporal.size(), edges));
+  Require(continuity.size() == edges, "graph.continuity: " + Sizes(continuity.size(), edges));
+  Require(path_cost.size() == edges, "graph.path_cost: " + Sizes(path_cost.size(), edges));
+  for (std::size_t e = 0; e < edges; ++e) {
+    Require(!(continuity[e] < 0.0f) && !std::isinf(continuity[e]),
+            "graph.continuity: negative or infinite at edge " + std::to_string(e));
+    Require(std::isfinite(path_cost[e]) && path_cost[e] >= 0.0f,
+            "graph.path_cost: negative or not finite at edge " + std::to_string(e));
+  }
+  Require(std::isfinite(continuity_weight) && continuity_weight >= 0.0f,
+          "params.continuity_weight: negative or not finite");
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    Require(std::isfinite(clips[c].draw_scale) && clips[c].draw_scale > 0.0f,
+            "clips[" + std::to_string(c) + "].draw_scale is not positive");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    Require(std::isfinite(frames[i].anchor.x) && std::isfinite(frames[i].anchor.y),
+            "frames[" + std::to_string(i) + "].anchor is not finite");
+  }
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t e = offsets[i]; e < offsets[i + 1]; ++e) {
       Require(neighbours[e] < n, "graph.neighbours: index out of range");
@@ -102,12 +120,14 @@ std::string BuildAssetBytes(const AssetContents& a) {
   for (const ClipInfo& clip : a.clips) {
     clips.push_back(s::CreateClip(b, b.CreateString(clip.name), std::uint32_t(clip.first_frame),
                                   std::uint32_t(clip.frame_count), clip.fps,
-                                  b.CreateString(clip.origin)));
+                                  b.CreateString(clip.origin), clip.loops, clip.draw_scale));
   }
   // Source files, each named once, in first-use order.
   std::vector<std::string> files;
   std::vector<s::FrameRecord> records;
+  std::vector<s::Vec2> anchors;
   for (const FrameInfo& f : a.frames) {
+    anchors.emplace_back(f.anchor.x, f.anchor.y);
     std::uint32_t file = 0;
     while (file < files.size() && files[file] != f.source_file) ++file;
     if (file == files.size()) files.push_back(f.source_file);
@@ -120,6 +140,7 @@ std::string BuildAssetBytes(const AssetContents& a) {
   std::vector<flatbuffers::Offset<flatbuffers::String>> file_names;
   for (const auto& file : files) file_names.push_back(b.CreateString(file));
 
+  const s::Vec2 pivot(a.pivot.x, a.pivot.y);
   const auto params = s::CreateBakeParams(
       b, static_cast<s::Metric>(a.metric), std::uint32_t(a.graph_options.k),
       std::uint32_t(a.k_used), std::uint32_t(a.graph_options.temporal),
@@ -131,14 +152,16 @@ std::string BuildAssetBytes(const AssetContents& a) {
       std::uint32_t(a.dims_requested), std::uint32_t(a.load_options.working_size),
       std::uint32_t(a.working_width), std::uint32_t(a.working_height), a.working_scale,
       a.load_options.key_tolerance, a.canny_sigma, a.path_slack,
-      std::uint8_t(a.silhouette_edges ? (*a.silhouette_edges ? 1 : 2) : 0));
+      std::uint8_t(a.silhouette_edges ? (*a.silhouette_edges ? 1 : 2) : 0),
+      static_cast<s::Anchor>(a.anchor), &pivot, a.continuity_weight, a.clip_scale_auto);
   const auto embedding =
       s::CreateEmbedding(b, std::uint32_t(a.dimension), std::uint32_t(a.stored_dims),
                          b.CreateVector(a.coordinates), b.CreateVector(a.residual_variance),
                          b.CreateVector(a.residual_variance_isomap), b.CreateVector(a.eigenvalues));
   const auto graph = s::CreateGraph(b, b.CreateVector(a.offsets), b.CreateVector(a.neighbours),
                                     b.CreateVector(a.embedding_weight),
-                                    b.CreateVector(a.transition_cost), b.CreateVector(a.temporal));
+                                    b.CreateVector(a.transition_cost), b.CreateVector(a.temporal),
+                                    b.CreateVector(a.continuity), b.CreateVector(a.path_cost));
   const PackedRows rows = PackRows(a.first_moves);
   const auto paths =
       s::CreatePathTables(b, 0, a.max_path_frames, b.CreateVector(a.first_moves.target_rank), 0, 0,
@@ -146,10 +169,10 @@ std::string BuildAssetBytes(const AssetContents& a) {
                           b.CreateVector(rows.starts), b.CreateVector(rows.bytes));
   const auto thresholds = s::CreateThresholds(b, a.good_threshold, a.abrupt_threshold,
                                               b.CreateString(a.threshold_rule));
-  const auto asset =
-      s::CreateAsset(b, kFormatVersion, b.CreateString(std::string("ctex-bake ") + VersionString()),
-                     params, b.CreateVector(clips), b.CreateVectorOfStructs(records),
-                     b.CreateVector(file_names), embedding, graph, paths, thresholds);
+  const auto asset = s::CreateAsset(
+      b, kFormatVersion, b.CreateString(std::string("ctex-bake ") + VersionString()), params,
+      b.CreateVector(clips), b.CreateVectorOfStructs(records), b.CreateVector(file_names),
+      embedding, graph, paths, thresholds, b.CreateVectorOfStructs(anchors));
   s::FinishAssetBuffer(b, asset);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }
@@ -175,7 +198,7 @@ AssetContents ContentsOf(const ctex::Asset& asset) {
   for (int c = 0; c < asset.ClipCount(); ++c) {
     const ctex::ClipRecord clip = asset.Clip(c);
     a.clips.push_back({std::string(clip.name), std::string(clip.origin), clip.first_frame,
-                       clip.frame_count, clip.fps});
+                       clip.frame_count, clip.fps, clip.loops, clip.draw_scale});
   }
   const int n = asset.FrameCount();
   a.frames.reserve(std::size_t(n));
@@ -194,11 +217,16 @@ AssetContents ContentsOf(const ctex::Asset& asset) {
     f.pixel_volume = r.pixel_volume;
     f.bounds.x0 = r.bounds.x0, f.bounds.y0 = r.bounds.y0;
     f.bounds.x1 = r.bounds.x1, f.bounds.y1 = r.bounds.y1;
+    f.anchor = r.anchor;
     a.frames.push_back(std::move(f));
     const auto neighbours = asset.Neighbours(i);
     const auto costs = asset.NeighbourCosts(i);
+    const auto continuity = asset.NeighbourContinuity(i);
+    const auto path_costs = asset.NeighbourPathCosts(i);
     a.neighbours.insert(a.neighbours.end(), neighbours.begin(), neighbours.end());
     a.transition_cost.insert(a.transition_cost.end(), costs.begin(), costs.end());
+    a.continuity.insert(a.continuity.end(), continuity.begin(), continuity.end());
+    a.path_cost.insert(a.path_cost.end(), path_costs.begin(), path_costs.end());
     a.offsets.push_back(std::uint32_t(a.neighbours.size()));
   }
   a.dimension = asset.EmbeddingDimension();
@@ -216,6 +244,8 @@ AssetContents ContentsOf(const ctex::Asset& asset) {
   a.good_threshold = asset.DefaultThresholds().good;
   a.abrupt_threshold = asset.DefaultThresholds().abrupt;
   a.threshold_rule = std::string(asset.ThresholdRule());
+  a.continuity_weight = asset.ContinuityWeight();
+  a.anchor = asset.Anchor();
   return a;
 }
 
@@ -243,6 +273,8 @@ void ReadFieldsTheRuntimeDoesNotExpose(const schema::Asset& root, AssetContents*
   a->working_width = int(p->working_width());
   a->working_height = int(p->working_height());
   a->working_scale = p->working_scale();
+  if (p->pivot()) a->pivot = {p->pivot()->x(), p->pivot()->y()};
+  a->clip_scale_auto = p->clip_scale_auto();
   const s::Embedding* e = root.embedding();
   a->residual_variance = ToVector(e->residual_variance());
   a->residual_variance_isomap = ToVector(e->residual_variance_isomap());

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
-// ReadAssetForUpgrade: the one reader of formats 1 and 2, which the runtime no longer opens, so
+// ReadAssetForUpgrade: the one reader of formats 1 to 3, which the runtime no longer opens, so
 // that `ctex-bake upgrade` can rewrite them in the current format.
 #include <flatbuffers/flatbuffers.h>
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,10 @@ using internal::ToVector;
 void ReadLegacyFields(const s::Asset& root, const std::string& name, AssetContents* a) {
   internal::ReadFieldsTheRuntimeDoesNotExpose(root, a);
   for (const s::Clip* clip : *root.clips()) {
+    // Loop flags and draw scales are format 4's: an older clip neither loops nor is rescaled.
     a->clips.push_back({clip->name()->str(), clip->origin() ? clip->origin()->str() : "",
-                        int(clip->first_frame()), int(clip->frame_count()), clip->fps()});
+                        int(clip->first_frame()), int(clip->frame_count()), clip->fps(), false,
+                        1.0f});
   }
   const auto* files = root.source_files();
   for (const s::FrameRecord* r : *root.frames()) {
@@ -49,6 +52,7 @@ void ReadLegacyFields(const s::Asset& root, const std::string& name, AssetConten
     f.pixel_volume = r->pixel_volume();
     f.bounds.x0 = r->bounds().x0(), f.bounds.y0 = r->bounds().y0();
     f.bounds.x1 = r->bounds().x1(), f.bounds.y1 = r->bounds().y1();
+    f.anchor = f.centroid;  // older formats held the centroid in place (the paper)
     a->frames.push_back(std::move(f));
   }
   const s::Embedding* e = root.embedding();
@@ -65,7 +69,33 @@ void ReadLegacyFields(const s::Asset& root, const std::string& name, AssetConten
   a->threshold_rule = root.thresholds()->rule() ? root.thresholds()->rule()->str() : "";
 }
 
-// The first moves of a format 1 or 2 asset as a FirstMoveTable; throws Error (unprefixed).
+// Format 4's directed graph fields for an older asset, whose tables minimise the embedding
+// weights alone (continuity weight 0). The continuity error D(next(a), b) is known where the
+// graph holds it: 0 when b is next(a), the cost of the edge next(a) - b when there is one, D(a, b)
+// at the end of a clip (which does not loop: older clips have no loop flag); NaN otherwise.
+void FillDirectedFields(AssetContents* a) {
+  a->path_cost = a->embedding_weight;
+  a->continuity_weight = 0.0f;
+  a->continuity.assign(a->neighbours.size(), std::numeric_limits<float>::quiet_NaN());
+  a->ValidateExceptPaths();  // the indices below are then in range
+  const std::size_t n = a->frames.size();
+  for (std::size_t from = 0; from < n; ++from) {
+    const FrameInfo& f = a->frames[from];
+    const bool last = f.index_in_clip + 1 >= a->clips[std::size_t(f.clip)].frame_count;
+    for (std::uint32_t e = a->offsets[from]; e < a->offsets[from + 1]; ++e) {
+      const std::uint32_t to = a->neighbours[e];
+      if (last) {
+        a->continuity[e] = a->transition_cost[e];
+      } else if (to == from + 1) {
+        a->continuity[e] = 0.0f;
+      } else if (const long next_edge = FindEdge(*a, int(from + 1), int(to)); next_edge >= 0) {
+        a->continuity[e] = a->transition_cost[std::size_t(next_edge)];
+      }
+    }
+  }
+}
+
+// The first moves of a format 1, 2 or 3 asset as a FirstMoveTable; throws Error (unprefixed).
 void ReadLegacyPaths(const s::PathTables& paths, std::uint32_t version, AssetContents* a) {
   if (version == 1) {
     // Format 1 stored the raw N x N table; compress it as a bake would, over a checked graph.
@@ -78,12 +108,18 @@ void ReadLegacyPaths(const s::PathTables& paths, std::uint32_t version, AssetCon
   a->first_moves.target_rank = ToVector(paths.target_rank());
   a->first_moves.edge_bits = paths.edge_bits();
   a->first_moves.step_slack = paths.step_slack();
+  if (version == 3) {
+    if (!paths.row_starts() || !paths.rows()) throw Error("paths.rows: missing");
+    UnpackRows(ToVector(paths.row_starts()), paths.rows()->data(), paths.rows()->size(),
+               &a->first_moves);
+    return;
+  }
   a->first_moves.row_offsets = ToVector(paths.row_offsets());
   if (!paths.runs()) throw Error("paths.runs: missing");
   UnpackRuns(paths.runs()->data(), paths.runs()->size(), paths.run_bytes(), &a->first_moves);
 }
 
-// Formats 1 and 2: the FlatBuffers verifier, the fields, then Validate (the runtime's semantic
+// Formats 1 to 3: the FlatBuffers verifier, the fields, then Validate (the runtime's semantic
 // checks do not run on these, so Validate is what keeps a bad table out of the rewritten file).
 AssetContents ParseLegacyAsset(const std::string& bytes, const std::string& name) {
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
@@ -93,9 +129,10 @@ AssetContents ParseLegacyAsset(const std::string& bytes, const std::string& name
   }
   const s::Asset* root = s::GetAsset(data);
   AssetContents a;
-  a.format_version = root->format_version();  // 1 or 2: the runtime said older, and not 0
+  a.format_version = root->format_version();  // 1 to 3: the runtime said older, and not 0
   ReadLegacyFields(*root, name, &a);
   try {
+    FillDirectedFields(&a);
     ReadLegacyPaths(*root->paths(), a.format_version, &a);
     a.Validate();
   } catch (const Error& error) {

@@ -292,6 +292,8 @@ AssetContents BakeFromDistances(const FrameSet& frames, const Eigen::MatrixXf& d
     }
   }
   a.temporal = graph.is_temporal;
+  a.continuity = ContinuityErrors(graph, distances, frames.clips);
+  a.path_cost = weights;
   a.first_moves = std::move(tables.moves);
   a.max_path_frames = tables.max_path_frames;
   a.good_threshold = thresholds.good;

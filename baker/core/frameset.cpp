@@ -1137,6 +1137,7 @@ FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<Cli
       info.source_height = s.source_height;
       info.centroid.x = float(s.centroid_x);
       info.centroid.y = float(s.centroid_y);
+      info.anchor = info.centroid;
       info.pixel_volume = float(s.volume);
       info.bounds.x0 = s.bbox_x0, info.bounds.y0 = s.bbox_y0;
       info.bounds.x1 = s.bbox_x1, info.bounds.y1 = s.bbox_y1;

@@ -40,10 +40,8 @@ std::vector<float> EmbeddingEdgeWeights(const NeighbourGraph& graph, const Embed
   return weights;
 }
 
-
 PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<float>& weights,
-                             ProgressSink* progress,
-                             const PathOptions& options) {
+                             ProgressSink* progress, const PathOptions& options) {
   const int n = graph.FrameCount();
   if (n > 65535) {
     throw Error("paths: " + std::to_string(n) +
@@ -278,7 +276,7 @@ float Median(std::vector<float> values) {
 }  // namespace
 
 DerivedThresholds DeriveThresholds(const Eigen::MatrixXf& distances,
-                            const std::vector<std::pair<int, int>>& clip_ranges) {
+                                   const std::vector<std::pair<int, int>>& clip_ranges) {
   std::vector<float> consecutive;
   for (const auto& [first, count] : clip_ranges) {
     for (int k = first; k + 1 < first + count; ++k) {
@@ -315,6 +313,43 @@ DerivedThresholds DeriveThresholds(const Eigen::MatrixXf& distances,
   }
   t.rule = rule.str();
   return t;
+}
+
+int NextFrameInClip(const std::vector<ClipInfo>& clips, const std::vector<int>& clip_of,
+                    int frame) {
+  const ClipInfo& clip = clips[std::size_t(clip_of[std::size_t(frame)])];
+  if (frame + 1 < clip.first_frame + clip.frame_count) return frame + 1;
+  return clip.loops && clip.frame_count > 1 ? clip.first_frame : -1;
+}
+
+std::vector<float> ContinuityErrors(const NeighbourGraph& graph, const Eigen::MatrixXf& distances,
+                                    const std::vector<ClipInfo>& clips) {
+  const int n = int(graph.offsets.size()) - 1;
+  if (distances.rows() != n || distances.cols() != n) {
+    throw Error("distances: " + std::to_string(distances.rows()) + "x" +
+                std::to_string(distances.cols()) + " matrix for a graph of " + std::to_string(n) +
+                " frames");
+  }
+  std::vector<int> clip_of(std::size_t(n), -1);
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    for (int i = clips[c].first_frame; i < clips[c].first_frame + clips[c].frame_count; ++i) {
+      if (i < 0 || i >= n) throw Error("clips: frames outside the graph's " + std::to_string(n));
+      clip_of[std::size_t(i)] = int(c);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (clip_of[std::size_t(i)] < 0) throw Error("clips: frame " + std::to_string(i) + " in none");
+  }
+  std::vector<float> errors(graph.neighbours.size());
+  for (int a = 0; a < n; ++a) {
+    const int next = NextFrameInClip(clips, clip_of, a);
+    for (std::uint32_t e = graph.offsets[std::size_t(a)]; e < graph.offsets[std::size_t(a) + 1];
+         ++e) {
+      const int b = int(graph.neighbours[e]);
+      errors[e] = next < 0 ? distances(a, b) : next == b ? 0.0f : distances(next, b);
+    }
+  }
+  return errors;
 }
 
 }  // namespace ctex::bake

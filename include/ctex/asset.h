@@ -15,11 +15,19 @@
 namespace ctex {
 
 /// The .ctex format version: the only one this runtime reads and the one ctex-bake writes
-/// (schemas/ctex.fbs, docs/FORMAT.md). Format 3 codes the first-move rows' run positions
-/// Elias-Fano style (ctex/first_move_rows.h). Assets of a newer version are refused with
-/// StatusCode::kNewerFormat, of an older one (1: raw N x N first moves, 2: fixed-width runs) with
+/// (schemas/ctex.fbs, docs/FORMAT.md). Format 4 adds directed path costs (continuity), clip loop
+/// flags and draw scales, and per-frame anchors to format 3's Elias-Fano coded first-move rows
+/// (ctex/first_move_rows.h). Assets of a newer version are refused with StatusCode::kNewerFormat,
+/// of an older one (1: raw N x N first moves, 2: fixed-width runs, 3: no continuity) with
 /// StatusCode::kOlderFormat: `ctex-bake upgrade` rewrites those.
-inline constexpr std::uint32_t kFormatVersion = 3;
+inline constexpr std::uint32_t kFormatVersion = 4;
+
+/// Which point of each frame the runtime holds in place across jumps (FrameRecord::anchor).
+enum class AnchorMode : std::uint8_t {
+  kCentroid,  ///< the coverage-weighted centroid (the paper, 3.5.1)
+  kGround,    ///< the ground point: bottom centre of the coverage, for sets drawn on a baseline
+  kPivot,     ///< a fixed point given at bake, the same in every frame's source pixels
+};
 
 /// How much Asset::Open checks. Both levels make every later query memory-safe and bounded; they
 /// differ in how much of the first-move table is vouched for at load.
@@ -82,6 +90,11 @@ struct ClipRecord {
   int first_frame = 0;
   int frame_count = 0;
   float fps = 0.0f;  ///< frames per second, > 0
+  /// The clip is a cycle: its last frame leads back to its first (NextFrame wraps).
+  bool loops = false;
+  /// The clip's frames are drawn scaled by this (> 0): a clip drawn at another scale than the
+  /// rest shows the character at the same size as they do. 1 = as drawn.
+  float draw_scale = 1.0f;
 };
 
 /// What the baker measured about one frame. Source-pixel coordinates of the frame's own image:
@@ -97,6 +110,8 @@ struct FrameRecord {
   glm::vec2 velocity{0.0f};   ///< centroid velocity, source pixels per frame
   float pixel_volume = 0.0f;  ///< sum of coverage (mask area), source pixels, >= 0
   PixelBox bounds;            ///< bounding box of the mask
+  /// The point held in place across jumps (Asset::Anchor() says which), source pixels.
+  glm::vec2 anchor{0.0f};
 };
 
 /// A read-only, verified view of .ctex bytes. It never copies: the bytes stay owned by the caller
@@ -167,6 +182,33 @@ class Asset {
   int EdgeIndex(int from, int to) const;
   /// The transition cost of the edge from `from` to `to`; NaN when they are not joined.
   float TransitionCost(int from, int to) const;
+  /// The continuity errors of Neighbours(frame), same order: for the step frame -> b,
+  /// D(NextFrame(frame), b), the frame distance between b and the frame drawn after `frame`
+  /// (docs/PATHS.md), 0 when b is that frame; directed, units of the metric, >= 0, or NaN when
+  /// not known (an asset upgraded from format 3).
+  std::span<const float> NeighbourContinuity(int frame) const {
+    if (frame < 0 || frame >= frame_count_) return {};
+    return {continuity_ + offsets_[frame], continuity_ + offsets_[frame + 1]};
+  }
+  /// The directed step weights of Neighbours(frame) that the first-move tables minimise
+  /// (embedding units, finite, >= 0): the manifold cost plus ContinuityWeight() times the
+  /// continuity error, scaled as docs/PATHS.md says.
+  std::span<const float> NeighbourPathCosts(int frame) const {
+    if (frame < 0 || frame >= frame_count_) return {};
+    return {path_costs_ + offsets_[frame], path_costs_ + offsets_[frame + 1]};
+  }
+  /// The continuity error of the step from -> to (NeighbourContinuity); for a step that is not
+  /// an edge, 0 when `to` is NextFrame(from), NaN otherwise.
+  float ContinuityCost(int from, int to) const;
+  /// The frame drawn after `frame` in its clip: frame + 1; at the clip's last frame its first
+  /// frame when the clip loops, otherwise -1. -1 when out of range.
+  int NextFrame(int frame) const;
+  /// The weight of the continuity error in the path cost the tables were baked with (0: the
+  /// paper's paths, which minimise the manifold cost alone).
+  float ContinuityWeight() const { return continuity_weight_; }
+  /// Which point FrameRecord::anchor holds.
+  AnchorMode Anchor() const { return anchor_mode_; }
+
   /// The first move: the next frame from `from` toward `to` as baked; `to` when they are equal,
   /// `from` itself when `to` cannot be reached, -1 when an index is out of range. Otherwise always
   /// a neighbour of `from` (Open checks every row). O(target's bucket / 64 + runs in the bucket),
@@ -207,6 +249,11 @@ class Asset {
   const std::uint32_t* offsets_ = nullptr;
   const std::uint32_t* neighbours_ = nullptr;
   const float* costs_ = nullptr;
+  const float* continuity_ = nullptr;
+  const float* path_costs_ = nullptr;
+  const void* anchors_ = nullptr;  // ctex::schema::Vec2[N]
+  float continuity_weight_ = 0.0f;
+  AnchorMode anchor_mode_ = AnchorMode::kCentroid;
   const std::uint16_t* target_rank_ = nullptr;
   const std::uint32_t* row_starts_ = nullptr;
   const std::uint8_t* rows_ = nullptr;

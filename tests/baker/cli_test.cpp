@@ -183,14 +183,15 @@ TEST(Cli, BakeInfoAndPath) {
   for (const char* key :
        {"\"frames\": 96", "\"first_move_bytes\"", "\"first_move_raw_bytes\": 18432",
         "\"residual_variance\": [", "\"good\"", "\"abrupt\"", "\"dimension\"",
-        "\"format_version\": 3", "\"path_slack\": 0.100000001"}) {
+        "\"format_version\": 4", "\"path_slack\": 0.100000001"}) {
     EXPECT_NE(run.output.find(key), std::string::npos) << key << "\n" << run.output;
   }
   // The stored size is the compressed rows', and it is what the file holds.
   const long stored = JsonInteger(run.output, "first_move_bytes");
   EXPECT_GT(stored, 0);
   EXPECT_LT(stored, 18432);
-  EXPECT_LT(JsonInteger(run.output, "file_bytes"), 18432 + JsonInteger(run.output, "frames") * 200);
+  // Per frame: its record, anchor and coordinates, and per edge (about 30 a frame) five fields.
+  EXPECT_LT(JsonInteger(run.output, "file_bytes"), 18432 + JsonInteger(run.output, "frames") * 320);
 
   run = Bake("path " + Quote(asset) + " walk:0 wave:3 5");
   ASSERT_EQ(run.exit_code, 0) << run.output;
@@ -306,15 +307,15 @@ TEST(Cli, InfoAndPathRefuseOlderFormatsNamingUpgrade) {
   for (const char* name : {"sprite_v1.ctex", "sprite_v2.ctex"}) {
     const std::string golden = (golden_dir / name).string();
     ASSERT_TRUE(fs::exists(golden)) << golden;
-    for (const std::string& command :
-         {"info " + Quote(golden) + " --json", "info " + Quote(golden),
-          "path " + Quote(golden) + " walk:0 wave:3 --json"}) {
+    for (const std::string& command : {"info " + Quote(golden) + " --json", "info " + Quote(golden),
+                                       "path " + Quote(golden) + " walk:0 wave:3 --json"}) {
       const CommandResult run = Bake(command);
       EXPECT_EQ(run.exit_code, 1) << command << "\n" << run.output;
       EXPECT_EQ(CountLines(run.output), 1) << command << "\n" << run.output;
       EXPECT_NE(run.output.find(name), std::string::npos) << command << "\n" << run.output;
       EXPECT_NE(run.output.find("ctex-bake upgrade old.ctex -o new.ctex"), std::string::npos)
-          << command << "\n" << run.output;
+          << command << "\n"
+          << run.output;
     }
   }
 }

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 
 #include "ctex/path.h"
 #include "test_assets.h"
@@ -325,9 +326,37 @@ const Corruption kCorruptions[] = {
        a.transition_cost.insert(a.transition_cost.begin() + long(at), 0.5f);
        a.embedding_weight.insert(a.embedding_weight.begin() + long(at), 1.0f);
        a.temporal.insert(a.temporal.begin() + long(at), 0);
+       a.continuity.insert(a.continuity.begin() + long(at), 0.5f);
+       a.path_cost.insert(a.path_cost.begin() + long(at), 1.0f);
        for (std::size_t i = 3; i < a.offsets.size(); ++i) ++a.offsets[i];
      },
      "both directions"},
+    {"continuity missing",
+     [](bake::AssetContents& a, test::PathFields&) { a.continuity.pop_back(); },
+     "graph.continuity: missing or not one per edge"},
+    {"continuity negative",
+     [](bake::AssetContents& a, test::PathFields&) { a.continuity[1] = -0.5f; },
+     "graph.continuity: negative"},
+    {"continuity infinite",
+     [](bake::AssetContents& a, test::PathFields&) {
+       a.continuity[0] = std::numeric_limits<float>::infinity();
+     },
+     "graph.continuity: negative or infinite"},
+    {"path cost missing", [](bake::AssetContents& a, test::PathFields&) { a.path_cost.clear(); },
+     "graph.path_cost: missing"},
+    {"path cost not finite",
+     [](bake::AssetContents& a, test::PathFields&) {
+       a.path_cost[2] = std::numeric_limits<float>::quiet_NaN();
+     },
+     "graph.path_cost: negative or not finite"},
+    {"anchor not finite",
+     [](bake::AssetContents& a, test::PathFields&) {
+       a.frames[1].anchor.y = std::numeric_limits<float>::infinity();
+     },
+     "anchors: not finite"},
+    {"draw scale zero",
+     [](bake::AssetContents& a, test::PathFields&) { a.clips[0].draw_scale = 0.0f; },
+     "clips: draw_scale is not positive"},
     {"asymmetric cost",
      [](bake::AssetContents& a, test::PathFields&) { a.transition_cost[0] = 9.0f; },
      "two directions of an edge differ"},
@@ -361,6 +390,8 @@ const Corruption kCorruptions[] = {
        a.transition_cost.clear();
        a.embedding_weight.clear();
        a.temporal.clear();
+       a.continuity.clear();
+       a.path_cost.clear();
        p = test::PathFields();
      },
      "frames: none"},

@@ -59,13 +59,13 @@ TEST_F(BakedAsset, WalksStayWithinTheSlack) {
   AssetFile file;
   ASSERT_TRUE(file.Open(path_.c_str()).IsOk());
   const Asset& asset = file.Get();
-  EXPECT_TRUE(asset.FirstMovesChecked());  // format 3: every run checked at the default level
+  EXPECT_TRUE(asset.FirstMovesChecked());  // every run checked at the default level
   EXPECT_GT(asset.StepSlack(), 0.0f);
   EXPECT_GT(asset.FirstMoveRuns(), 0u);
   // The baker's reading of the same bytes gives the graph, its embedding weights and the exact
   // shortest-path trees (tie-broken as the baker does) to compare with.
   const bake::AssetContents c = bake::ReadAsset(path_);
-  EXPECT_EQ(c.format_version, 3u);
+  EXPECT_EQ(c.format_version, kFormatVersion);
   EXPECT_EQ(c.first_moves.step_slack, asset.StepSlack());
   const std::vector<double> dist = test::ShortestDistances(c);
   bake::AssetContents exact = c;

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The golden assets of tests/golden (README.md there): a format 1 asset written by the ctex-bake
-// before format 2, a format 2 asset of the same frames from the ctex-bake before format 3, and a
-// format 3 asset of the same bake from the format 3 ctex-bake. The runtime opens only the newest
-// and refuses the older two with the command that rewrites them; the baker's upgrade reader
-// (ReadAssetForUpgrade) reads all three, and what it writes opens, describes the same sprite and
-// walks paths within each format's promise: format 1's exactly shortest, formats 2 and 3 within
-// the baked step slack and never longer in frames; format 3 holds the very first moves of format
-// 2 in fewer bytes.
+// before format 2, a format 2 asset of the same frames from the ctex-bake before format 3, a
+// format 3 asset of the same bake from the format 3 ctex-bake, and a format 4 asset of the same
+// bake (continuity weight 0: the paper's paths) from the first format 4 ctex-bake. The runtime
+// opens only the newest and refuses the older three with the command that rewrites them; the
+// baker's upgrade reader (ReadAssetForUpgrade) reads all four, and what it writes opens, describes
+// the same sprite and walks paths within each format's promise: format 1's exactly shortest,
+// formats 2 to 4 within the baked step slack and never longer in frames; format 3 holds the very
+// first moves of format 2 in fewer bytes, and format 4 the same ones again.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,7 +48,7 @@ std::string ReadFile(const std::string& path) {
 class GoldenTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < kFormats; ++k) {
       const std::string path = GoldenPath(k + 1);
       golden_[k] = ReadFile(path);
       ASSERT_FALSE(golden_[k].empty()) << "cannot read " << path;
@@ -57,9 +58,9 @@ class GoldenTest : public ::testing::Test {
       upgraded_[k] = test::Bytes(upgraded_bytes_[k]);
     }
   }
-  // The format 3 golden file, opened as it is.
+  // The newest golden file, opened as it is.
   Status OpenGolden(Asset* asset, Verification v = Verification::kStructure) const {
-    return asset->Open(aligned_[2].span(), v);
+    return asset->Open(aligned_[kFormats - 1].span(), v);
   }
   // The golden file of `format`, upgraded and opened.
   Status OpenUpgraded(int format, Asset* asset, Verification v = Verification::kStructure) const {
@@ -67,15 +68,17 @@ class GoldenTest : public ::testing::Test {
   }
   const bake::AssetContents& Contents(int format) const { return contents_[format - 1]; }
 
-  std::string golden_[3];
-  test::Bytes aligned_[3];
-  bake::AssetContents contents_[3];
-  std::string upgraded_bytes_[3];
-  test::Bytes upgraded_[3];
+  static constexpr int kFormats = 4;
+  static_assert(kFormats == int(kFormatVersion), "a new format adds its golden file");
+  std::string golden_[kFormats];
+  test::Bytes aligned_[kFormats];
+  bake::AssetContents contents_[kFormats];
+  std::string upgraded_bytes_[kFormats];
+  test::Bytes upgraded_[kFormats];
 };
 
 TEST_F(GoldenTest, OlderFormatsAreRefusedWithTheUpgradeCommand) {
-  for (int format : {1, 2}) {
+  for (int format : {1, 2, 3}) {
     SCOPED_TRACE("format " + std::to_string(format));
     for (Verification v : kLevels) {
       Asset asset;
@@ -101,20 +104,22 @@ TEST_F(GoldenTest, OlderFormatsAreRefusedWithTheUpgradeCommand) {
 
 TEST_F(GoldenTest, NewestAndUpgradedOpenAtBothLevels) {
   for (Verification v : kLevels) {
-    Asset a3, u1, u2, u3;
+    Asset a3, u1, u2, u3, u4;
     const Status s3 = OpenGolden(&a3, v);
     ASSERT_TRUE(s3.IsOk()) << s3.Message();
     ASSERT_TRUE(OpenUpgraded(1, &u1, v).IsOk());
     ASSERT_TRUE(OpenUpgraded(2, &u2, v).IsOk());
     ASSERT_TRUE(OpenUpgraded(3, &u3, v).IsOk());
-    // As README.md says it was made: 48 synthetic frames in 4 clips, 688 runs.
-    EXPECT_EQ(a3.FormatVersion(), 3u);
+    ASSERT_TRUE(OpenUpgraded(4, &u4, v).IsOk());
+    // As README.md says it was made: 48 synthetic frames in 4 clips, 688 runs, the paper's paths.
+    EXPECT_EQ(a3.FormatVersion(), 4u);
+    EXPECT_EQ(a3.ContinuityWeight(), 0.0f);
     EXPECT_EQ(a3.FrameCount(), 48);
     EXPECT_EQ(a3.ClipCount(), 4);
     EXPECT_TRUE(a3.FirstMovesChecked());
     EXPECT_EQ(a3.FirstMoveRuns(), 688u);
     EXPECT_GT(a3.StepSlack(), 0.0f);  // baked with the default slack
-    for (const Asset* u : {&u1, &u2, &u3}) {
+    for (const Asset* u : {&u1, &u2, &u3, &u4}) {
       EXPECT_EQ(u->FormatVersion(), kFormatVersion);
       EXPECT_EQ(u->FrameCount(), 48);
       EXPECT_TRUE(u->FirstMovesChecked());
@@ -124,12 +129,13 @@ TEST_F(GoldenTest, NewestAndUpgradedOpenAtBothLevels) {
     EXPECT_EQ(u1.StepSlack(), 0.0f);
     EXPECT_GT(u1.FirstMoveRuns(), a3.FirstMoveRuns());
     EXPECT_LT(u1.FirstMoveBytes(), 48u * 48u * 2u);
-    // Format 2's runs are format 3's (the same bake), so are their rows once upgraded.
+    // Format 2's runs are format 3's and 4's (the same bake), so are their rows once upgraded.
     EXPECT_EQ(u2.StepSlack(), a3.StepSlack());
     EXPECT_EQ(u2.FirstMoveRuns(), a3.FirstMoveRuns());
     EXPECT_EQ(u2.FirstMoveBytes(), a3.FirstMoveBytes());
     EXPECT_EQ(u3.FirstMoveBytes(), a3.FirstMoveBytes());
-    RecordProperty("format_3_first_move_bytes", int(a3.FirstMoveBytes()));
+    EXPECT_EQ(u4.FirstMoveBytes(), a3.FirstMoveBytes());
+    RecordProperty("format_4_first_move_bytes", int(a3.FirstMoveBytes()));
     RecordProperty("upgraded_format_1_first_move_bytes", int(u1.FirstMoveBytes()));
   }
 }
@@ -176,8 +182,8 @@ void ExpectSameSprite(const Asset& a1, const Asset& a2) {
 TEST_F(GoldenTest, SameFramesClipsAndGraph) {
   Asset a3;
   ASSERT_TRUE(OpenGolden(&a3).IsOk());
-  for (int format : {1, 2, 3}) {
-    SCOPED_TRACE("format " + std::to_string(format) + ", upgraded, against format 3");
+  for (int format : {1, 2, 3, 4}) {
+    SCOPED_TRACE("format " + std::to_string(format) + ", upgraded, against format 4");
     Asset upgraded;
     ASSERT_TRUE(OpenUpgraded(format, &upgraded).IsOk());
     ExpectSameSprite(upgraded, a3);
@@ -185,11 +191,13 @@ TEST_F(GoldenTest, SameFramesClipsAndGraph) {
 }
 
 TEST_F(GoldenTest, UpgradeReadsAllAlike) {
-  const bake::AssetContents &c1 = Contents(1), &c2 = Contents(2), &c3 = Contents(3);
+  const bake::AssetContents &c1 = Contents(1), &c2 = Contents(2), &c3 = Contents(3),
+                            &c4 = Contents(4);
   EXPECT_EQ(c1.format_version, 1u);
   EXPECT_EQ(c2.format_version, 2u);
   EXPECT_EQ(c3.format_version, 3u);
-  for (const bake::AssetContents* c : {&c2, &c3}) {
+  EXPECT_EQ(c4.format_version, 4u);
+  for (const bake::AssetContents* c : {&c2, &c3, &c4}) {
     SCOPED_TRACE("format " + std::to_string(c->format_version));
     EXPECT_EQ(c1.offsets, c->offsets);
     EXPECT_EQ(c1.neighbours, c->neighbours);
@@ -205,13 +213,34 @@ TEST_F(GoldenTest, UpgradeReadsAllAlike) {
   EXPECT_EQ(c3.first_moves.runs, c2.first_moves.runs);
   EXPECT_EQ(c3.first_moves.edge_bits, c2.first_moves.edge_bits);
   EXPECT_EQ(c3.first_moves.step_slack, c2.first_moves.step_slack);
+  EXPECT_EQ(c4.first_moves.runs, c3.first_moves.runs);
+  EXPECT_EQ(c4.first_moves.target_rank, c3.first_moves.target_rank);
   EXPECT_EQ(c1.first_moves.step_slack, 0.0f);
   // The newest format reads as the tools read it (ParseAssetBytes, through the runtime).
-  const bake::AssetContents parsed = bake::ParseAssetBytes(golden_[2], "sprite_v3.ctex");
-  EXPECT_EQ(parsed.first_moves.runs, c3.first_moves.runs);
-  EXPECT_EQ(bake::BuildAssetBytes(parsed), upgraded_bytes_[2]);
+  const bake::AssetContents parsed = bake::ParseAssetBytes(golden_[3], "sprite_v4.ctex");
+  EXPECT_EQ(parsed.first_moves.runs, c4.first_moves.runs);
+  EXPECT_EQ(bake::BuildAssetBytes(parsed), upgraded_bytes_[3]);
+  // Older formats knew no continuity: the upgrade takes it from the graph where the graph holds
+  // it, which is then the bake's own value (format 4 computed it from the full matrix), and
+  // leaves it unknown elsewhere; their tables minimise the embedding weights, as format 4's
+  // paper paths do.
+  for (const bake::AssetContents* c : {&c1, &c2, &c3}) {
+    SCOPED_TRACE("format " + std::to_string(c->format_version));
+    ASSERT_EQ(c->continuity.size(), c4.continuity.size());
+    int known = 0;
+    for (std::size_t e = 0; e < c4.continuity.size(); ++e) {
+      if (std::isnan(c->continuity[e])) continue;
+      ++known;
+      EXPECT_EQ(c->continuity[e], c4.continuity[e]) << "edge " << e;
+    }
+    EXPECT_GT(known, int(c4.continuity.size()) / 4);
+    EXPECT_EQ(c->path_cost, c4.path_cost);
+    EXPECT_EQ(c->path_cost, c->embedding_weight);
+    EXPECT_EQ(c->continuity_weight, 0.0f);
+  }
+  for (float continuity : c4.continuity) EXPECT_FALSE(std::isnan(continuity));
   // The baker's count of what each file stores: format 1's N x N table, format 2's ranks, row
-  // offsets and runs, as the files hold them; format 3's as the runtime counts them.
+  // offsets and runs, as the files hold them; format 4's as the runtime counts them.
   const auto* p1 = schema::GetAsset(aligned_[0].data())->paths();
   const auto* p2 = schema::GetAsset(aligned_[1].data())->paths();
   EXPECT_EQ(c1.StoredFirstMoveBytes(), p1->first_move()->size() * 2u);
@@ -220,14 +249,15 @@ TEST_F(GoldenTest, UpgradeReadsAllAlike) {
             p2->target_rank()->size() * 2u + p2->row_offsets()->size() * 4u + p2->runs()->size());
   Asset a3;
   ASSERT_TRUE(OpenGolden(&a3).IsOk());
-  EXPECT_EQ(c3.StoredFirstMoveBytes(), a3.FirstMoveBytes());
-  EXPECT_EQ(a3.StepSlack(), c3.first_moves.step_slack);
+  EXPECT_EQ(c4.StoredFirstMoveBytes(), a3.FirstMoveBytes());
+  EXPECT_EQ(a3.StepSlack(), c4.first_moves.step_slack);
   // The baker's reading of each table is the runtime's of what it writes, move for move (for
-  // format 1 the baker compressed the raw table as it read it), and format 3's is the golden's.
-  Asset u1, u2, u3;
+  // format 1 the baker compressed the raw table as it read it), and format 4's is the golden's.
+  Asset u1, u2, u3, u4;
   ASSERT_TRUE(OpenUpgraded(1, &u1).IsOk());
   ASSERT_TRUE(OpenUpgraded(2, &u2).IsOk());
   ASSERT_TRUE(OpenUpgraded(3, &u3).IsOk());
+  ASSERT_TRUE(OpenUpgraded(4, &u4).IsOk());
   const std::vector<std::uint16_t> raw(p1->first_move()->begin(), p1->first_move()->end());
   const int n = a3.FrameCount();
   for (int from = 0; from < n; ++from) {
@@ -237,7 +267,9 @@ TEST_F(GoldenTest, UpgradeReadsAllAlike) {
       ASSERT_EQ(u1.FirstMove(from, to), c1.FirstMove(from, to)) << from << " -> " << to;
       ASSERT_EQ(u2.FirstMove(from, to), c2.FirstMove(from, to)) << from << " -> " << to;
       ASSERT_EQ(u3.FirstMove(from, to), c3.FirstMove(from, to)) << from << " -> " << to;
-      ASSERT_EQ(a3.FirstMove(from, to), c3.FirstMove(from, to)) << from << " -> " << to;
+      ASSERT_EQ(u4.FirstMove(from, to), c4.FirstMove(from, to)) << from << " -> " << to;
+      ASSERT_EQ(a3.FirstMove(from, to), c4.FirstMove(from, to)) << from << " -> " << to;
+      ASSERT_EQ(c3.FirstMove(from, to), c4.FirstMove(from, to)) << from << " -> " << to;
     }
   }
 }
@@ -343,13 +375,13 @@ TEST_F(GoldenTest, UpgradedFormatTwoWalksStayWithinTheSlack) {
   RecordProperty("walks_off_the_shortest_path", off_shortest);
 }
 
-TEST_F(GoldenTest, FormatThreeWalksStayWithinTheSlack) {
-  // The same walks as format 2's (UpgradedFormatTwoHasTheMovesOfFormatThree), held to format 1
-  // directly.
+TEST_F(GoldenTest, NewestWalksStayWithinTheSlack) {
+  // The same walks as format 2's (UpgradedFormatTwoHasTheMovesOfFormatThree; format 4 has format
+  // 3's moves), held to format 1 directly.
   Asset exact, asset;
   ASSERT_TRUE(OpenUpgraded(1, &exact, Verification::kFull).IsOk());
   ASSERT_TRUE(OpenGolden(&asset, Verification::kFull).IsOk());
-  const int off_shortest = ExpectWalksWithinTheSlack(asset, Contents(3), exact);
+  const int off_shortest = ExpectWalksWithinTheSlack(asset, Contents(4), exact);
   EXPECT_GT(off_shortest, 0);
   RecordProperty("walks_off_the_shortest_path", off_shortest);
 }

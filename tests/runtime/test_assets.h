@@ -192,6 +192,7 @@ inline bake::AssetContents MakeContents(const std::vector<int>& clip_sizes,
       f.velocity.y = 0.0f;
       f.pixel_volume = 1000.0f;
       f.bounds.x0 = 90, f.bounds.y0 = 40, f.bounds.x1 = 110, f.bounds.y1 = 60;
+      f.anchor = f.centroid;
       a.frames.push_back(f);
     }
     first += clip_sizes[c];
@@ -211,14 +212,20 @@ inline bake::AssetContents MakeContents(const std::vector<int>& clip_sizes,
     adj[std::size_t(e.a)].push_back({e.b, e});
     adj[std::size_t(e.b)].push_back({e.a, e});
   }
+  // Directed fields: the tables minimise the weights alone; a forward step inside a clip has no
+  // continuity error, any other step that of its own cost (a stand-in for D(next(a), b)).
   a.offsets.push_back(0);
-  for (auto& row : adj) {
+  for (std::size_t i = 0; i < adj.size(); ++i) {
+    auto& row = adj[i];
     std::sort(row.begin(), row.end(), [](auto& x, auto& y) { return x.first < y.first; });
     for (auto& [j, e] : row) {
       a.neighbours.push_back(std::uint32_t(j));
       a.embedding_weight.push_back(e.weight);
       a.transition_cost.push_back(e.cost);
       a.temporal.push_back(0);
+      const bool forward = std::size_t(j) == i + 1 && a.frames[i].clip == a.frames[i + 1].clip;
+      a.continuity.push_back(forward ? 0.0f : e.cost);
+      a.path_cost.push_back(e.weight);
     }
     a.offsets.push_back(std::uint32_t(a.neighbours.size()));
   }
@@ -445,9 +452,10 @@ inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields
   for (const auto& clip : a.clips) {
     clips.push_back(s::CreateClip(b, b.CreateString(clip.name), std::uint32_t(clip.first_frame),
                                   std::uint32_t(clip.frame_count), clip.fps,
-                                  b.CreateString(clip.origin)));
+                                  b.CreateString(clip.origin), clip.loops, clip.draw_scale));
   }
   std::vector<s::FrameRecord> records;
+  std::vector<s::Vec2> anchors;
   std::vector<flatbuffers::Offset<flatbuffers::String>> files;
   for (std::size_t i = 0; i < a.frames.size(); ++i) {
     const auto& f = a.frames[i];
@@ -457,6 +465,7 @@ inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields
                          s::Vec2(f.velocity.x, f.velocity.y), f.pixel_volume,
                          s::Box(f.bounds.x0, f.bounds.y0, f.bounds.x1, f.bounds.y1));
     files.push_back(b.CreateString(f.source_file));
+    anchors.emplace_back(f.anchor.x, f.anchor.y);
   }
   const auto params = s::CreateBakeParams(b);
   const auto embedding = s::CreateEmbedding(
@@ -465,7 +474,9 @@ inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields
       b, b.CreateVector(a.offsets), b.CreateVector(a.neighbours),
       a.embedding_weight.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.embedding_weight),
       a.transition_cost.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.transition_cost),
-      a.temporal.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.temporal));
+      a.temporal.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.temporal),
+      a.continuity.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.continuity),
+      a.path_cost.empty() && !keep_empty_graph ? 0 : b.CreateVector(a.path_cost));
   const auto paths_table = s::CreatePathTables(
       b, 0, a.max_path_frames, paths.target_rank.empty() ? 0 : b.CreateVector(paths.target_rank), 0,
       0, 0, std::uint8_t(paths.edge_bits), paths.step_slack,
@@ -476,7 +487,7 @@ inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields
   const auto root =
       s::CreateAsset(b, kFormatVersion, b.CreateString("test"), params, b.CreateVector(clips),
                      b.CreateVectorOfStructs(records), b.CreateVector(files), embedding, graph,
-                     paths_table, thresholds);
+                     paths_table, thresholds, b.CreateVectorOfStructs(anchors));
   s::FinishAssetBuffer(b, root);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }

@@ -32,6 +32,13 @@ struct AssetContents {
   /// (formats 1 and 2).
   std::optional<bool> silhouette_edges;
   float path_slack = 0.0f;  ///< PathOptions::slack the tables were made with
+  /// The weight of the continuity error in the path cost (0: the paper's paths).
+  float continuity_weight = 0.0f;
+  /// Which point FrameInfo::anchor holds; `pivot` is the fixed point of AnchorMode::kPivot.
+  AnchorMode anchor = AnchorMode::kCentroid;
+  glm::vec2 pivot{0.0f};
+  /// Clip draw scales were detected by the bake (false: given or off).
+  bool clip_scale_auto = false;
   int working_width = 0, working_height = 0;
   float working_scale = 1.0f;
 
@@ -52,6 +59,10 @@ struct AssetContents {
   std::vector<float> embedding_weight;
   std::vector<float> transition_cost;
   std::vector<std::uint8_t> temporal;
+  /// Directed, per edge e = (a -> neighbours[e]): D(next(a), b) (NaN when unknown), and the
+  /// step weight the first-move tables minimise (finite, >= 0).
+  std::vector<float> continuity;
+  std::vector<float> path_cost;
 
   // Compressed first moves over the graph above; max_path_frames bounds every path.
   FirstMoveTable first_moves;

@@ -51,6 +51,10 @@ struct ClipInfo {
   int first_frame = 0;
   int frame_count = 0;
   float fps = 24.0f;
+  /// The clip is a cycle: its last frame leads back to its first (set by the bake).
+  bool loops = false;
+  /// The runtime draws the clip's frames scaled by this (> 0; 1 = as drawn; set by the bake).
+  float draw_scale = 1.0f;
 };
 
 /// What pre-processing keeps about one frame, for later stages and the runtime; the fields are
@@ -71,6 +75,9 @@ struct FrameInfo {
   float pixel_volume = 0;  ///< sum of coverage (mask area), source pixels
   /// Bounding box of the binary mask in source pixels, half-open: [x0, x1) x [y0, y1).
   PixelBox bounds;
+  /// The point the runtime holds in place across jumps, source pixels: the centroid as loaded;
+  /// the bake sets it from its anchor option.
+  glm::vec2 anchor{0.0f};
 };
 
 /// Frames whose registered images (ink and coverage) are equal (exact) or nearly so (held

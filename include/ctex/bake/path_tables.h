@@ -8,6 +8,7 @@
 
 #include "ctex/bake/embedding.h"
 #include "ctex/bake/first_moves.h"
+#include "ctex/bake/frameset.h"
 #include "ctex/bake/graph.h"
 #include "ctex/bake/progress.h"
 
@@ -19,6 +20,16 @@ namespace ctex::bake {
 /// [1, embedding.coordinates.cols()].
 std::vector<float> EmbeddingEdgeWeights(const NeighbourGraph& graph, const Embedding& embedding,
                                         int dims);
+
+/// The frame drawn after `frame` in its clip (`clips` in frame order, contiguous): frame + 1; at
+/// a clip's last frame its first when the clip loops, otherwise -1.
+int NextFrameInClip(const std::vector<ClipInfo>& clips, const std::vector<int>& clip_of, int frame);
+
+/// The continuity error of every edge of `graph`, directed, in CSR order (docs/PATHS.md): for
+/// the edge a -> b, D(next(a), b) with next as NextFrameInClip (so 0 when b is next(a)), and
+/// D(a, b) when a has no next frame. `distances` is the N x N frame-distance matrix.
+std::vector<float> ContinuityErrors(const NeighbourGraph& graph, const Eigen::MatrixXf& distances,
+                                    const std::vector<ClipInfo>& clips);
 
 /// All-pairs shortest paths over a graph, as compressed first moves (paper 3.5, docs/FORMAT.md).
 struct PathTables {
