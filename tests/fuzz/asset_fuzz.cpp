@@ -141,7 +141,9 @@ void CheckMetadata(const Asset& asset) {
     FUZZ_CHECK(clip.first_frame >= 0 && clip.frame_count >= 1 &&
                clip.frame_count <= n - clip.first_frame);
     FUZZ_CHECK(clip.fps > 0.0f && std::isfinite(clip.fps));
+    FUZZ_CHECK(clip.draw_scale > 0.0f && std::isfinite(clip.draw_scale));
   });
+  FUZZ_CHECK(std::isfinite(asset.ContinuityWeight()) && asset.ContinuityWeight() >= 0.0f);
   ForSomeIndices(asset.SourceFileCount(), [&](int f) { sum += Touch(asset.SourceFile(f)); });
   ForSomeIndices(n, [&](int i) {
     const ctex::FrameRecord frame = asset.Frame(i);
@@ -149,10 +151,19 @@ void CheckMetadata(const Asset& asset) {
     FUZZ_CHECK(asset.Clip(frame.clip).first_frame + frame.index_in_clip == i);
     FUZZ_CHECK(frame.source_file >= 0 && frame.source_file < asset.SourceFileCount());
     FUZZ_CHECK(frame.pixel_volume >= 0.0f);
+    FUZZ_CHECK(std::isfinite(frame.anchor.x) && std::isfinite(frame.anchor.y));
     FUZZ_CHECK(asset.FirstMove(i, i) == i);
+    const int next = asset.NextFrame(i);
+    FUZZ_CHECK(next == -1 || (next >= 0 && next < n && asset.Frame(next).clip == frame.clip));
+    if (next >= 0)
+      FUZZ_CHECK(asset.ContinuityCost(i, next) >= 0.0f ||
+                 std::isnan(asset.ContinuityCost(i, next)));
     const auto neighbours = asset.Neighbours(i);
     const auto costs = asset.NeighbourCosts(i);
+    const auto continuity = asset.NeighbourContinuity(i);
+    const auto path_costs = asset.NeighbourPathCosts(i);
     FUZZ_CHECK(neighbours.size() == costs.size());
+    FUZZ_CHECK(continuity.size() == costs.size() && path_costs.size() == costs.size());
     const std::size_t degree =
         neighbours.size() < std::size_t(kMaxNeighbours) ? neighbours.size() : kMaxNeighbours;
     for (std::size_t e = 0; e < degree; ++e) {
@@ -160,6 +171,11 @@ void CheckMetadata(const Asset& asset) {
       FUZZ_CHECK(j >= 0 && j < n && j != i);
       FUZZ_CHECK(asset.EdgeIndex(i, j) == int(e));
       FUZZ_CHECK(asset.TransitionCost(i, j) == costs[e] && costs[e] >= 0.0f);
+      FUZZ_CHECK(std::isfinite(path_costs[e]) && path_costs[e] >= 0.0f);
+      FUZZ_CHECK(std::isnan(continuity[e]) ||
+                 (continuity[e] >= 0.0f && !std::isinf(continuity[e])));
+      const float c = asset.ContinuityCost(i, j);
+      FUZZ_CHECK((std::isnan(c) && std::isnan(continuity[e])) || c == continuity[e]);
       FUZZ_CHECK(asset.EdgeIndex(j, i) >= 0);  // stored both ways
     }
     sum += neighbours.size();
@@ -173,6 +189,8 @@ void CheckMetadata(const Asset& asset) {
   FUZZ_CHECK(asset.EdgeIndex(0, n) < 0 && asset.EdgeIndex(n, 0) < 0);
   FUZZ_CHECK(std::isnan(asset.TransitionCost(0, 0)));
   FUZZ_CHECK(asset.FirstMove(-1, 0) == -1 && asset.FirstMove(0, n) == -1);
+  FUZZ_CHECK(asset.NextFrame(-1) == -1 && asset.NextFrame(n) == -1);
+  FUZZ_CHECK(asset.NeighbourContinuity(n).empty() && asset.NeighbourPathCosts(-1).empty());
 
   const auto coordinates = asset.EmbeddingCoordinates();
   FUZZ_CHECK(coordinates.empty() ||
