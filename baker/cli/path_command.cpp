@@ -38,6 +38,7 @@ int RunPath(Args& args) {
   struct Step {
     int from, to;
     float cost;
+    float continuity;
     const char* quality;
   };
   std::vector<Step> steps;
@@ -46,7 +47,8 @@ int RunPath(Args& args) {
     const float cost = asset.TransitionCost(path[i - 1], path[i]);
     const ctex::TransitionQuality quality = ctex::Classify(cost, thresholds);
     counts[int(quality)]++;
-    steps.push_back({path[i - 1], path[i], cost, ctex::TransitionQualityName(quality)});
+    steps.push_back({path[i - 1], path[i], cost, asset.ContinuityCost(path[i - 1], path[i]),
+                     ctex::TransitionQualityName(quality)});
   }
   if (json) {
     std::printf("{\n  \"frames\": [");
@@ -56,17 +58,19 @@ int RunPath(Args& args) {
     for (std::size_t i = 0; i < steps.size(); ++i) {
       std::printf(
           "    {\"from\": %d, \"to\": %d, \"from_name\": %s, \"to_name\": %s, \"cost\": %s, "
-          "\"quality\": \"%s\"}%s\n",
+          "\"continuity\": %s, \"quality\": \"%s\"}%s\n",
           steps[i].from, steps[i].to, JsonString(FrameName(steps[i].from, a)).c_str(),
           JsonString(FrameName(steps[i].to, a)).c_str(), JsonNumber(steps[i].cost).c_str(),
-          steps[i].quality, i + 1 < steps.size() ? "," : "");
+          JsonNumber(steps[i].continuity).c_str(), steps[i].quality,
+          i + 1 < steps.size() ? "," : "");
     }
     std::printf("  ]\n}\n");
     return 0;
   }
   for (const Step& s : steps) {
-    std::printf("%5d -> %-5d %-14s -> %-14s %10.6f  %s\n", s.from, s.to,
-                FrameName(s.from, a).c_str(), FrameName(s.to, a).c_str(), s.cost, s.quality);
+    std::printf("%5d -> %-5d %-14s -> %-14s %10.6f  continuity %10.6f  %s\n", s.from, s.to,
+                FrameName(s.from, a).c_str(), FrameName(s.to, a).c_str(), s.cost, s.continuity,
+                s.quality);
   }
   std::printf(
       "%zu frames, %zu transitions: %d good, %d inspect, %d abrupt (good < %.4g, abrupt > %.4g)\n",

@@ -311,7 +311,8 @@ void DrawFilmstrip(const AssetContents& a, SourceFrames& sources, const std::vec
               std::to_string(path.size()) + " frames, " + std::to_string(transitions.size()) +
                   " transitions: " + std::to_string(counts[0]) + " good, " +
                   std::to_string(counts[1]) + " inspect, " + std::to_string(counts[2]) +
-                  " abrupt (band: cost of the step into the frame)",
+                  " abrupt (band: cost D(a, b) of the step into the frame; c: its continuity "
+                  "error D(next(a), b))",
               kMuted, 2);
   for (std::size_t i = 0; i < path.size(); ++i) {
     const auto& cell = layout.cells[i];
@@ -351,8 +352,9 @@ void DrawFilmstrip(const AssetContents& a, SourceFrames& sources, const std::vec
     const int scale = plot::TextWidth(name, 2) <= cell.w ? 2 : 1;
     canvas.Text(cell.x + cell.w / 2.0f, float(ty + thumb + 6), name, is_key ? kInk : kMuted, scale,
                 Align::kCentre);
-    canvas.Text(cell.x + cell.w / 2.0f, float(ty + thumb + 24),
-                std::string("#").append(std::to_string(f)), kMuted, 1, Align::kCentre);
+    std::string index = std::string("#").append(std::to_string(f));
+    if (i > 0) index += "  c " + Cost(transitions[i - 1].continuity);
+    canvas.Text(cell.x + cell.w / 2.0f, float(ty + thumb + 24), index, kMuted, 1, Align::kCentre);
   }
   // Legend along the bottom.
   const float ly = float(layout.height - 34);
@@ -513,12 +515,12 @@ ReportResult WriteReport(const std::string& asset_path, const std::string& out_d
     h << "<h2>Path (Figure 6, Table 1)</h2>\n<img src=\"figure6_filmstrip.png\" alt=\"filmstrip "
          "of the path\">\n<figcaption>Every frame of the shortest path through the keyframes, "
          "without post-processing.</figcaption>\n<table>\n<tr><th>transition</th><th>frames</th>"
-         "<th>cost</th><th>quality</th></tr>\n";
+         "<th>cost D(a, b)</th><th>continuity error D(next(a), b)</th><th>quality</th></tr>\n";
     for (const PathTransition& t : result.transitions) {
       h << "<tr><td>" << t.from << " &rarr; " << t.to << "</td><td>" << Html(FrameName(a, t.from))
-        << " &rarr; " << Html(FrameName(a, t.to)) << "</td><td>" << Cost(t.cost)
-        << "</td><td class=\"" << ctex::TransitionQualityName(t.quality) << "\">"
-        << ctex::TransitionQualityName(t.quality) << "</td></tr>\n";
+        << " &rarr; " << Html(FrameName(a, t.to)) << "</td><td>" << Cost(t.cost) << "</td><td>"
+        << Cost(t.continuity) << "</td><td class=\"" << ctex::TransitionQualityName(t.quality)
+        << "\">" << ctex::TransitionQualityName(t.quality) << "</td></tr>\n";
     }
     h << "</table>\n";
   }

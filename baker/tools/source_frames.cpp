@@ -182,6 +182,7 @@ std::vector<int> PathThrough(const ctex::Asset& asset, const std::vector<int>& k
       t.from = path[i - 1];
       t.to = path[i];
       t.cost = asset.TransitionCost(t.from, t.to);
+      t.continuity = asset.ContinuityCost(t.from, t.to);
       t.quality = Classify(t.cost, thresholds);
       transitions->push_back(t);
     }

@@ -204,6 +204,7 @@ TEST(Cli, BakeInfoAndPath) {
   run = Bake("path " + Quote(asset) + " 0 40 --json");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("\"transitions\": ["), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("\"continuity\": "), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("\"frames\": [0,"), run.output.find("\"frames\": [0"));
 
   // Bad keyframes and bad assets.

@@ -197,6 +197,20 @@ TEST_F(ReportTest, WritesEveryFigureAndAnIndex) {
     ++rows;
   }
   EXPECT_EQ(rows, transitions.size());
+  // Each row shows the continuity error beside the paper's cost: a forward step inside a clip
+  // has none, any other step the distance of its target to the frame drawn after its source.
+  EXPECT_NE(html.str().find("continuity error D(next(a), b)"), std::string::npos);
+  const ctex::Asset& view = asset->view();
+  for (const PathTransition& t : transitions) {
+    const int next = view.NextFrame(t.from);
+    if (t.to == next) {
+      EXPECT_EQ(t.continuity, 0.0f) << t.from << " -> " << t.to;
+    }
+    EXPECT_EQ(t.continuity, view.ContinuityCost(t.from, t.to));
+    EXPECT_NE(html.str().find("<td>" + std::to_string(t.from) + " &rarr; " + std::to_string(t.to) +
+                              "</td>"),
+              std::string::npos);
+  }
   const FilmstripLayout layout = LayoutFilmstrip(int(path.size()));
   ASSERT_EQ(layout.cells.size(), path.size());
   const Decoded strip = Decode((out / "figure6_filmstrip.png").string());

@@ -18,7 +18,10 @@ namespace ctex::bake {
 /// One transition of a path, with its baked cost and quality.
 struct PathTransition {
   int from = 0, to = 0;
-  float cost = 0.0f;
+  float cost = 0.0f;  ///< the frame distance D(from, to) (the paper's cost)
+  /// The continuity error D(next(from), to) (docs/PATHS.md): 0 for the clip's next frame; NaN
+  /// when not known.
+  float continuity = 0.0f;
   TransitionQuality quality = TransitionQuality::kGood;
 };
 
