@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
 # One Google Benchmark program per bench_*.cpp. Run them by hand; figures go in docs/benchmarks.md.
+# bench_quality.cpp is a plain program (transition quality over a set, run by bench/quality.sh).
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(source ${sources})
   get_filename_component(name ${source} NAME_WE)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The runtime's speed on a 2000-frame asset: opening (verification included), a single
-// Asset::FirstMove lookup, FindPath, Resequence, Player::GoTo and Player::Update. Figures go in
-// docs/benchmarks.md.
+// Asset::FirstMove lookup, FindPath, BoundedPathSearch::Find (a 12-frame budget), Resequence,
+// Player::GoTo and Player::Update. Figures go in docs/benchmarks.md.
 //
 // The asset: 2000 frames in 4 clips along a smooth closed curve in 4-D (each clip a different
 // stretch with its own noise), a kNN graph (k = 7) plus 2 temporal neighbours each side, edge
@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -110,6 +111,10 @@ std::string MakeAssetBytes() {
       a.embedding_weight.push_back(w);
       a.transition_cost.push_back(d * 10.0f);
       a.temporal.push_back(is_temporal(i, j));
+      // Format 4's directed fields as a continuity-0 bake writes them: the tables minimise the
+      // embedding weights; a forward temporal step has no continuity error.
+      a.continuity.push_back(j == i + 1 && is_temporal(i, j) ? 0.0f : d * 10.0f);
+      a.path_cost.push_back(w);
     }
     a.offsets.push_back(std::uint32_t(a.neighbours.size()));
   }
@@ -263,6 +268,70 @@ void BM_FindPath(benchmark::State& state, FixtureGetter get) {
   f.Describe(state);
 }
 
+// Thread CPU time in ns: per-pair figures that other processes on a busy machine do not inflate.
+double ThreadNs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e9 + double(t.tv_nsec);
+}
+
+// BoundedPathSearch::Find with a budget of `budget` frames (fill window 8) over random pairs.
+// The counters time each pair alone (8 repeats, thread CPU time): median and p90 over all
+// pairs, medians over the pairs whose table path does not fit (answered by the search, or by the
+// fallback when none fits), and the shares answered by the table path, the search and the
+// fallback.
+void BM_BoundedPath(benchmark::State& state, FixtureGetter get, int budget) {
+  const Fixture& f = get();
+  const auto pairs = f.Pairs(4096);
+  ctex::BoundedPathSearch search;
+  if (!search.Init(f.asset, budget).IsOk()) std::abort();
+  std::vector<int> path(std::size_t(f.asset.FrameCount()));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto [a, b] = pairs[i++ & 4095];
+    int count = 0;
+    bool within = false;
+    benchmark::DoNotOptimize(search.Find(a, b, budget, 8, path, &count, &within));
+  }
+  std::vector<int> table(std::size_t(f.asset.MaxPathFrames()));
+  std::vector<double> searched_ns, fallback_ns;
+  int by_table = 0, by_search = 0, by_fallback = 0, timed = 0;
+  ReportPerPair(state, pairs, [&](std::pair<int, int> pair) {
+    int count = 0;
+    bool within = false;
+    const double t0 = ThreadNs();
+    for (int r = 0; r < 8; ++r) {
+      benchmark::DoNotOptimize(
+          search.Find(pair.first, pair.second, budget, 8, path, &count, &within));
+    }
+    const double ns = (ThreadNs() - t0) / 8;
+    int table_count = 0;
+    (void)ctex::FindPath(f.asset, pair.first, pair.second, table, &table_count);
+    const bool fits =
+        ctex::ShownFrames(f.asset, std::span<const int>(table.data(), std::size_t(table_count)),
+                          8) <= budget;
+    ++timed;
+    if (fits) {
+      ++by_table;
+    } else {
+      (within ? searched_ns : fallback_ns).push_back(ns);
+      ++(within ? by_search : by_fallback);
+    }
+    return ns;
+  });
+  auto median = [](std::vector<double>& v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  // The pairs the table path alone does not answer: a path found by the search, or none fits.
+  state.counters["search_median_ns"] = median(searched_ns);
+  state.counters["fallback_median_ns"] = median(fallback_ns);
+  state.counters["table_share"] = double(by_table) / timed;
+  state.counters["search_share"] = double(by_search) / timed;
+  state.counters["fallback_share"] = double(by_fallback) / timed;
+  f.Describe(state);
+}
+
 void BM_Resequence(benchmark::State& state, FixtureGetter get) {
   const Fixture& f = get();
   const auto pairs = f.Pairs(256);
@@ -334,6 +403,7 @@ void RegisterAll(const std::string& name, FixtureGetter get) {
   add("BM_Open/full", BM_Open, get, Verification::kFull)->Unit(benchmark::kMicrosecond);
   add("BM_FirstMove", BM_FirstMove, get);
   add("BM_FindPath", BM_FindPath, get);
+  add("BM_BoundedPath/12", BM_BoundedPath, get, 12)->Unit(benchmark::kMicrosecond);
   add("BM_Resequence", BM_Resequence, get);
   add("BM_PlayerGoTo", BM_PlayerGoTo, get);
   add("BM_PlayerUpdate/travelling", BM_PlayerUpdate, get, ctex::ArrivalMode::kHold);

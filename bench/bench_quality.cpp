@@ -1,0 +1,313 @@
+// SPDX-License-Identifier: MIT
+// Transition quality (issue 12, docs/benchmarks.md "Transition quality"): over random pairs
+// A -> B of one set, with the set's own frame-distance matrix D, what a player shows for each way
+// of getting there, every path shown after Resequence's fill (window 8, the Player's default):
+//   paper     the table path of an asset baked with --continuity 0 (the paper's paths)
+//   default   the table path of an asset baked with the default options
+//   budget    BoundedPathSearch on the default asset with 0.5 s at A's clip fps
+//   cut       a straight cut A -> B
+//   floor     the path of least total continuity error over the complete directed graph,
+//             unbounded in length (Dijkstra, weights D(next(a), b)): no path can do better
+// Measures, per shown step a -> b, the continuity error: 0 when b is next(a) (the frame drawn
+// after a; Asset::NextFrame, wrapping in looping clips), D(a, b) when a ends a clip that does not
+// loop, D(next(a), b) otherwise. Reported in units of the source's median drawn step m (median
+// D(i, i + 1) over consecutive frames of the clips, held drawings, D = 0, excluded):
+//   worst_med, worst_p90   median and 90th percentile over pairs of a transition's worst step
+//   vs_cut                 worst_med over the cut's worst_med
+//   above_p95              share of all shown steps above the source's 95th-percentile step
+//   backward               share of all shown steps that go 1-8 frames back in the same clip
+//   frames, seconds        median shown frames per transition (both ends) and their time at
+//                          each frame's clip fps
+//   in_budget              share of transitions that show at most 0.5 s
+// Usage: bench_quality --name NAME --paper P.ctex --default D.ctex --distances D.npy
+//                      [--pairs 300] [--seed 12] [--budget 0.5] [--header]
+// Prints markdown table rows (one per method); --header prints the table's header first.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "ctex/asset.h"
+#include "ctex/bake/error.h"
+#include "ctex/bake/npy.h"
+#include "ctex/path.h"
+#include "ctex/resequence.h"
+
+namespace {
+
+constexpr int kFillWindow = 8;
+
+[[noreturn]] void Fail(const std::string& message) {
+  std::fprintf(stderr, "bench_quality: %s\n", message.c_str());
+  std::exit(1);
+}
+
+struct Options {
+  std::string name, paper, default_asset, distances;
+  int pairs = 300;
+  unsigned seed = 12;
+  double budget_seconds = 0.5;
+  bool header = false;
+};
+
+Options ParseOptions(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) Fail(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--name") {
+      o.name = value();
+    } else if (arg == "--paper") {
+      o.paper = value();
+    } else if (arg == "--default") {
+      o.default_asset = value();
+    } else if (arg == "--distances") {
+      o.distances = value();
+    } else if (arg == "--pairs") {
+      o.pairs = std::atoi(value().c_str());
+    } else if (arg == "--seed") {
+      o.seed = unsigned(std::strtoul(value().c_str(), nullptr, 10));
+    } else if (arg == "--budget") {
+      o.budget_seconds = std::atof(value().c_str());
+    } else if (arg == "--header") {
+      o.header = true;
+    } else {
+      Fail("unknown argument " + arg);
+    }
+  }
+  if (o.paper.empty() || o.default_asset.empty() || o.distances.empty()) {
+    Fail("usage: bench_quality --name NAME --paper P.ctex --default D.ctex --distances D.npy");
+  }
+  if (o.pairs < 1 || !(o.budget_seconds > 0)) Fail("--pairs and --budget must be positive");
+  if (o.name.empty()) o.name = o.paper;
+  return o;
+}
+
+// The set's distances and the measures defined on them, over the frames of `asset`.
+class Source {
+ public:
+  Source(const ctex::Asset& asset, Eigen::MatrixXf d) : asset_(asset), d_(std::move(d)) {
+    const int n = asset.FrameCount();
+    if (d_.rows() != n || d_.cols() != n) {
+      Fail("the matrix is " + std::to_string(d_.rows()) + " x " + std::to_string(d_.cols()) +
+           " but the asset has " + std::to_string(n) + " frames");
+    }
+    next_.resize(std::size_t(n));
+    for (int i = 0; i < n; ++i) next_[std::size_t(i)] = asset.NextFrame(i);
+    std::vector<float> steps;
+    for (int i = 0; i + 1 < n; ++i) {
+      if (asset.Frame(i).clip != asset.Frame(i + 1).clip) continue;
+      const float s = d_(i, i + 1);
+      if (s > 0.0f) steps.push_back(s);  // held drawings weigh 0
+    }
+    if (steps.empty()) Fail("no drawn steps in the clips to take units from");
+    std::sort(steps.begin(), steps.end());
+    median_step_ = steps[steps.size() / 2];
+    p95_step_ = steps[std::min(steps.size() - 1, std::size_t(0.95 * double(steps.size())))];
+  }
+
+  // The continuity error of the shown step a -> b.
+  float Continuity(int a, int b) const {
+    const int next = next_[std::size_t(a)];
+    if (b == next) return 0.0f;
+    return next < 0 ? d_(a, b) : d_(next, b);
+  }
+  bool Backward(int a, int b) const {
+    return a - b >= 1 && a - b <= 8 && asset_.Frame(a).clip == asset_.Frame(b).clip;
+  }
+  float MedianStep() const { return median_step_; }
+  float P95Step() const { return p95_step_; }
+  int FrameCount() const { return asset_.FrameCount(); }
+
+  // The path of least total continuity error from `from` to every frame over the complete
+  // directed graph (Dijkstra with an array, O(N^2)), ties by fewer steps; parent per frame.
+  std::vector<int> LeastContinuityTree(int from) const {
+    const int n = FrameCount();
+    std::vector<double> dist(std::size_t(n), std::numeric_limits<double>::infinity());
+    std::vector<int> steps(std::size_t(n), 0), parent(std::size_t(n), -1);
+    std::vector<char> done(std::size_t(n), 0);
+    dist[std::size_t(from)] = 0;
+    for (int round = 0; round < n; ++round) {
+      int u = -1;
+      for (int v = 0; v < n; ++v) {
+        if (done[std::size_t(v)] || !std::isfinite(dist[std::size_t(v)])) continue;
+        if (u < 0 || dist[std::size_t(v)] < dist[std::size_t(u)] ||
+            (dist[std::size_t(v)] == dist[std::size_t(u)] &&
+             steps[std::size_t(v)] < steps[std::size_t(u)])) {
+          u = v;
+        }
+      }
+      if (u < 0) break;
+      done[std::size_t(u)] = 1;
+      for (int v = 0; v < n; ++v) {
+        if (done[std::size_t(v)] || v == u) continue;
+        const double nd = dist[std::size_t(u)] + double(Continuity(u, v));
+        const int ns = steps[std::size_t(u)] + 1;
+        if (nd < dist[std::size_t(v)] ||
+            (nd == dist[std::size_t(v)] && ns < steps[std::size_t(v)])) {
+          dist[std::size_t(v)] = nd;
+          steps[std::size_t(v)] = ns;
+          parent[std::size_t(v)] = u;
+        }
+      }
+    }
+    return parent;
+  }
+
+ private:
+  const ctex::Asset& asset_;
+  Eigen::MatrixXf d_;
+  std::vector<int> next_;
+  float median_step_ = 0, p95_step_ = 0;
+};
+
+// What one method showed over all pairs.
+struct Tally {
+  std::vector<double> worst;  // per transition, units of the median step
+  std::vector<double> frames, seconds;
+  long steps = 0, above = 0, backward = 0, in_budget = 0, transitions = 0;
+};
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
+}
+
+// Resequences `path` (fill window 8) on `asset` and adds what it shows to `tally`.
+void Show(const ctex::Asset& asset, const Source& source, const std::vector<int>& path,
+          double budget_seconds, Tally* tally) {
+  ctex::ResequenceOptions options;
+  options.fill_window = kFillWindow;
+  std::vector<ctex::SequenceFrame> out(
+      std::size_t(ctex::ResequenceCapacity(int(path.size()), options)));
+  int count = 0;
+  if (!ctex::Resequence(asset, path, options, out, &count).IsOk()) Fail("Resequence failed");
+  double worst = 0, seconds = 0;
+  for (int k = 0; k < count; ++k) {
+    seconds += 1.0 / double(asset.Clip(asset.Frame(out[std::size_t(k)].frame).clip).fps);
+    if (k == 0) continue;
+    const int a = out[std::size_t(k - 1)].frame, b = out[std::size_t(k)].frame;
+    const double e = source.Continuity(a, b);
+    worst = std::max(worst, e / source.MedianStep());
+    ++tally->steps;
+    tally->above += e > source.P95Step();
+    tally->backward += source.Backward(a, b);
+  }
+  tally->worst.push_back(worst);
+  tally->frames.push_back(count);
+  tally->seconds.push_back(seconds);
+  tally->in_budget += seconds <= budget_seconds + 1e-9;
+  ++tally->transitions;
+}
+
+std::vector<int> TablePath(const ctex::Asset& asset, int a, int b) {
+  std::vector<int> path(std::size_t(asset.MaxPathFrames()));
+  int count = 0;
+  if (!ctex::FindPath(asset, a, b, path, &count).IsOk()) Fail("FindPath failed");
+  path.resize(std::size_t(count));
+  return path;
+}
+
+void OpenAsset(ctex::AssetFile* file, const std::string& path) {
+  const ctex::Status s = file->Open(path.c_str());
+  if (!s.IsOk()) Fail(path + ": " + s.Message());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = ParseOptions(argc, argv);
+  ctex::AssetFile paper_file, default_file;
+  OpenAsset(&paper_file, o.paper);
+  OpenAsset(&default_file, o.default_asset);
+  const ctex::Asset& paper = paper_file.Get();
+  const ctex::Asset& chosen = default_file.Get();
+  Eigen::MatrixXf d;
+  try {
+    d = ctex::bake::ReadNpy(o.distances);
+  } catch (const ctex::bake::Error& e) {
+    Fail(e.what());
+  }
+  if (paper.FrameCount() != chosen.FrameCount()) Fail("the two assets differ in frame count");
+  // The paper's asset defines next(a): both were baked from the same frames.
+  const Source source(paper, std::move(d));
+  const int n = source.FrameCount();
+
+  std::mt19937 rng(o.seed);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  std::vector<std::pair<int, int>> pairs;
+  while (int(pairs.size()) < o.pairs) {
+    const int a = pick(rng), b = pick(rng);
+    if (a != b) pairs.push_back({a, b});
+  }
+
+  int budget_frames_max = 1;
+  for (int c = 0; c < chosen.ClipCount(); ++c) {
+    budget_frames_max =
+        std::max(budget_frames_max, int(std::floor(o.budget_seconds * chosen.Clip(c).fps + 1e-6)));
+  }
+  ctex::BoundedPathSearch search;
+  if (!search.Init(chosen, budget_frames_max).IsOk()) Fail("BoundedPathSearch::Init failed");
+
+  Tally paper_t, default_t, budget_t, cut_t, floor_t;
+  long budget_met = 0;
+  std::vector<int> buffer(static_cast<std::size_t>(n));
+  std::vector<std::vector<int>> trees(static_cast<std::size_t>(n));
+  for (const auto& [a, b] : pairs) {
+    Show(paper, source, TablePath(paper, a, b), o.budget_seconds, &paper_t);
+    Show(chosen, source, TablePath(chosen, a, b), o.budget_seconds, &default_t);
+    const int frames = std::max(
+        1, int(std::floor(o.budget_seconds * chosen.Clip(chosen.Frame(a).clip).fps + 1e-6)));
+    int count = 0;
+    bool within = false;
+    if (!search.Find(a, b, frames, kFillWindow, buffer, &count, &within).IsOk()) {
+      Fail("BoundedPathSearch::Find failed");
+    }
+    budget_met += within;
+    Show(chosen, source, std::vector<int>(buffer.begin(), buffer.begin() + count), o.budget_seconds,
+         &budget_t);
+    Show(paper, source, {a, b}, o.budget_seconds, &cut_t);
+    std::vector<int>& tree = trees[std::size_t(a)];
+    if (tree.empty()) tree = source.LeastContinuityTree(a);
+    std::vector<int> floor_path;
+    for (int v = b; v >= 0; v = v == a ? -1 : tree[std::size_t(v)]) floor_path.push_back(v);
+    std::reverse(floor_path.begin(), floor_path.end());
+    Show(paper, source, floor_path, o.budget_seconds, &floor_t);
+  }
+
+  if (o.header) {
+    std::printf(
+        "| set | frames | method | worst_med | worst_p90 | vs_cut | above_p95 | backward | "
+        "frames | seconds | in_budget |\n"
+        "| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+  }
+  const double cut_median = Quantile(cut_t.worst, 0.5);
+  const bool same = o.paper == o.default_asset;
+  auto row = [&](const char* method, const Tally& t) {
+    const double median = Quantile(t.worst, 0.5);
+    std::printf("| %s | %d | %s | %.2f | %.2f | %.2f | %.1f%% | %.1f%% | %.0f | %.2f | %.0f%% |\n",
+                o.name.c_str(), n, method, median, Quantile(t.worst, 0.9),
+                cut_median > 0 ? median / cut_median : std::numeric_limits<double>::quiet_NaN(),
+                100.0 * double(t.above) / double(std::max(1L, t.steps)),
+                100.0 * double(t.backward) / double(std::max(1L, t.steps)), Quantile(t.frames, 0.5),
+                Quantile(t.seconds, 0.5), 100.0 * double(t.in_budget) / double(t.transitions));
+  };
+  row("paper", paper_t);
+  row(same ? "default (= paper bake)" : "default", default_t);
+  char budget_name[96];
+  std::snprintf(budget_name, sizeof budget_name, "default, %.1f s budget (%.0f%% fit)",
+                o.budget_seconds, 100.0 * double(budget_met) / double(pairs.size()));
+  row(budget_name, budget_t);
+  row("cut", cut_t);
+  row("floor", floor_t);
+  return 0;
+}
