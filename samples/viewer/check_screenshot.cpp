@@ -54,8 +54,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ctex-viewer-check: cannot read %s\n", argv[2]);
     return 1;
   }
-  Box stage, scatter, filmstrip;
-  float cx = 0, cy = 0;
+  Box stage, scatter, filmstrip, sprite;
+  float cx = 0, cy = 0, crossfade = 0;
   int bg[3] = {0, 0, 0}, clips = 0, plan_drawn = 0, frame = -1;
   struct Cell {
     Box band;
@@ -69,10 +69,12 @@ int main(int argc, char** argv) {
     Box* box = key == "stage"       ? &stage
                : key == "scatter"   ? &scatter
                : key == "filmstrip" ? &filmstrip
+               : key == "sprite"    ? &sprite
                                     : nullptr;
     if (box) s >> box->x >> box->y >> box->w >> box->h;
     if (key == "frame") s >> frame;
     if (key == "sprite_centroid") s >> cx >> cy;
+    if (key == "crossfade") s >> crossfade;
     if (key == "stage_background") s >> bg[0] >> bg[1] >> bg[2];
     if (key == "clips") s >> clips;
     if (key == "plan_drawn") s >> plan_drawn;
@@ -86,15 +88,31 @@ int main(int argc, char** argv) {
   Check(frame >= 0, "a frame is on screen (" + std::to_string(frame) + ")");
 
   // The sprite: pixels on the stage unlike its background, centred where the player says.
-  double sx = 0, sy = 0, n = 0;
+  double sx = 0, sy = 0, n = 0, outside = 0;
   for (int y = int(stage.y) + 1; y < int(stage.y + stage.h) - 1 && y < height; ++y) {
     for (int x = int(stage.x) + 1; x < int(stage.x + stage.w) - 1 && x < width; ++x) {
       if (dist(px(x, y), bg[0], bg[1], bg[2]) < 60) continue;
       sx += x + 0.5, sy += y + 0.5, n += 1;
+      outside += x < sprite.x - 3 || x > sprite.x + sprite.w + 3 || y < sprite.y - 3 ||
+                 y > sprite.y + sprite.h + 3;
     }
   }
   Check(n > 300, "the sprite covers " + std::to_string(int(n)) + " stage pixels");
-  if (n > 0) {
+  // The stage never pans or zooms (viewer.cpp): the whole sprite must be on it, as the player
+  // placed it, and every pixel that differs from the background lies in that box.
+  {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "the sprite's box %.0f,%.0f %.0fx%.0f lies inside the stage %.0f,%.0f %.0fx%.0f",
+                  sprite.x, sprite.y, sprite.w, sprite.h, stage.x, stage.y, stage.w, stage.h);
+    Check(sprite.w > 4 && sprite.h > 4 && sprite.x >= stage.x && sprite.y >= stage.y &&
+              sprite.x + sprite.w <= stage.x + stage.w && sprite.y + sprite.h <= stage.y + stage.h,
+          text);
+  }
+  if (crossfade == 0.0f) {
+    Check(outside <= 0.01 * n, std::to_string(int(outside)) + " sprite pixels outside its box");
+  }
+  if (n > 0 && crossfade == 0.0f) {
     char text[160];
     std::snprintf(text, sizeof text, "sprite centroid at %.1f,%.1f; the player put it at %.1f,%.1f",
                   sx / n, sy / n, cx, cy);

@@ -2,7 +2,7 @@
 // ctex-viewer: watch a .ctex sprite play through the runtime's Player, see the embedding, the
 // planned path and its transition costs, and steer it by clicking frames.
 //
-//   ctex-viewer sprite.ctex [--frames-root DIR] [--goto A,B,...] [--size WxH]
+//   ctex-viewer sprite.ctex [--frames-root DIR] [--goto A,B,...] [--goto-every T] [--size WxH]
 //               [--ticks N --screenshot out.png [--layout out.txt]]
 //
 // A frame is an index or clip:index. With --ticks the viewer advances N fixed ticks of 1/60 s,
@@ -29,9 +29,12 @@ namespace {
 
 int Usage(const char* message) {
   if (message) std::fprintf(stderr, "ctex-viewer: %s\n", message);
-  std::fprintf(stderr,
-               "usage: ctex-viewer sprite.ctex [--frames-root DIR] [--goto A,B,...] [--size WxH]\n"
-               "                   [--ticks N --screenshot out.png [--layout out.txt]]\n");
+  std::fprintf(
+      stderr,
+      "usage: ctex-viewer sprite.ctex [--frames-root DIR] [--goto A,B,...] [--goto-every T]\n"
+      "                   [--size WxH] [--ticks N --screenshot out.png [--layout out.txt]]\n"
+      "  --goto A,B,...   play A, then queue the others (with --goto-every T: GoTo each\n"
+      "                   in turn every T ticks, retargeting whatever is playing)\n");
   return 2;
 }
 
@@ -57,7 +60,7 @@ int ParseFrame(const ctex::bake::AssetContents& a, const std::string& text) {
 
 int main(int argc, char** argv) {
   std::string asset_path, frames_root, goto_list, screenshot, layout_path;
-  int ticks = -1, width = 1280, height = 800;
+  int ticks = -1, width = 1280, height = 800, goto_every = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> std::string {
@@ -71,6 +74,9 @@ int main(int argc, char** argv) {
       frames_root = value();
     } else if (arg == "--goto") {
       goto_list = value();
+    } else if (arg == "--goto-every") {
+      goto_every = std::atoi(value().c_str());
+      if (goto_every < 1) return Usage("--goto-every expects a tick count >= 1");
     } else if (arg == "--ticks") {
       ticks = std::atoi(value().c_str());
       if (ticks < 0) return Usage("--ticks expects a count >= 0");
@@ -148,7 +154,11 @@ int main(int argc, char** argv) {
 
   int code = 0;
   try {
-    ctex::viewer::Viewer viewer(asset_path, frames_root, keys);
+    // With --goto-every the later targets are GoTos issued during play, not a queue.
+    const std::vector<int> start =
+        goto_every > 0 && !keys.empty() ? std::vector<int>{keys[0]} : keys;
+    ctex::viewer::Viewer viewer(asset_path, frames_root, start);
+    std::size_t next_goto = 1;
     std::printf("ctex-viewer: %s, %zu frames, OpenGL %s (%s)\n", asset_path.c_str(),
                 contents.frames.size(), reinterpret_cast<const char*>(glGetString(GL_VERSION)),
                 reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
@@ -168,6 +178,9 @@ int main(int argc, char** argv) {
                            ? 1.0f / 60.0f
                            : float(double(now - last) / double(SDL_GetPerformanceFrequency()));
       last = now;
+      if (goto_every > 0 && tick > 0 && tick % goto_every == 0 && next_goto < keys.size()) {
+        viewer.GoTo(keys[next_goto++]);
+      }
       if (tick > 0) viewer.Tick(dt);
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplSDL2_NewFrame();

@@ -159,30 +159,41 @@ void Viewer::DrawStage(Box box) {
     if (bg.a == 0) bg = {235, 235, 235, 255};
     layout_.stage_background = bg;
     draw->AddRectFilled(origin, {origin.x + avail.x, origin.y + avail.y}, Col(bg));
-    view_scale_ = std::min(avail.x / f.source_width, avail.y / f.source_height);
-    // Where the frame's centroid is in the game world; keep it on stage by panning whole
-    // screens (the camera never follows smoothly, so the motion stays visible).
-    const glm::vec2 c{f.centroid.x, f.centroid.y};
-    const glm::vec2 world = object_ + c + s.offset;
-    const glm::vec2 view{avail.x / view_scale_, avail.y / view_scale_};
-    if (world.x < camera_.x || world.x > camera_.x + view.x || world.y < camera_.y ||
-        world.y > camera_.y + view.y) {
-      camera_ = world - view * 0.5f;
+    // One zoom and one camera for the whole session, as a game's: the stage never pans or zooms
+    // to chase the sprite, so a sprite that drifts would be seen leaving it. The camera follows
+    // only the game object (root motion), and starts with the first frame's anchor at the
+    // stage's centre, the largest canvas (drawn size) fitting it twice over.
+    if (!camera_set_) {
+      float largest_w = 1, largest_h = 1;
+      for (const bake::FrameInfo& frame : a.frames) {
+        const float draw_scale = a.clips[std::size_t(frame.clip)].draw_scale;
+        largest_w = std::max(largest_w, frame.source_width * draw_scale);
+        largest_h = std::max(largest_h, frame.source_height * draw_scale);
+      }
+      view_scale_ = 0.5f * std::min(avail.x / largest_w, avail.y / largest_h);
+      const glm::vec2 view{avail.x / view_scale_, avail.y / view_scale_};
+      camera_ = f.anchor + s.offset - view * 0.5f;
+      camera_set_ = true;
     }
     auto to_screen = [&](glm::vec2 p) {
-      return ImVec2(origin.x + (p.x - camera_.x) * view_scale_,
-                    origin.y + (p.y - camera_.y) * view_scale_);
+      return ImVec2(origin.x + (p.x - object_.x - camera_.x) * view_scale_,
+                    origin.y + (p.y - object_.y - camera_.y) * view_scale_);
     };
-    // Source pixel x lands at c + offset + scale * (x - c), relative to the game object.
-    const glm::vec2 p0 = object_ + c + s.offset + s.scale * (glm::vec2(0.0f) - c);
-    const glm::vec2 p1 = object_ + c + s.offset +
-                         s.scale * (glm::vec2(float(f.source_width), float(f.source_height)) - c);
+    // Source pixel x lands at anchor + offset + scale * (x - anchor), relative to the game
+    // object (player.h).
+    const glm::vec2 anchor = f.anchor;
+    auto place = [&](glm::vec2 x) { return object_ + anchor + s.offset + s.scale * (x - anchor); };
+    const glm::vec2 p0 = place(glm::vec2(0.0f));
+    const glm::vec2 p1 = place(glm::vec2(float(f.source_width), float(f.source_height)));
     draw->PushClipRect(origin, {origin.x + avail.x, origin.y + avail.y}, true);
     draw->AddImage(ImTextureID(std::intptr_t(Texture(s.frame))), to_screen(p0), to_screen(p1));
     draw->PopClipRect();
-    const ImVec2 centroid = to_screen(world);
+    const ImVec2 centroid = to_screen(place(f.centroid));
+    const ImVec2 b0 = to_screen(place(glm::vec2(float(f.bounds.x0), float(f.bounds.y0))));
+    const ImVec2 b1 = to_screen(place(glm::vec2(float(f.bounds.x1), float(f.bounds.y1))));
     layout_.frame = s.frame;
     layout_.sprite_centroid = {centroid.x, centroid.y};
+    layout_.sprite = {b0.x, b0.y, b1.x - b0.x, b1.y - b0.y};
   }
   ImGui::End();
 }
@@ -407,6 +418,8 @@ std::string Viewer::LayoutText() const {
   };
   out << "frame " << l.frame << '\n';
   out << "sprite_centroid " << l.sprite_centroid.x << ' ' << l.sprite_centroid.y << '\n';
+  box("sprite", l.sprite);
+  out << "crossfade " << l.crossfade << '\n';
   box("stage", l.stage);
   out << "stage_background " << int(l.stage_background.r) << ' ' << int(l.stage_background.g) << ' '
       << int(l.stage_background.b) << '\n';

@@ -26,6 +26,8 @@ struct Box {
 struct Layout {
   int frame = -1;
   glm::vec2 sprite_centroid{0.0f};  ///< window pixels: the frame's centroid as drawn
+  Box sprite;                       ///< window pixels: the frame's coverage box as drawn
+  float crossfade = 0.0f;           ///< weight of a crossfade's outgoing frame drawn too (0: none)
   Box stage, scatter, filmstrip;
   bake::plot::Colour stage_background;
   struct Cell {
@@ -47,6 +49,8 @@ class Viewer {
   const bake::AssetContents& contents() const { return asset_->contents; }
   /// Advances the player by `seconds` and collects its events.
   void Tick(float seconds);
+  /// GoTo `frame` now (retargeting a running path), as a click in the embedding does.
+  void GoTo(int frame) { Target(frame, false); }
   /// Builds every panel for a window of `width` x `height` pixels (between ImGui::NewFrame and
   /// ImGui::Render).
   void Draw(float width, float height);
@@ -72,7 +76,8 @@ class Viewer {
   std::vector<SequenceFrame> last_plan_;  // the latest plan in full, kept after arrival
   std::deque<std::string> log_;
   glm::vec2 object_{0.0f};  // the game object's position (root motion extracted into it)
-  glm::vec2 camera_{0.0f};  // source pixel at the stage's top-left corner
+  glm::vec2 camera_{0.0f};  // source pixel at the stage's top-left corner, relative to object_
+  bool camera_set_ = false;
   float view_scale_ = 1.0f;
   bool extract_ = false;
   int arrival_ = 1;  // ArrivalMode index

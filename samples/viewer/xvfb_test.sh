@@ -34,6 +34,7 @@ export LIBGL_ALWAYS_SOFTWARE=1
 # report_test.
 ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 export ASAN_OPTIONS
-"$viewer" "$asset" --goto walk:0,jump:20,wave:10 --ticks 8 --screenshot "$out/screenshot.png" \
+"$viewer" "$asset" --goto walk:0,jump:20,wave:10,approach:3,walk:9,jump:5,wave:2,walk:12 \
+  --goto-every 9 --ticks 90 --screenshot "$out/screenshot.png" \
   --layout "$out/layout.txt" || exit 1
 "$checker" "$out/screenshot.png" "$out/layout.txt"
