@@ -12,6 +12,17 @@
 namespace ctex::bake::cli {
 namespace {
 
+const char* AnchorName(AnchorMode mode) {
+  switch (mode) {
+    case AnchorMode::kGround:
+      return "ground";
+    case AnchorMode::kPivot:
+      return "pivot";
+    default:
+      return "centroid";
+  }
+}
+
 int RunInfo(Args& args) {
   const bool json = args.Flag("--json");
   const std::vector<std::string> positional = args.Finish(1, 1, "info sprite.ctex [--json]");
@@ -43,11 +54,15 @@ int RunInfo(Args& args) {
                 JsonString(path).c_str(), file_bytes, a.format_version);
     std::printf("  \"frames\": %zu,\n  \"clips\": [", n);
     for (std::size_t c = 0; c < a.clips.size(); ++c) {
-      std::printf("%s{\"name\": %s, \"first_frame\": %d, \"frame_count\": %d, \"fps\": %s}",
+      std::printf("%s{\"name\": %s, \"first_frame\": %d, \"frame_count\": %d, \"fps\": %s",
                   c ? ", " : "", JsonString(a.clips[c].name).c_str(), a.clips[c].first_frame,
                   a.clips[c].frame_count, JsonNumber(a.clips[c].fps).c_str());
+      std::printf(", \"draw_scale\": %s}", JsonNumber(a.clips[c].draw_scale).c_str());
     }
-    std::printf("],\n  \"metric\": %s,\n  \"k\": %d,\n  \"k_used\": %d,\n  \"temporal\": %d,\n",
+    std::printf("],\n  \"anchor\": %s,\n  \"pivot\": [%s, %s],\n  \"clip_scale_auto\": %s",
+                JsonString(AnchorName(a.anchor)).c_str(), JsonNumber(a.pivot.x).c_str(),
+                JsonNumber(a.pivot.y).c_str(), a.clip_scale_auto ? "true" : "false");
+    std::printf(",\n  \"metric\": %s,\n  \"k\": %d,\n  \"k_used\": %d,\n  \"temporal\": %d,\n",
                 JsonString(MetricName(a.metric)).c_str(), a.graph_options.k, a.k_used,
                 a.graph_options.temporal);
     std::printf("  \"temporal_factor\": %s,\n  \"connect\": %s,\n  \"components_before\": %d,\n",
@@ -86,6 +101,22 @@ int RunInfo(Args& args) {
   std::printf("frames      %zu in %zu clips:", n, a.clips.size());
   for (const ClipInfo& clip : a.clips) std::printf(" %s %d,", clip.name.c_str(), clip.frame_count);
   std::printf("\b \n");
+  std::string scaled;
+  for (const ClipInfo& clip : a.clips) {
+    if (clip.draw_scale == 1.0f) continue;
+    char factor[32];
+    std::snprintf(factor, sizeof factor, " x%.3g", clip.draw_scale);
+    scaled += (scaled.empty() ? "" : ", ") + clip.name + factor;
+  }
+  std::printf("draw scale  %s (%s)\n", scaled.empty() ? "1 for every clip" : scaled.c_str(),
+              a.clip_scale_auto ? "detected" : "given or off");
+  if (a.anchor == AnchorMode::kPivot) {
+    std::printf("anchor      pivot %g,%g (source pixels at draw scale 1)\n", a.pivot.x, a.pivot.y);
+  } else {
+    std::printf("anchor      %s\n", a.anchor == AnchorMode::kGround
+                                        ? "ground (bottom centre of the coverage)"
+                                        : "centroid (the paper)");
+  }
   const char* silhouette = !a.silhouette_edges   ? ""
                            : *a.silhouette_edges ? " (silhouette edges on)"
                                                  : " (silhouette edges off)";

@@ -19,8 +19,8 @@ extern const char kCommonOptionsUsage[];
 /// Reads --threads N (sets OpenMP's thread count). Call before Args::Finish.
 void ApplyThreadsOption(Args& args);
 
-/// Reads the load options (--working-size, --key-tolerance, --fps) into LoadOptions and validates
-/// them. Throws UsageError naming the option.
+/// Reads the load options (--working-size, --key-tolerance, --fps, --pivot, --clip-scale, which
+/// may repeat) into LoadOptions and validates them. Throws UsageError naming the option.
 LoadOptions ParseLoadOptions(Args& args);
 
 /// Reads --strict (refuse folders that mix motion frames with other images).

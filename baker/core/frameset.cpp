@@ -47,6 +47,27 @@ void LoadOptions::Validate() const {
   if (!(fps > 0.0f && fps <= 1000.0f)) {
     throw Error("fps: " + std::to_string(fps) + " is outside (0, 1000]");
   }
+  if (anchor && *anchor != AnchorMode::kCentroid && *anchor != AnchorMode::kGround &&
+      *anchor != AnchorMode::kPivot) {
+    throw Error("anchor: unknown anchor mode " + std::to_string(int(*anchor)));
+  }
+  if (!std::isfinite(pivot.x) || !std::isfinite(pivot.y)) {
+    throw Error("pivot: " + std::to_string(pivot.x) + "," + std::to_string(pivot.y) +
+                " is not finite");
+  }
+  for (std::size_t k = 0; k < clip_scales.size(); ++k) {
+    const auto& [name, factor] = clip_scales[k];
+    if (name.empty()) throw Error("clip scale: a factor is given for an empty clip name");
+    if (!(std::isfinite(factor) && factor > 0.0f && factor <= 64.0f)) {
+      throw Error("clip scale " + name + "=" + std::to_string(factor) +
+                  ": the factor must be in (0, 64]");
+    }
+    for (std::size_t j = 0; j < k; ++j) {
+      if (clip_scales[j].first == name) {
+        throw Error("clip scale: clip " + name + " is given more than once");
+      }
+    }
+  }
 }
 
 GrayImage FrameSet::WorkingLuminance(int frame) const {
@@ -1047,6 +1068,129 @@ std::uint64_t HashBytes(const void* data, std::size_t size) {
   return hash ^ (hash >> 29);
 }
 
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+std::string FormatNumber(double value, const char* format = "%.3g") {
+  char text[32];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+// Every clip named in options.clip_scales must be one of the set's, so a typo is an error before
+// anything is decoded rather than a factor silently unused.
+void RequireScaledClipsExist(const std::vector<ClipInfo>& clips, const LoadOptions& options) {
+  for (const auto& [name, factor] : options.clip_scales) {
+    bool found = false;
+    std::string names;
+    for (const ClipInfo& clip : clips) {
+      found = found || clip.name == name;
+      names += (names.empty() ? "" : ", ") + clip.name;
+    }
+    if (!found) {
+      throw Error("clip scale " + name + "=" + FormatNumber(factor) + ": no clip named " + name +
+                  " (clips: " + names + ")");
+    }
+  }
+}
+
+// Sets each clip's draw scale: the factors given, then (clip_scale_auto) the detected ones
+// (kClipScaleRange in frameset.h). Sizes are sqrt(coverage area), which, unlike the height, hardly
+// changes when a character lies down or crouches (measured: dog's Dead clip is 0.74x as tall as
+// its others but 0.92x as large by sqrt(area)).
+template <class FrameVolume>
+void SetClipScales(std::vector<ClipInfo>& clips, const FrameVolume& volume_of,
+                   const LoadOptions& options, ProgressSink* progress) {
+  const std::size_t count = clips.size();
+  std::vector<bool> given(count, false);
+  for (const auto& [name, factor] : options.clip_scales) {
+    for (std::size_t c = 0; c < count; ++c) {
+      if (clips[c].name == name) clips[c].draw_scale = factor, given[c] = true;
+    }
+  }
+  if (!options.clip_scale_auto || count < 2) return;
+  std::vector<double> size(count, 0.0), spread(count, 1.0);
+  for (std::size_t c = 0; c < count; ++c) {
+    const int n = clips[c].frame_count;
+    if (n == 0) continue;
+    std::vector<double> sizes;
+    for (int k = 0; k < n; ++k) sizes.push_back(std::sqrt(volume_of(clips[c].first_frame + k)));
+    std::sort(sizes.begin(), sizes.end());
+    size[c] = Median(sizes);
+    const double p10 = sizes[std::size_t(std::floor(0.1 * (n - 1)))];
+    const double p90 = sizes[std::size_t(std::ceil(0.9 * (n - 1)))];
+    spread[c] = p10 > 0.0 ? p90 / p10 : std::numeric_limits<double>::infinity();
+  }
+  // The reference: the frame-weighted upper median of the clips' sizes (as they will be drawn),
+  // over clips of a steady size when there are any.
+  auto reference_over = [&](bool steady_only) {
+    std::vector<double> weighted;
+    for (std::size_t c = 0; c < count; ++c) {
+      if (steady_only && spread[c] > kClipScaleRange) continue;
+      weighted.insert(weighted.end(), std::size_t(clips[c].frame_count),
+                      size[c] * clips[c].draw_scale);
+    }
+    std::sort(weighted.begin(), weighted.end());
+    return weighted.empty() ? 0.0 : weighted[weighted.size() / 2];
+  };
+  double reference = reference_over(true);
+  if (reference <= 0.0) reference = reference_over(false);
+  if (reference <= 0.0) return;
+  for (std::size_t c = 0; c < count; ++c) {
+    if (given[c] || size[c] <= 0.0) continue;
+    const double factor = reference / size[c];
+    if (factor >= 1.0 / kClipScaleRange && factor <= kClipScaleRange) continue;
+    if (spread[c] > kClipScaleRange) continue;  // grows or shrinks within the clip: as drawn
+    clips[c].draw_scale = float(factor);
+    if (progress) {
+      progress->Note("clip scale: " + clips[c].name + " is drawn at " +
+                     FormatNumber(1.0 / factor, "%.2f") +
+                     "x the size of the other clips (typical size sqrt(area) " +
+                     FormatNumber(size[c], "%.0f") + " px against " +
+                     FormatNumber(reference, "%.0f") + " px); normalised by " +
+                     FormatNumber(factor, "%.2f") + " (registered and drawn at that scale)");
+    }
+  }
+}
+
+// Whether the set is drawn on a baseline (kBaselineTolerance in frameset.h): kGround if so, else
+// kCentroid; `why` receives the reason, for DescribeFrameSet.
+template <class FrameBox>
+AnchorMode ChooseAnchor(const std::vector<ClipInfo>& clips, int frame_count, const FrameBox& box_of,
+                        std::string* why) {
+  auto on_baseline = [&](int first, int n) {
+    std::vector<double> bottoms, heights;
+    for (int i = first; i < first + n; ++i) {
+      const PixelBox b = box_of(i);
+      bottoms.push_back(b.y1);
+      heights.push_back(b.y1 - b.y0);
+    }
+    const double bottom = Median(bottoms);
+    for (double& y : bottoms) y = std::abs(y - bottom);
+    return Median(bottoms) <= std::max(double(kBaselineTolerance) * Median(heights), 1.0);
+  };
+  int counted = 0, steady = 0;
+  for (const ClipInfo& clip : clips) {
+    if (clip.frame_count < 2) continue;  // one frame says nothing about a baseline
+    counted += clip.frame_count;
+    if (on_baseline(clip.first_frame, clip.frame_count)) steady += clip.frame_count;
+  }
+  if (counted == 0) {  // only stills: the set as one group
+    counted = frame_count;
+    steady = on_baseline(0, frame_count) ? frame_count : 0;
+  }
+  const bool ground = 2 * steady >= counted;
+  *why = "clips holding " + std::to_string(steady) + " of " + std::to_string(counted) +
+         " frames keep their lowest row within " +
+         FormatNumber(100.0 * kBaselineTolerance, "%.0f") + "% of the character's height: " +
+         (ground ? "drawn on a baseline" : "not drawn on a baseline");
+  return ground ? AnchorMode::kGround : AnchorMode::kCentroid;
+}
+
 struct PendingFrame {
   int clip = 0;
   int index_in_clip = 0;
@@ -1058,6 +1202,7 @@ FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<Cli
                        const std::function<void(int, Decoded&)>& decode, const LoadOptions& options,
                        ProgressSink* progress) {
   options.Validate();
+  RequireScaledClipsExist(clips, options);
   const int n = int(records.size());
   if (n < 3) {
     throw Error("inputs: " + std::to_string(n) + " frame" + (n == 1 ? "" : "s") +
@@ -1088,11 +1233,30 @@ FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<Cli
       segmented[0].layout == Layout::kRgba || segmented[0].layout == Layout::kGreyAlpha;
   set.segmentation = alpha ? Segmentation::kAlpha : Segmentation::kKeyColour;
 
-  // One common scale: the largest extent of any frame's support about its centroid must fit.
+  // Clips drawn at another scale, then the anchor, from the measures of all frames.
+  SetClipScales(
+      set.clips, [&](int i) { return segmented[i].volume; }, options, progress);
+  set.clip_scale_auto = options.clip_scale_auto;
+  auto box_of = [&](int i) {
+    const Segmented& s = segmented[i];
+    return PixelBox{s.bbox_x0, s.bbox_y0, s.bbox_x1, s.bbox_y1};
+  };
+  set.anchor =
+      options.anchor ? *options.anchor : ChooseAnchor(set.clips, n, box_of, &set.anchor_choice);
+  if (set.anchor == AnchorMode::kPivot) set.pivot = options.pivot;
+  std::vector<double> frame_scale(n);
+  for (int i = 0; i < n; ++i) frame_scale[i] = set.clips[records[i].clip].draw_scale;
+
+  // One common scale: the largest extent of any frame's support about its centroid, at its clip's
+  // draw scale, must fit.
   double half_w = 0, half_h = 0;
-  for (const Segmented& s : segmented) {
-    half_w = std::max({half_w, s.centroid_x - s.crop_x0, s.crop_x0 + s.crop_width - s.centroid_x});
-    half_h = std::max({half_h, s.centroid_y - s.crop_y0, s.crop_y0 + s.crop_height - s.centroid_y});
+  for (int i = 0; i < n; ++i) {
+    const Segmented& s = segmented[i];
+    const double f = frame_scale[i];
+    half_w = std::max(
+        {half_w, f * (s.centroid_x - s.crop_x0), f * (s.crop_x0 + s.crop_width - s.centroid_x)});
+    half_h = std::max(
+        {half_h, f * (s.centroid_y - s.crop_y0), f * (s.crop_y0 + s.crop_height - s.centroid_y)});
   }
   const int margin = 2;  // working pixels of background around the largest frame
   const double scale = (options.working_size - 2.0 * margin) / (2.0 * std::max(half_w, half_h));
@@ -1115,8 +1279,8 @@ FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<Cli
       Segmented& s = segmented[i];
       thread_local AxisWeights wx, wy;
       thread_local std::vector<float> row_pass, cover;
-      MakeAxisWeights(w, s.centroid_x, scale, s.crop_x0, wx);
-      MakeAxisWeights(h, s.centroid_y, scale, s.crop_y0, wy);
+      MakeAxisWeights(w, s.centroid_x, scale * frame_scale[i], s.crop_x0, wx);
+      MakeAxisWeights(h, s.centroid_y, scale * frame_scale[i], s.crop_y0, wy);
       cover.resize(pixels);
       float* ink = set.ink.col(i).data();
       Resample(s.Ink(), s.crop_width, s.crop_height, wx, wy, w, h, row_pass, ink);
@@ -1137,7 +1301,17 @@ FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<Cli
       info.source_height = s.source_height;
       info.centroid.x = float(s.centroid_x);
       info.centroid.y = float(s.centroid_y);
-      info.anchor = info.centroid;
+      switch (set.anchor) {
+        case AnchorMode::kCentroid:
+          info.anchor = info.centroid;
+          break;
+        case AnchorMode::kGround:
+          info.anchor = {info.centroid.x, float(s.bbox_y1)};
+          break;
+        case AnchorMode::kPivot:
+          info.anchor = options.pivot / float(frame_scale[i]);
+          break;
+      }
       info.pixel_volume = float(s.volume);
       info.bounds.x0 = s.bbox_x0, info.bounds.y0 = s.bbox_y0;
       info.bounds.x1 = s.bbox_x1, info.bounds.y1 = s.bbox_y1;
@@ -1300,6 +1474,12 @@ std::string DescribeFrameSet(const FrameSet& set, int left_out_files) {
        << scale << "), "
        << (set.segmentation == Segmentation::kAlpha ? "segmented by alpha"
                                                     : "segmented by key colour");
+  const char* anchor = set.anchor == AnchorMode::kGround  ? "ground (bottom centre)"
+                       : set.anchor == AnchorMode::kPivot ? "pivot"
+                                                          : "centroid";
+  text << "; anchor " << anchor;
+  if (set.anchor == AnchorMode::kPivot) text << " " << set.pivot.x << "," << set.pivot.y;
+  text << " (" << (set.anchor_choice.empty() ? "given" : set.anchor_choice) << ")";
   return text.str();
 }
 

@@ -5,7 +5,9 @@
 #include <array>
 #include <cstdint>
 #include <glm/vec2.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ctex/asset.h"
@@ -39,10 +41,37 @@ struct LoadOptions {
   float near_duplicate_rms = 0.01f;
   /// Frames per second given to clips (the inputs carry no timing); (0, 1000].
   float fps = 24.0f;
+  /// Which point FrameInfo::anchor holds (the runtime holds it in place across jumps). Unset:
+  /// chosen from the frames, AnchorMode::kGround for a set drawn on a baseline (clips holding at
+  /// least half of the frames keep their lowest coverage row within kBaselineTolerance of the
+  /// character's height), AnchorMode::kCentroid otherwise.
+  std::optional<AnchorMode> anchor;
+  /// The fixed point of AnchorMode::kPivot, source pixels of a clip drawn at the set's scale (draw
+  /// scale 1): a frame of a clip with draw scale F gets pivot / F in its own pixels; canvases of
+  /// other sizes at the same scale get it as given (canvases share their top-left corner). Finite.
+  glm::vec2 pivot{0.0f};
+  /// Detect clips drawn at another scale from the rest and normalise them (kClipScaleRange); false:
+  /// every clip not in `clip_scales` is taken as drawn (draw scale 1).
+  bool clip_scale_auto = true;
+  /// Draw scales given by clip name, which override detection for those clips; each name must be a
+  /// clip of the set (else LoadFrameSet throws), given once, with a factor in (0, 64].
+  std::vector<std::pair<std::string, float>> clip_scales;
 
   /// Throws Error naming the first field out of range.
   void Validate() const;
 };
+
+/// A clip is on a baseline when the median absolute deviation of its frames' lowest coverage row
+/// (bounds.y1) is at most this fraction of its median character height (or 1 pixel, if more).
+inline constexpr float kBaselineTolerance = 0.03f;
+
+/// Clip-scale detection compares each clip's typical size, the median over its frames of
+/// sqrt(pixel_volume), with the reference, the frame-weighted (upper) median of those sizes over
+/// all clips. A clip is drawn at another scale when reference / size falls outside
+/// [1 / kClipScaleRange, kClipScaleRange]; it is normalised by that factor unless its own size
+/// changes by more than kClipScaleRange between its 10th and 90th percentile frames (a clip that
+/// grows or shrinks, like a character walking towards the camera, is drawn as it is).
+inline constexpr float kClipScaleRange = 1.25f;
 
 /// One clip: a run of consecutive frames in the frame set.
 struct ClipInfo {
@@ -53,7 +82,10 @@ struct ClipInfo {
   float fps = 24.0f;
   /// The clip is a cycle: its last frame leads back to its first (set by the bake).
   bool loops = false;
-  /// The runtime draws the clip's frames scaled by this (> 0; 1 = as drawn; set by the bake).
+  /// The runtime draws the clip's frames scaled by this (> 0; 1 = as drawn): LoadFrameSet sets it
+  /// for a clip drawn at another scale than the rest (LoadOptions::clip_scale_auto, clip_scales)
+  /// and registers the clip's frames at working_scale * draw_scale. The clip's FrameInfo measures
+  /// stay in its own source pixels.
   float draw_scale = 1.0f;
 };
 
@@ -75,8 +107,9 @@ struct FrameInfo {
   float pixel_volume = 0;  ///< sum of coverage (mask area), source pixels
   /// Bounding box of the binary mask in source pixels, half-open: [x0, x1) x [y0, y1).
   PixelBox bounds;
-  /// The point the runtime holds in place across jumps, source pixels: the centroid as loaded;
-  /// the bake sets it from its anchor option.
+  /// The point the runtime holds in place across jumps, source pixels, per FrameSet::anchor: the
+  /// centroid; the ground point (centroid x, bounds.y1: the bottom edge of the lowest mask row);
+  /// or the pivot (LoadOptions::pivot / the clip's draw scale).
   glm::vec2 anchor{0.0f};
 };
 
@@ -97,7 +130,16 @@ struct FrameSet {
   Segmentation segmentation = Segmentation::kAlpha;
   int working_width = 0;
   int working_height = 0;
-  float working_scale = 1;  ///< working pixels per source pixel, common to all frames
+  /// Working pixels per source pixel, common to all frames of clips drawn at draw scale 1; a clip
+  /// of draw scale F is registered at working_scale * F.
+  float working_scale = 1;
+  /// Which point FrameInfo::anchor holds (LoadOptions::anchor, or the one chosen from the frames).
+  AnchorMode anchor = AnchorMode::kCentroid;
+  glm::vec2 pivot{0.0f};  ///< LoadOptions::pivot as given, for AnchorMode::kPivot (else 0, 0)
+  bool clip_scale_auto = false;  ///< clip draw scales were detected (LoadOptions::clip_scale_auto)
+  /// Why the anchor was chosen, for a person (DescribeFrameSet); empty when LoadOptions::anchor
+  /// gave it.
+  std::string anchor_choice;
   /// P x N, one column per frame, P = working_width * working_height (row-major pixels): "ink",
   /// 1 - luminance of the frame composited over white, so the background is exactly 0.
   /// Luminance is Rec. 601 luma of the stored (gamma-encoded) RGB.
@@ -178,19 +220,22 @@ void MakeClipNamesUnique(std::vector<ClipSource>& clips);
 bool NaturalLess(const std::string& a, const std::string& b);
 
 /// Loads, segments and registers every frame of `clips` (DiscoverClips' result, or clips of
-/// decoded images, or both) in parallel. Tells `progress` in notes about held drawings
-/// (DescribeHeldDrawings) and about each frame whose canvas is far from its clip's others
+/// decoded images, or both) in parallel. Sets the clips' draw scales and the frames' anchors from
+/// the options (or from the frames: kClipScaleRange, kBaselineTolerance). Tells `progress` in
+/// notes about each clip normalised to another draw scale (naming the clip and the factor), held
+/// drawings (DescribeHeldDrawings) and each frame whose canvas is far from its clip's others
 /// (DescribeSizeOutliers), which is usually a file that does not belong to the clip. Throws Error
-/// naming the file (or "<clip>[<index>]" for a decoded frame) for an unreadable or corrupt image, a
-/// frame whose mask is empty, a flat background that cannot be found, or frames of mixed channel
-/// layouts (grey / RGB / with alpha); and naming the inputs when there are fewer than 3 frames in
-/// all. `progress` may be null.
+/// naming the clip of a draw scale given for a clip the set does not have; naming the file (or
+/// "<clip>[<index>]" for a decoded frame) for an unreadable or corrupt image, a frame whose mask is
+/// empty, a flat background that cannot be found, or frames of mixed channel layouts (grey / RGB /
+/// with alpha); and naming the inputs when there are fewer than 3 frames in all. `progress` may be
+/// null.
 FrameSet LoadFrameSet(const std::vector<ClipSource>& clips, const LoadOptions& options,
                       ProgressSink* progress = nullptr);
 
 /// One line that describes a loaded set for a person: frames and clips (with their sizes), the
-/// number of files discovery left out (when not 0), working size and scale, and how frames were
-/// segmented.
+/// number of files discovery left out (when not 0), working size and scale, how frames were
+/// segmented, and the anchor (with why it was chosen, or "given").
 std::string DescribeFrameSet(const FrameSet& set, int left_out_files = 0);
 
 /// One line per frame whose canvas is far from the others of its clip (a side over 1.5x or under
