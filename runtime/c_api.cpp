@@ -278,6 +278,10 @@ void ctex_player_options_default(ctex_player_options* o) {
   o->arrival = int32_t(d.arrival);
   o->root_motion = int32_t(d.root_motion);
   o->speed = d.speed;
+  o->offset_half_life = d.offset_half_life;
+  o->scale_step = d.scale_step;
+  o->mix_time = d.mix_time;
+  o->transition_budget = d.transition_budget;
   o->max_targets = d.max_targets;
   o->event_capacity = d.event_capacity;
   o->max_frames_per_update = d.max_frames_per_update;
@@ -304,6 +308,10 @@ ctex_status ctex_player_create(const ctex_asset* a, const ctex_player_options* o
   o.arrival = ctex::ArrivalMode(c.arrival);
   o.root_motion = ctex::RootMotion(c.root_motion);
   o.speed = c.speed;
+  o.offset_half_life = c.offset_half_life;
+  o.scale_step = c.scale_step;
+  o.mix_time = c.mix_time;
+  o.transition_budget = c.transition_budget;
   o.max_targets = c.max_targets;
   o.event_capacity = c.event_capacity;
   o.max_frames_per_update = c.max_frames_per_update;
@@ -334,6 +342,11 @@ ctex_status ctex_player_goto(ctex_player* p, int32_t target, uint32_t* request) 
   return p ? ToC(p->player.GoTo(target, request)) : kInvalid;
 }
 
+ctex_status ctex_player_goto_within(ctex_player* p, int32_t target, float max_seconds,
+                                    uint32_t* request) {
+  return p ? ToC(p->player.GoTo(target, max_seconds, request)) : kInvalid;
+}
+
 ctex_status ctex_player_queue(ctex_player* p, int32_t target, uint32_t* request) {
   return p ? ToC(p->player.Queue(target, request)) : kInvalid;
 }
@@ -348,12 +361,24 @@ ctex_status ctex_player_update(ctex_player* p, float seconds, ctex_sprite_state*
     state->clip = s.clip;
     state->source_file = s.source_file;
     state->subimage = s.subimage;
+    state->anchor_x = s.anchor.x;
+    state->anchor_y = s.anchor.y;
     state->offset_x = s.offset.x;
     state->offset_y = s.offset.y;
     state->scale = s.scale;
     state->root_delta_x = s.root_delta.x;
     state->root_delta_y = s.root_delta.y;
     state->travelling = s.travelling;
+    state->deadline_missed = s.deadline_missed;
+    state->blend_from_frame = s.blend_from_frame;
+    state->blend_from_source_file = s.blend_from_source_file;
+    state->blend_from_subimage = s.blend_from_subimage;
+    state->blend_from_anchor_x = s.blend_from_anchor.x;
+    state->blend_from_anchor_y = s.blend_from_anchor.y;
+    state->blend_from_offset_x = s.blend_from_offset.x;
+    state->blend_from_offset_y = s.blend_from_offset.y;
+    state->blend_from_scale = s.blend_from_scale;
+    state->blend_weight = s.blend_weight;
   }
   return ToC(status);
 }
@@ -374,6 +399,10 @@ uint64_t ctex_player_dropped_events(const ctex_player* p) {
 
 ctex_status ctex_player_set_speed(ctex_player* p, float speed) {
   return p ? ToC(p->player.SetSpeed(speed)) : kInvalid;
+}
+
+ctex_status ctex_player_set_offset_half_life(ctex_player* p, float seconds) {
+  return p ? ToC(p->player.SetOffsetHalfLife(seconds)) : kInvalid;
 }
 
 ctex_status ctex_player_set_resequence(ctex_player* p, const ctex_resequence_options* options) {

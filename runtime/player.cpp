@@ -3,6 +3,7 @@
 // the clip's fps, emitting events. Everything is allocated in Init.
 #include "ctex/player.h"
 
+#include <algorithm>
 #include <cmath>
 #include <new>
 #include <utility>
@@ -24,6 +25,23 @@ std::unique_ptr<T[]> Allocate(int count) {
 
 bool ValidSpeed(float speed) {
   return std::isfinite(speed) && speed >= 0.0f;
+}
+
+bool ValidNonNegative(float v) {
+  return std::isfinite(v) && v >= 0.0f;
+}
+
+// (1 + x) e^-x = 1/2 at x = kHalfLifeRate: a critically damped spring with this rate per
+// half-life halves a fresh offset (no rate of its own) in one half-life.
+constexpr double kHalfLifeRate = 1.6783469900166608;
+
+// Advances a critically damped spring toward 0 by `t` seconds: position x, rate u (per second),
+// stiffness rate `rate` (1 / seconds). Exact, so the result does not depend on the tick length.
+void Damp(double& x, double& u, double rate, double t) {
+  const double j = u + rate * x;
+  const double e = std::exp(-rate * t);
+  x = (x + j * t) * e;
+  u = (u - rate * j * t) * e;
 }
 
 Status ValidateResequence(const ResequenceOptions& r) {
@@ -59,10 +77,17 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
   if (!ValidSpeed(options.speed)) {
     return Status(StatusCode::kInvalidArgument, "speed must be finite and >= 0");
   }
+  if (!ValidNonNegative(options.offset_half_life) || !ValidNonNegative(options.scale_step) ||
+      !ValidNonNegative(options.mix_time) || !ValidNonNegative(options.transition_budget)) {
+    return Status(StatusCode::kInvalidArgument,
+                  "offset_half_life, scale_step, mix_time and transition_budget must be finite "
+                  "and >= 0");
+  }
   const ResequenceOptions& r = options.resequence;
   if (Status s = ValidateResequence(r); !s.IsOk()) return s;
   const int keyframes = options.max_targets + 1;
-  const int path_capacity = MaxPathThroughFrames(asset, keyframes);
+  // A deadline path that does not fit may be longer than a table path: FrameCount() suffices.
+  const int path_capacity = std::max(MaxPathThroughFrames(asset, keyframes), asset.FrameCount());
   const int plan_capacity = ResequenceCapacity(path_capacity, r);
   Player p;
   p.asset_ = asset;
@@ -81,6 +106,12 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
       !p.targets_scratch_ || !p.events_) {
     return Status(StatusCode::kOutOfMemory, "out of memory sizing the player");
   }
+  if (options.transition_budget > 0.0f) {
+    float fps = 0.0f;
+    for (int c = 0; c < asset.ClipCount(); ++c) fps = std::max(fps, asset.Clip(c).fps);
+    const double frames = std::ceil(double(options.transition_budget) * double(fps)) + 1.0;
+    if (Status s = p.search_.Init(asset, int(std::min(frames, 4096.0))); !s.IsOk()) return s;
+  }
   *this = std::move(p);
   return Status();
 }
@@ -93,11 +124,11 @@ Status Player::Play(int frame) {
   if (!play_pending_) play_previous_ = frame_;
   play_pending_ = true;
   frame_ = frame;
-  stage_x_ = stage_y_ = 0.0;
-  plan_origin_x_ = plan_origin_y_ = 0.0;
-  extracted_x_ = extracted_y_ = 0.0;
-  scale_ = 1.0f;
+  off_x_ = off_y_ = off_u_ = off_v_ = 0.0;
+  correction_ = 1.0f;
+  blend_frame_ = -1;
   travelling_ = false;
+  deadline_missed_ = false;
   plan_count_ = plan_pos_ = 0;
   target_count_ = next_target_ = 0;
   time_ = 0.0;
@@ -107,7 +138,21 @@ Status Player::Play(int frame) {
 
 Status Player::GoTo(int target, std::uint32_t* request) {
   if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
-  if (Status s = Replan(target, next_request_, false); !s.IsOk()) return s;
+  if (Status s = Replan(target, next_request_, false, 0.0f); !s.IsOk()) return s;
+  if (request) *request = next_request_;
+  ++next_request_;
+  return Status();
+}
+
+Status Player::GoTo(int target, float max_seconds, std::uint32_t* request) {
+  if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
+  if (!search_.IsReady()) {
+    return Status(StatusCode::kInvalidArgument, "transition_budget is 0: no deadline searches");
+  }
+  if (!std::isfinite(max_seconds) || !(max_seconds > 0.0f)) {
+    return Status(StatusCode::kInvalidArgument, "max_seconds must be finite and > 0");
+  }
+  if (Status s = Replan(target, next_request_, false, max_seconds); !s.IsOk()) return s;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -115,13 +160,14 @@ Status Player::GoTo(int target, std::uint32_t* request) {
 
 Status Player::Queue(int target, std::uint32_t* request) {
   if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
-  if (Status s = Replan(target, next_request_, travelling_); !s.IsOk()) return s;
+  if (Status s = Replan(target, next_request_, travelling_, 0.0f); !s.IsOk()) return s;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
 }
 
-Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending) {
+Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending,
+                      float max_seconds) {
   if (frame_ < 0) return Status(StatusCode::kNotReady, "no frame on screen; call Play first");
   if (extra_target < 0 || extra_target >= asset_.FrameCount()) {
     return Status(StatusCode::kInvalidArgument, "target frame out of range");
@@ -140,15 +186,34 @@ Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending
   keyframes_[keys++] = extra_target;
 
   int path_count = 0;
-  if (Status s = FindPathThrough(asset_, std::span<const int>(keyframes_.get(), std::size_t(keys)),
+  bool within = true;
+  if (max_seconds > 0.0f) {
+    // One leg, within the deadline: frames shown, the one on screen included.
+    const double fps = double(asset_.Clip(asset_.Frame(frame_).clip).fps) * options_.speed;
+    double frames = double(search_.MaxFrames());
+    if (fps > 0.0) frames = std::min(frames, std::floor(double(max_seconds) * fps + 1e-6) + 1.0);
+    const int fill = options_.resequence.fill_skipped ? options_.resequence.fill_window : 1;
+    if (Status s = search_.Find(frame_, extra_target, int(frames), fill,
+                                std::span<int>(path_.get(), std::size_t(path_capacity_)),
+                                &path_count, &within);
+        !s.IsOk()) {
+      return s;
+    }
+    leg_ends_[0] = 0;
+    leg_ends_[1] = path_count - 1;
+  } else if (Status s =
+                 FindPathThrough(asset_, std::span<const int>(keyframes_.get(), std::size_t(keys)),
                                  std::span<int>(path_.get(), std::size_t(path_capacity_)),
                                  &path_count, std::span<int>(leg_ends_.get(), std::size_t(keys)));
-      !s.IsOk()) {
+             !s.IsOk()) {
     return s;
   }
+  // The plan's offsets are not used (the player places frames itself, continuing from the
+  // screen); its scales are the correction's targets. The paper (scale_step 0) continues at the
+  // correction on screen.
   ResequenceOptions r = options_.resequence;
   r.start_offset = glm::vec2(0.0f);
-  r.start_scale = scale_;
+  r.start_scale = options_.scale_step > 0.0f ? 0.0f : correction_;
   int plan_count = 0;
   if (Status s = Resequence(
           asset_, std::span<const int>(path_.get(), std::size_t(path_count)), r,
@@ -177,8 +242,7 @@ Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending
   target_count_ = keys - 1;
   next_target_ = 0;
   travelling_ = true;
-  plan_origin_x_ = stage_x_;
-  plan_origin_y_ = stage_y_;
+  deadline_missed_ = !within;
   RefreshState();
   return Status();
 }
@@ -195,7 +259,9 @@ Status Player::Update(float seconds, SpriteState* state) {
   delta_x_ = delta_y_ = 0.0;
   EmitArrivals();
   if (frame_ >= 0) {
-    time_ += double(seconds) * double(options_.speed);
+    const double dt = double(seconds) * double(options_.speed);
+    time_ += dt;
+    double done = 0.0;  // of dt, the time the offsets have been evolved over
     int advanced = 0;
     for (;;) {
       const double duration = frame_duration_;
@@ -204,6 +270,10 @@ Status Player::Update(float seconds, SpriteState* state) {
         time_ = 0.0;  // a stall: drop the time instead of replaying a burst of frames
         break;
       }
+      // The step happens when the frame's time runs out: dt minus what is left past it.
+      const double at = std::fmin(dt, std::fmax(done, dt - (time_ - duration)));
+      Evolve(at - done);
+      done = at;
       if (!Advance()) {
         // Holding (or at the end of the clip when playing on): time does not pile up; after a
         // GoTo the frame on screen gets a full frame's time like any other.
@@ -214,21 +284,52 @@ Status Player::Update(float seconds, SpriteState* state) {
       ++advanced;
       EmitArrivals();
     }
+    Evolve(dt - done);
+    if (dt > 0.0) StepScale();
   }
-  if (state_.frame != frame_ || delta_x_ != 0.0 || delta_y_ != 0.0 ||
-      state_.travelling != travelling_) {
-    RefreshState();
-  }
+  RefreshState();
   state_.root_delta = glm::vec2(float(delta_x_), float(delta_y_));
   if (state) *state = state_;
   in_update_ = false;
   return Status();
 }
 
+float Player::CorrectionOf(const SequenceFrame& s) const {
+  const float d = asset_.Clip(asset_.Frame(s.frame).clip).draw_scale;
+  return d > 0.0f ? s.scale / d : 1.0f;
+}
+
+void Player::Evolve(double seconds) {
+  if (!(seconds > 0.0)) return;
+  if (blend_frame_ >= 0) {
+    blend_time_ += seconds;
+    if (!(blend_time_ < double(options_.mix_time))) blend_frame_ = -1;
+  }
+  const double half_life = options_.offset_half_life;
+  if (half_life <= 0.0 || options_.root_motion != RootMotion::kInPlace) return;
+  const double rate = kHalfLifeRate / half_life;
+  Damp(off_x_, off_u_, rate, seconds);
+  Damp(off_y_, off_v_, rate, seconds);
+  if (blend_frame_ >= 0) {
+    Damp(blend_x_, blend_u_, rate, seconds);
+    Damp(blend_y_, blend_v_, rate, seconds);
+  }
+}
+
+void Player::StepScale() {
+  if (options_.scale_step == 0.0f) return;  // the paper: set at each subsequence, kept
+  float target = 1.0f;
+  if (travelling_ && options_.resequence.correct_scale && plan_pos_ < plan_count_) {
+    target = CorrectionOf(plan_[plan_pos_]);
+  }
+  const float up = correction_ * (1.0f + options_.scale_step);
+  const float down = correction_ / (1.0f + options_.scale_step);
+  correction_ = target > up ? up : (target < down ? down : target);
+}
+
 bool Player::Advance() {
   const int previous = frame_;
   const FrameRecord before = asset_.Frame(frame_);
-  const double old_x = before.centroid.x + stage_x_, old_y = before.centroid.y + stage_y_;
   int next = -1;
   float cost = 0.0f;
   TransitionQuality quality = TransitionQuality::kGood;
@@ -236,9 +337,7 @@ bool Player::Advance() {
   if (travelling_ && plan_pos_ + 1 < plan_count_) {
     const SequenceFrame& s = plan_[++plan_pos_];
     next = s.frame;
-    stage_x_ = plan_origin_x_ + s.offset.x;
-    stage_y_ = plan_origin_y_ + s.offset.y;
-    scale_ = s.scale;
+    if (options_.scale_step == 0.0f) correction_ = CorrectionOf(s);
     cost = s.cost;
     quality = s.quality;
     jump = s.starts_subsequence;
@@ -249,12 +348,7 @@ bool Player::Advance() {
       next = frame_ + 1;
     } else if (options_.arrival == ArrivalMode::kLoopClip) {
       next = clip.first_frame;
-      jump = true;
-      if (options_.resequence.match_velocity) {
-        const FrameRecord first = asset_.Frame(next);
-        stage_x_ += double(before.centroid.x) + before.velocity.x - first.centroid.x;
-        stage_y_ += double(before.centroid.y) + before.velocity.y - first.centroid.y;
-      }
+      jump = asset_.NextFrame(frame_) != next;  // a looping clip's wrap is its drawn motion
     } else {
       return false;  // play-on at the clip's end: hold
     }
@@ -262,13 +356,35 @@ bool Player::Advance() {
     quality = Classify(cost, options_.resequence.thresholds.value_or(asset_.DefaultThresholds()));
   }
   const FrameRecord after = asset_.Frame(next);
+  // The paper's correction at a jump: the new anchor where the old one was going.
+  double kick_x = 0.0, kick_y = 0.0;
+  if (jump && options_.resequence.match_velocity) {
+    const glm::vec2 k = JumpCorrection(asset_, frame_, next);
+    kick_x = k.x;
+    kick_y = k.y;
+  }
+  if (jump && quality != TransitionQuality::kGood && options_.mix_time > 0.0f) {
+    // The from-frame stays where it is on screen at the step and decays as it would have.
+    blend_frame_ = frame_;
+    blend_x_ = off_x_, blend_y_ = off_y_, blend_u_ = off_u_, blend_v_ = off_v_;
+    blend_time_ = 0.0;
+  }
   if (options_.root_motion == RootMotion::kExtract) {
-    const double dx = after.centroid.x + stage_x_ - old_x;
-    const double dy = after.centroid.y + stage_y_ - old_y;
-    delta_x_ += dx;
-    delta_y_ += dy;
-    extracted_x_ += dx;
-    extracted_y_ += dy;
+    // The anchor's stage motion goes to the object; the anchor stays pinned to it.
+    const double drawn_x = double(after.anchor.x) - before.anchor.x;
+    const double drawn_y = double(after.anchor.y) - before.anchor.y;
+    delta_x_ += drawn_x + kick_x;
+    delta_y_ += drawn_y + kick_y;
+    off_x_ -= drawn_x;
+    off_y_ -= drawn_y;
+    if (blend_frame_ >= 0) {
+      // The from-frame rides with the object: undo this step's motion so it stays put now.
+      blend_x_ -= drawn_x + kick_x;
+      blend_y_ -= drawn_y + kick_y;
+    }
+  } else {
+    off_x_ += kick_x;
+    off_y_ += kick_y;
   }
   Show(next, cost, quality, jump, previous);
   return true;
@@ -379,22 +495,49 @@ std::span<const SequenceFrame> Player::Plan() const {
   return {plan_.get(), std::size_t(plan_count_)};
 }
 
+Status Player::SetOffsetHalfLife(float seconds) {
+  if (!ValidNonNegative(seconds)) {
+    return Status(StatusCode::kInvalidArgument, "offset_half_life must be finite and >= 0");
+  }
+  options_.offset_half_life = seconds;
+  return Status();
+}
+
 void Player::RefreshState() {
   if (frame_ < 0) {
     state_ = SpriteState();
     return;
   }
   const FrameRecord f = asset_.Frame(frame_);
-  if (f.clip != state_.clip || state_.frame < 0) {
-    frame_duration_ = 1.0 / double(asset_.Clip(f.clip).fps);
-  }
+  const ClipRecord clip = asset_.Clip(f.clip);
+  if (f.clip != state_.clip || state_.frame < 0) frame_duration_ = 1.0 / double(clip.fps);
   state_.frame = frame_;
   state_.clip = f.clip;
   state_.source_file = f.source_file;
   state_.subimage = f.subimage;
-  state_.offset = glm::vec2(float(stage_x_ - extracted_x_), float(stage_y_ - extracted_y_));
-  state_.scale = scale_;
+  state_.anchor = f.anchor;
+  state_.offset = glm::vec2(float(off_x_), float(off_y_));
+  state_.scale = clip.draw_scale * correction_;
   state_.travelling = travelling_;
+  state_.deadline_missed = deadline_missed_;
+  if (blend_frame_ >= 0) {
+    const FrameRecord b = asset_.Frame(blend_frame_);
+    state_.blend_from_frame = blend_frame_;
+    state_.blend_from_source_file = b.source_file;
+    state_.blend_from_subimage = b.subimage;
+    state_.blend_from_anchor = b.anchor;
+    state_.blend_from_offset = glm::vec2(float(blend_x_), float(blend_y_));
+    state_.blend_from_scale = asset_.Clip(b.clip).draw_scale * correction_;
+    state_.blend_weight = float(1.0 - blend_time_ / double(options_.mix_time));
+  } else {
+    state_.blend_from_frame = -1;
+    state_.blend_from_source_file = -1;
+    state_.blend_from_subimage = 0;
+    state_.blend_from_anchor = glm::vec2(0.0f);
+    state_.blend_from_offset = glm::vec2(0.0f);
+    state_.blend_from_scale = 1.0f;
+    state_.blend_weight = 0.0f;
+  }
 }
 
 }  // namespace ctex

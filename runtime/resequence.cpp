@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Resequence: paper 3.5.1 (skipped frames, centroid velocity matching, scale correction) and
+// Resequence: paper 3.5.1 (skipped frames, anchor velocity matching, scale correction) and
 // 3.5.2 (transition quality).
 #include "ctex/resequence.h"
 
@@ -17,12 +17,16 @@ bool ValidThresholds(const Thresholds& t) {
   return std::isfinite(t.good) && std::isfinite(t.abrupt) && t.good <= t.abrupt;
 }
 
-// Whether `b` is the frame right after `a` in the same clip.
-bool Sequential(const FrameRecord& a, const FrameRecord& b) {
-  return a.clip == b.clip && b.index_in_clip == a.index_in_clip + 1;
-}
-
 }  // namespace
+
+glm::vec2 AnchorVelocity(const Asset& asset, int frame) {
+  if (frame < 0 || frame >= asset.FrameCount()) return glm::vec2(0.0f);
+  const FrameRecord f = asset.Frame(frame);
+  const int next = asset.NextFrame(frame);
+  if (next >= 0 && next != frame) return asset.Frame(next).anchor - f.anchor;
+  if (f.index_in_clip > 0) return f.anchor - asset.Frame(frame - 1).anchor;
+  return glm::vec2(0.0f);
+}
 
 int ResequenceCapacity(int path_length, const ResequenceOptions& options) {
   if (path_length < 1) return 0;
@@ -31,6 +35,14 @@ int ResequenceCapacity(int path_length, const ResequenceOptions& options) {
     frames += (long long)(path_length - 1) * (options.fill_window - 1);
   }
   return frames > kMaxOutput ? int(kMaxOutput) : int(frames);
+}
+
+glm::vec2 JumpCorrection(const Asset& asset, int a, int b) {
+  const int n = asset.FrameCount();
+  if (a < 0 || a >= n || b < 0 || b >= n) return glm::vec2(0.0f);
+  glm::vec2 k = asset.Frame(a).anchor + AnchorVelocity(asset, a) - asset.Frame(b).anchor;
+  if (asset.Anchor() == AnchorMode::kGround) k.y = 0.0f;
+  return k;
 }
 
 Status Resequence(const Asset& asset, std::span<const int> path, const ResequenceOptions& options,
@@ -85,15 +97,19 @@ Status Resequence(const Asset& asset, std::span<const int> path, const Resequenc
 
   // Steps 2 and 4: subsequences, offsets, transition costs and qualities.
   const Thresholds thresholds = options.thresholds.value_or(asset.DefaultThresholds());
+  auto drawn_volume = [&](const FrameRecord& f) {
+    const double d = asset.Clip(f.clip).draw_scale;
+    return double(f.pixel_volume) * d * d;
+  };
   FrameRecord prev = asset.Frame(seq[0].frame);
   seq[0].starts_subsequence = true;
   seq[0].offset = options.start_offset;
   seq[0].cost = 0.0f;
   seq[0].quality = TransitionQuality::kGood;
-  double volume_sum = prev.pixel_volume;
+  double volume_sum = drawn_volume(prev);
   for (std::size_t k = 1; k < seq.size(); ++k) {
     const FrameRecord cur = asset.Frame(seq[k].frame);
-    const bool jump = !Sequential(prev, cur);
+    const bool jump = asset.NextFrame(seq[k - 1].frame) != seq[k].frame;
     seq[k].starts_subsequence = jump;
     seq[k].cost = seq[k].frame == seq[k - 1].frame
                       ? 0.0f
@@ -101,21 +117,21 @@ Status Resequence(const Asset& asset, std::span<const int> path, const Resequenc
     seq[k].quality = Classify(seq[k].cost, thresholds);
     seq[k].offset = seq[k - 1].offset;
     if (jump && options.match_velocity) {
-      // Previous frame's position advanced by its centroid velocity, in stage coordinates.
-      seq[k].offset += prev.centroid + prev.velocity - cur.centroid;
+      // Previous frame's anchor advanced by its velocity, in stage coordinates.
+      seq[k].offset += JumpCorrection(asset, seq[k - 1].frame, seq[k].frame);
     }
-    volume_sum += cur.pixel_volume;
+    volume_sum += drawn_volume(cur);
     prev = cur;
   }
 
-  // Step 3: scale per subsequence.
+  // Step 3: scale per subsequence, times each clip's draw scale.
   const double mean_all = volume_sum / double(seq.size());
   std::size_t begin = 0;
   while (begin < seq.size()) {
     std::size_t end = begin + 1;
-    double sub_sum = asset.Frame(seq[begin].frame).pixel_volume;
+    double sub_sum = drawn_volume(asset.Frame(seq[begin].frame));
     while (end < seq.size() && !seq[end].starts_subsequence) {
-      sub_sum += asset.Frame(seq[end].frame).pixel_volume;
+      sub_sum += drawn_volume(asset.Frame(seq[end].frame));
       ++end;
     }
     float scale = 1.0f;
@@ -127,7 +143,9 @@ Status Resequence(const Asset& asset, std::span<const int> path, const Resequenc
         scale = float(std::sqrt(mean_all / mean_sub));
       }
     }
-    for (std::size_t k = begin; k < end; ++k) seq[k].scale = scale;
+    for (std::size_t k = begin; k < end; ++k) {
+      seq[k].scale = scale * asset.Clip(asset.Frame(seq[k].frame).clip).draw_scale;
+    }
     begin = end;
   }
   *count = int(seq.size());

@@ -195,20 +195,48 @@ typedef struct ctex_player_options {
   int32_t arrival;                    /* ctex_arrival_mode */
   int32_t root_motion;                /* ctex_root_motion */
   float speed;                        /* >= 0, multiplies the clip's fps */
-  int32_t max_targets;                /* [1, 4096], default 16 */
-  int32_t event_capacity;             /* [1, 2^20], default 256 */
-  int32_t max_frames_per_update;      /* [1, 2^20], default 64 */
-  ctex_event_callback callback;       /* null: events are queued for ctex_player_poll_events */
+  /* Seconds (>= 0, default 0.1) in which a jump's velocity-matching correction halves as it
+   * decays back to the clip's drawn position (a critically damped spring); 0: kept forever, as
+   * in the paper. In-place root motion only. */
+  float offset_half_life;
+  /* The most the scale correction changes per update (>= 0, default 0.02: 2 %); it returns to 1
+   * (the clip's draw scale) at rest. 0: the paper's per-subsequence scale, kept after arrival. */
+  float scale_step;
+  /* Seconds (>= 0, default 0.1) over which a costly jump's from-frame fades out (the blend_*
+   * fields of ctex_sprite_state); 0: no crossfade hints. */
+  float mix_time;
+  /* The longest deadline ctex_player_goto_within plans for, seconds (>= 0, default 0.5; sizes
+   * its search at creation; 0: no deadline searches). */
+  float transition_budget;
+  int32_t max_targets;           /* [1, 4096], default 16 */
+  int32_t event_capacity;        /* [1, 2^20], default 256 */
+  int32_t max_frames_per_update; /* [1, 2^20], default 64 */
+  ctex_event_callback callback;  /* null: events are queued for ctex_player_poll_events */
   void* callback_user;
 } ctex_player_options;
 
+/* What to draw, relative to the game object, in source pixels (y down): source pixel x of the
+ * frame's image (source_file, subimage) lands at anchor + offset + scale * (x - anchor).
+ * Crossfade hint: while blend_weight > 0 also draw blend_from_frame by the same formula with its
+ * blend_from_* fields and mix the two: each pixel is (1 - blend_weight) x the frame +
+ * blend_weight x the from-frame (premultiplied), or draw the frame, then the from-frame over it
+ * with alpha blend_weight. blend_weight = 1 - t / mix_time, t the animation time since the
+ * costly jump (include/ctex/player.h, SpriteState, has the whole rule). */
 typedef struct ctex_sprite_state {
   int32_t frame; /* -1 before the first play */
   int32_t clip, source_file, subimage;
+  float anchor_x, anchor_y;         /* the frame's anchor, source pixels of its image */
   float offset_x, offset_y;         /* source pixels */
-  float scale;                      /* about the frame's centroid */
+  float scale;                      /* about the anchor: the clip's draw scale x the correction */
   float root_delta_x, root_delta_y; /* EXTRACT: the object's motion this update */
   int32_t travelling;               /* 1 while following a planned path */
+  int32_t deadline_missed;          /* 1: the last goto_within found no path in time */
+  int32_t blend_from_frame;         /* the frame to crossfade from, -1 when none */
+  int32_t blend_from_source_file, blend_from_subimage;
+  float blend_from_anchor_x, blend_from_anchor_y;
+  float blend_from_offset_x, blend_from_offset_y;
+  float blend_from_scale;
+  float blend_weight; /* (0, 1] while a hint is on, else 0 */
 } ctex_sprite_state;
 
 void ctex_player_options_default(ctex_player_options* options);
@@ -221,6 +249,12 @@ ctex_status ctex_player_play(ctex_player* player, int32_t frame);
 /* Plans from the frame on screen to `target`; `request` (may be null) receives the id. On
  * failure (CTEX_UNREACHABLE, CTEX_INVALID_ARGUMENT, CTEX_NOT_READY before play) nothing changes. */
 ctex_status ctex_player_goto(ctex_player* player, int32_t target, uint32_t* request);
+/* As ctex_player_goto, arriving within `max_seconds` (> 0) of animation time: the cheapest path
+ * that shows at most floor(max_seconds x fps x speed) + 1 frames (fps of the clip on screen), or,
+ * when none does, the one with the fewest frames, with deadline_missed set in the sprite state.
+ * CTEX_INVALID_ARGUMENT when max_seconds is not positive or transition_budget was 0. */
+ctex_status ctex_player_goto_within(ctex_player* player, int32_t target, float max_seconds,
+                                    uint32_t* request);
 /* Appends `target` after the pending targets (CTEX_BUFFER_TOO_SMALL when max_targets pend). */
 ctex_status ctex_player_queue(ctex_player* player, int32_t target, uint32_t* request);
 /* Advances `seconds` (finite, >= 0) and writes what to draw into `*state` (may be null). */
@@ -230,6 +264,9 @@ size_t ctex_player_poll_events(ctex_player* player, ctex_event* out, size_t capa
 /* Events dropped because the queue was full. */
 uint64_t ctex_player_dropped_events(const ctex_player* player);
 ctex_status ctex_player_set_speed(ctex_player* player, float speed);
+/* CTEX_INVALID_ARGUMENT unless finite and >= 0; what is left of the offset decays at the new
+ * rate. */
+ctex_status ctex_player_set_offset_half_life(ctex_player* player, float seconds);
 /* Post-processing for the paths planned from now on (start_offset/start_scale are ignored);
  * CTEX_INVALID_ARGUMENT for options out of range or a fill window wider than creation sized for
  * (create the player again with it); nothing changes on failure. */

@@ -8,6 +8,7 @@
 #include <span>
 
 #include "ctex/asset.h"
+#include "ctex/path.h"
 #include "ctex/resequence.h"
 #include "ctex/status.h"
 
@@ -16,15 +17,18 @@ namespace ctex {
 /// What the player does once the last target is on screen (and after Play).
 enum class ArrivalMode : std::uint8_t {
   kHold,      ///< keep showing the target
-  kLoopClip,  ///< play on along the target's clip and loop it (last frame -> first is a jump)
+  kLoopClip,  ///< play on along the target's clip and loop it: last frame -> first is the drawn
+              ///< motion going on when the clip loops (ClipRecord::loops), a jump otherwise
   kPlayOn,    ///< play on along the target's clip, then hold its last frame
 };
 
-/// Where the velocity-matched motion goes.
+/// Where the anchor's drawn motion goes.
 enum class RootMotion : std::uint8_t {
   kInPlace,  ///< into SpriteState::offset: the sprite moves, the game object does not
-  kExtract,  ///< out as SpriteState::root_delta per Update, for the game object; the sprite
-             ///< stays where it was at the switch (its centroid pinned relative to the object)
+  kExtract,  ///< out as SpriteState::root_delta per Update, for the game object: the drawn
+             ///< translation (anchor to anchor along a clip) and, at a jump, the velocity-matched
+             ///< step (the anchor's velocity). The sprite's anchor stays where it was at the
+             ///< switch, relative to the object, so nothing needs to decay.
 };
 
 enum class PlayerEventType : std::uint8_t {
@@ -58,6 +62,32 @@ struct PlayerOptions {
   ArrivalMode arrival = ArrivalMode::kHold;
   RootMotion root_motion = RootMotion::kInPlace;
   float speed = 1.0f;  ///< multiplies each clip's fps; finite, >= 0 (0 pauses)
+  /// Half-life of the velocity-matching correction, seconds of animation time (finite, >= 0).
+  /// At a jump a -> b the offset takes the paper's correction anchor(a) + v(a) - anchor(b) (v:
+  /// AnchorVelocity; JumpCorrection, without its vertical part for ground anchors), so the drawn
+  /// motion goes on, then decays back to the clip's own drawn position (offset 0) as a critically
+  /// damped spring: with x the offset and u its rate, x(t) = (x0 + (u0 + L x0) t) e^(-L t), L
+  /// = 1.6783 / half_life, which halves a fresh correction (u0 = 0) in one half-life and starts it
+  /// with no rate of its own, so the step itself is the paper's. Corrections of later jumps add to
+  /// what is left (inertialization, as in Bollo's and Holden's "dead blending"). 0: the paper, the
+  /// correction is kept forever (the sprite drifts with every jump). kInPlace only: kExtract needs
+  /// no correction.
+  float offset_half_life = 0.1f;
+  /// The most the scale correction may change in one Update, as a fraction (finite, >= 0):
+  /// each Update with time passing moves the correction c toward its target by at most a factor
+  /// 1 + scale_step. The target is the planned subsequence's s = sqrt(Vol_a / Vol_s) while
+  /// travelling and 1 otherwise, so at rest the sprite returns to its drawn size (the clip's
+  /// draw_scale). 0: the paper, c jumps to each subsequence's s and keeps the last one after
+  /// arrival.
+  float scale_step = 0.02f;
+  /// Crossfade hints: seconds of animation time over which a costly jump's from-frame fades out
+  /// (SpriteState::blend_*; finite, >= 0; 0 = no hints).
+  float mix_time = 0.1f;
+  /// The longest deadline GoTo(target, max_seconds) plans for, seconds (finite, >= 0): Init
+  /// sizes a BoundedPathSearch (ctex/path.h) for this many seconds at the fastest clip's fps,
+  /// and a longer deadline is searched within this one. 0: no deadline searches (GoTo with a
+  /// deadline is then kInvalidArgument). Memory: about 24 bytes x frames x budget frames.
+  float transition_budget = 0.5f;
   /// Targets pending at once (one GoTo plus queued ones), [1, 4096]. The plan buffers are sized
   /// from this and the asset's MaxPathFrames().
   int max_targets = 16;
@@ -70,20 +100,50 @@ struct PlayerOptions {
   void* callback_user = nullptr;
 };
 
-/// What to draw after an Update: the frame's source image (source_file, subimage), scaled by
-/// `scale` about the frame's centroid c, then moved by `offset` (source pixels): source pixel x
-/// lands at c + offset + scale * (x - c), relative to the game object.
+/// What to draw after an Update, relative to the game object, in source pixels (y down):
+///
+///     source pixel x of the frame's image lands at  anchor + offset + scale * (x - anchor)
+///
+/// with the frame's source image (source_file, subimage). `anchor` is the frame's
+/// FrameRecord::anchor, the point held in place (Asset::Anchor() says which point). With no jump
+/// behind it the sprite is drawn where its clip draws it (offset 0, scale = the clip's
+/// draw_scale); after a jump the offset carries the velocity-matched correction and decays back
+/// to 0 (PlayerOptions::offset_half_life), and the scale carries the correction c
+/// (scale = draw_scale * c, c within 2 % per Update of the last one, back to 1 at rest).
+///
+/// Crossfade hint: while blend_weight > 0, also draw blend_from_frame by the same formula with
+/// its own blend_from_* fields, and mix the two as a cross-dissolve: each pixel is
+/// (1 - blend_weight) x the frame + blend_weight x the from-frame (premultiplied colours; an
+/// engine with alpha only may instead draw the frame, then the from-frame over it with alpha
+/// blend_weight). The hint starts at a jump whose cost is not good (quality kInspect or kAbrupt,
+/// or NaN: not joined in the graph), from the frame shown before the jump, placed where it was
+/// at the step and decaying from there as the frame's offset would have without the jump. Its
+/// weight is linear in the animation time t since the step: blend_weight = 1 - t / mix_time
+/// while t < mix_time, 0 afterwards (blend_from_frame is then -1). A later costly jump replaces
+/// the hint; drawn steps (a clip's next frame) never start one.
 struct SpriteState {
   int frame = -1;  ///< -1 before the first Play
   int clip = -1;
   int source_file = -1;
   int subimage = 0;
+  glm::vec2 anchor{0.0f};  ///< the frame's FrameRecord::anchor, source pixels of its image
   glm::vec2 offset{0.0f};
-  float scale = 1.0f;
+  float scale = 1.0f;  ///< > 0, about the anchor: the clip's draw_scale times the correction
   /// kExtract: the object's motion during this Update (sum over the frames advanced), source
   /// pixels; zero in kInPlace.
   glm::vec2 root_delta{0.0f};
   bool travelling = false;  ///< following a planned path toward a target
+  /// The last GoTo with a deadline found no path that arrives in time and plays the one with the
+  /// fewest frames; cleared by the next GoTo, Queue or Play.
+  bool deadline_missed = false;
+  /// Crossfade hint (see above): the frame to blend from, -1 when none.
+  int blend_from_frame = -1;
+  int blend_from_source_file = -1;
+  int blend_from_subimage = 0;
+  glm::vec2 blend_from_anchor{0.0f};
+  glm::vec2 blend_from_offset{0.0f};
+  float blend_from_scale = 1.0f;
+  float blend_weight = 0.0f;  ///< in (0, 1] while a hint is on, else 0
 };
 
 /// The sprite animation controller: what a game's animation code drives every tick. Paths are
@@ -106,14 +166,24 @@ class Player {
   Status Init(const Asset& asset, const PlayerOptions& options);
   bool IsReady() const { return asset_.IsOpen() && plan_ != nullptr; }
 
-  /// Shows `frame` now (a cut: offset 0, scale 1, anything planned or queued dropped), then
-  /// behaves as on arrival. The kFrameChanged event comes out of the next Update.
+  /// Shows `frame` now (a cut: offset 0, correction 1, no hint, anything planned or queued
+  /// dropped), then behaves as on arrival. The kFrameChanged event comes out of the next Update.
   Status Play(int frame);
   /// Plans from the frame on screen to `target`, dropping queued targets; `*request` (optional)
   /// receives the id the kArrived event will carry. kNotReady before Play; kInvalidArgument for
   /// a target out of range; kUnreachable or kCorrupt from the path. On failure nothing changes
   /// (the running plan goes on): never a silent teleport.
   Status GoTo(int target, std::uint32_t* request = nullptr);
+  /// GoTo, arriving within `max_seconds` (finite, > 0) of animation time: the cheapest path by the
+  /// asset's directed path costs that shows at most floor(max_seconds x fps x speed) + 1 frames
+  /// (the frame on screen included, Resequence's fill counted; fps of the clip on screen; at
+  /// speed 0 the budget), or, when none does, the one that shows the fewest, with
+  /// SpriteState::deadline_missed set. A deadline beyond PlayerOptions::transition_budget is
+  /// searched within the budget. kInvalidArgument when the budget is 0 or max_seconds is not
+  /// positive; other errors as GoTo's.
+  Status GoTo(int target, float max_seconds, std::uint32_t* request = nullptr);
+  /// Whether the last deadline GoTo missed its deadline (SpriteState::deadline_missed).
+  bool DeadlineMissed() const { return deadline_missed_; }
   /// Appends `target` after the pending ones (GoTo when none are pending) and re-plans through
   /// all of them from the frame on screen. kBufferTooSmall when max_targets are pending; other
   /// errors as GoTo's.
@@ -146,8 +216,13 @@ class Player {
   Status SetSpeed(float speed);
   float Speed() const { return options_.speed; }
   void SetArrivalMode(ArrivalMode mode) { options_.arrival = mode; }
-  /// Switching keeps the sprite where it is on screen.
+  /// Switching keeps the sprite where it is on screen (from kExtract to kInPlace the offset then
+  /// decays to the drawn position).
   void SetRootMotion(RootMotion mode);
+  /// kInvalidArgument unless finite and >= 0; applies from now on (what is left of the offset
+  /// decays at the new rate).
+  Status SetOffsetHalfLife(float seconds);
+  float OffsetHalfLife() const { return options_.offset_half_life; }
   void SetCallback(PlayerCallback callback, void* user);
 
   /// Frames planned from the frame on screen (PlanPosition()) to the last pending target; empty
@@ -164,15 +239,19 @@ class Player {
     int plan_index;
   };
 
-  Status Replan(int extra_target, std::uint32_t request, bool keep_pending);
+  Status Replan(int extra_target, std::uint32_t request, bool keep_pending, float max_seconds);
   bool Advance();
   void EmitArrivals();
   void Emit(const PlayerEvent& event);
   void Show(int frame, float cost, TransitionQuality quality, bool jump, int previous);
   void RefreshState();
+  void Evolve(double seconds);
+  float CorrectionOf(const SequenceFrame& s) const;
+  void StepScale();
 
   Asset asset_;
   PlayerOptions options_;
+  BoundedPathSearch search_;
   std::unique_ptr<int[]> path_;
   std::unique_ptr<int[]> keyframes_;
   std::unique_ptr<int[]> leg_ends_;
@@ -192,17 +271,22 @@ class Player {
   std::uint64_t dropped_events_ = 0;
   std::uint32_t next_request_ = 1;
   bool travelling_ = false;
+  bool deadline_missed_ = false;
   bool in_update_ = false;
   bool play_pending_ = false;
   int play_previous_ = -1;
   int frame_ = -1;
   double time_ = 0.0;
-  double frame_duration_ = 1.0;           // seconds the frame on screen stays at speed 1
-  double stage_x_ = 0.0, stage_y_ = 0.0;  // velocity-matched offset of the frame on screen
-  double plan_origin_x_ = 0.0, plan_origin_y_ = 0.0;
-  double extracted_x_ = 0.0, extracted_y_ = 0.0;  // root motion handed out so far
-  double delta_x_ = 0.0, delta_y_ = 0.0;          // root motion of this Update
-  float scale_ = 1.0f;
+  double frame_duration_ = 1.0;  // seconds the frame on screen stays at speed 1
+  // The offset (x) and its rate (u, per second) of the frame on screen: the decaying correction
+  // in kInPlace, the anchor pinned to the object in kExtract.
+  double off_x_ = 0.0, off_y_ = 0.0, off_u_ = 0.0, off_v_ = 0.0;
+  double delta_x_ = 0.0, delta_y_ = 0.0;  // root motion of this Update
+  float correction_ = 1.0f;               // scale correction c
+  // Crossfade hint: the from-frame, its offset (and rate) and the time since the step.
+  int blend_frame_ = -1;
+  double blend_x_ = 0.0, blend_y_ = 0.0, blend_u_ = 0.0, blend_v_ = 0.0;
+  double blend_time_ = 0.0;
   SpriteState state_;
 };
 

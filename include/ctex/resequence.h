@@ -11,43 +11,68 @@
 
 namespace ctex {
 
-/// The post-processing of paper 3.5.1, each step switchable.
+/// The anchor's velocity at `frame`: the difference of consecutive frames' anchors in its clip,
+/// Frame(NextFrame(frame)).anchor - Frame(frame).anchor (a looping clip's last frame wraps to its
+/// first); at the end of a clip that does not loop, the step into it from the frame before; 0 for
+/// a one-frame clip or a frame out of range. Source pixels per frame.
+glm::vec2 AnchorVelocity(const Asset& asset, int frame);
+
+/// Velocity matching's correction for a jump a -> b, source pixels: where b's anchor must be
+/// drawn relative to its own place so that it continues a's motion,
+/// Frame(a).anchor + AnchorVelocity(a) - Frame(b).anchor. With ground anchors
+/// (AnchorMode::kGround) its vertical part is 0: the feet stay on the row b is drawn on, since a
+/// vertical correction carried into b's own motion would put them above or below every row the
+/// source draws. 0 for a frame out of range.
+glm::vec2 JumpCorrection(const Asset& asset, int a, int b);
+
+/// The post-processing of paper 3.5.1, each step switchable. Placement is by each frame's anchor
+/// (FrameRecord::anchor, the point held in place: the centroid in the paper, the ground point for
+/// sets drawn on a baseline; Asset::Anchor() says which).
 struct ResequenceOptions {
   /// Step 1: where the path jumps forward to a later frame of the same clip at most
   /// `fill_window` frames ahead, the frames in between are inserted ([20 24 60 70] becomes
   /// [20 21 22 23 24 60 70] with the default window of 8).
   bool fill_skipped = true;
   int fill_window = 8;  ///< frames, [1, 1024]; 1 inserts nothing
-  /// Step 2: centroid velocity matching. Frames are the original, unregistered images; where the
-  /// sequence jumps (a frame that is not the next frame of the same clip after its predecessor)
-  /// the new subsequence's first frame is placed at the previous frame's position advanced by
-  /// that previous frame's centroid velocity, and the rest of the subsequence keeps its own
-  /// relative motion from there. Off: every frame gets `start_offset`.
+  /// Step 2: velocity matching (the paper's, by the anchor). Frames are the original,
+  /// unregistered images; where the sequence jumps (a frame that is not Asset::NextFrame of its
+  /// predecessor: a looping clip's wrap from its last frame to its first is the drawn motion
+  /// going on, not a jump) the new subsequence's first frame is placed with its anchor at the
+  /// previous frame's anchor advanced by that frame's AnchorVelocity (JumpCorrection; ground
+  /// anchors keep their drawn row), and the rest of the
+  /// subsequence keeps its own relative motion from there. The correction accumulates over the
+  /// sequence, as in the paper; the Player turns it into a transient that decays
+  /// (PlayerOptions::offset_half_life). Off: every frame gets `start_offset`.
   bool match_velocity = true;
   /// Step 3: scale correction s = sqrt(Vol_a / Vol_s), Vol_a the mean pixel volume over the
-  /// whole output sequence and Vol_s that of the subsequence (1 when either is 0). Off: s = 1.
+  /// whole output sequence and Vol_s that of the subsequence (1 when either is 0). Volumes are
+  /// those of the frames as drawn: a frame of a clip with ClipRecord::draw_scale d counts
+  /// pixel_volume * d^2. The output scale is d * s (the clip's drawn size times the correction).
+  /// Off: s = 1 (the output scale is d).
   bool correct_scale = true;
   /// Step 4: transition quality thresholds; empty = the asset's. Must be finite, good <= abrupt.
   std::optional<Thresholds> thresholds;
   /// The offset of the first output frame, source pixels (a player continuing from a frame on
   /// screen passes that frame's offset so nothing jumps).
   glm::vec2 start_offset{0.0f};
-  /// > 0: the scale of the first subsequence instead of its computed one (continuity for a
-  /// player); 0: computed. Ignored when correct_scale is off.
+  /// > 0: the correction s of the first subsequence instead of its computed one (continuity for
+  /// a player); 0: computed. Ignored when correct_scale is off.
   float start_scale = 0.0f;
 };
 
 /// One output frame. Draw it as the frame's source image scaled by `scale` about the frame's
-/// centroid c and then moved by `offset`: source pixel x lands at c + offset + scale * (x - c).
+/// anchor a (FrameRecord::anchor) and then moved by `offset`: source pixel x lands at
+/// a + offset + scale * (x - a).
 struct SequenceFrame {
   int frame = 0;        ///< frame index in the asset
   int path_index = 0;   ///< index in the input path; for an inserted frame, that of the path frame
                         ///< before it
   bool filled = false;  ///< inserted by step 1 (not on the input path)
-  bool starts_subsequence = false;  ///< first frame, or not the next frame of its predecessor's
-                                    ///< clip: a jump (a transition in the player's events)
+  bool starts_subsequence = false;  ///< first frame, or not Asset::NextFrame of its predecessor:
+                                    ///< a jump (a transition in the player's events)
   glm::vec2 offset{0.0f};           ///< source pixels
-  float scale = 1.0f;               ///< > 0, about the frame's centroid
+  /// > 0, about the frame's anchor: the clip's draw_scale times the correction s of step 3.
+  float scale = 1.0f;
   /// Transition cost of the step from the previous output frame into this one (the graph edge's
   /// frame distance, units of the metric); 0 for the first frame and for a repeated frame; NaN
   /// when the two frames are not joined in the graph (their distance was not baked).

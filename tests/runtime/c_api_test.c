@@ -195,6 +195,55 @@ static void TestPlayer(ctex_asset* asset) {
   CHECK(object_x != 0.0f);
   ctex_player_destroy(player);
   ctex_player_destroy(NULL);
+
+  /* Placement: the defaults, the anchor, a decaying offset and a crossfade hint over the abrupt
+   * edge 11 -> 12 (make_test_asset). */
+  ctex_player_options_default(&options);
+  CHECK(options.offset_half_life == 0.1f && options.scale_step == 0.02f &&
+        options.mix_time == 0.1f && options.transition_budget == 0.5f);
+  CHECK(ctex_player_create(asset, &options, &player) == CTEX_OK);
+  CHECK(ctex_player_set_offset_half_life(player, -1.0f) == CTEX_INVALID_ARGUMENT);
+  CHECK(ctex_player_set_offset_half_life(player, 0.1f) == CTEX_OK);
+  CHECK(ctex_player_play(player, 11) == CTEX_OK);
+  CHECK(ctex_player_goto(player, 12, NULL) == CTEX_OK);
+  {
+    ctex_frame_info f12;
+    CHECK(ctex_asset_frame(asset, 12, &f12) == CTEX_OK);
+    int hinted = 0;
+    float last_weight = 2.0f;
+    for (int tick = 0; tick < 60; ++tick) {
+      CHECK(ctex_player_update(player, 1.0f / 60.0f, &state) == CTEX_OK);
+      CHECK(state.scale > 0.0f);
+      if (state.blend_weight > 0.0f) {
+        ++hinted;
+        CHECK(state.frame == 12 && state.blend_from_frame == 11);
+        CHECK(state.blend_weight <= 1.0f && state.blend_weight < last_weight);
+        CHECK(state.blend_from_scale > 0.0f);
+        last_weight = state.blend_weight;
+      } else {
+        CHECK(state.blend_from_frame == -1);
+      }
+    }
+    CHECK(hinted >= 5 && hinted <= 6);
+    /* The test asset's anchors are its centroids; one second on, the offset is gone. */
+    CHECK(state.anchor_x == f12.centroid_x && state.anchor_y == f12.centroid_y);
+    CHECK(fabsf(state.offset_x) < 1.0f && fabsf(state.offset_y) < 1.0f);
+  }
+  /* A deadline: within a generous one the path arrives in time; within one frame it cannot. */
+  CHECK(ctex_player_goto_within(player, 30, 0.0f, NULL) == CTEX_INVALID_ARGUMENT);
+  CHECK(ctex_player_goto_within(player, 30, 0.5f, NULL) == CTEX_OK);
+  CHECK(ctex_player_update(player, 0.0f, &state) == CTEX_OK);
+  CHECK(state.travelling == 1);
+  CHECK(ctex_player_goto_within(player, 30, 1.0f / 48.0f, NULL) == CTEX_OK);
+  CHECK(ctex_player_update(player, 0.0f, &state) == CTEX_OK);
+  CHECK(state.deadline_missed == 1);
+  for (int tick = 0; tick < 600 && state.travelling; ++tick) {
+    CHECK(ctex_player_update(player, 1.0f / 60.0f, &state) == CTEX_OK);
+  }
+  CHECK(state.frame == 30);
+  ctex_player_destroy(player);
+  options.mix_time = -1.0f;
+  CHECK(ctex_player_create(asset, &options, &player) == CTEX_INVALID_ARGUMENT);
 }
 
 static void TestBadBytes(const unsigned char* data, size_t size) {

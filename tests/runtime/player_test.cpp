@@ -348,6 +348,7 @@ TEST_F(PlayerTest, ArrivalLoopClip) {
   PlayerOptions o;
   o.arrival = ArrivalMode::kLoopClip;
   o.resequence.correct_scale = false;
+  o.offset_half_life = 0.0f;  // the paper: corrections are kept
   Player p;
   ASSERT_TRUE(p.Init(asset_, o).IsOk());
   ASSERT_TRUE(p.Play(7).IsOk());
@@ -437,9 +438,12 @@ TEST_F(PlayerTest, RootMotionInPlaceAndExtractAgreeOnScreen) {
     auto& f = contents_.frames[i];
     f.centroid.y = 50.0f + float(f.clip) * 30.0f + float(f.index_in_clip) * 0.5f;
     f.velocity.y = 0.5f;
+    f.anchor = f.centroid;
   }
   Load(contents_);
+  // The paper's in-place offsets (kept forever) are the motion kExtract hands out.
   PlayerOptions in_place, extract;
+  in_place.offset_half_life = 0.0f;
   extract.root_motion = RootMotion::kExtract;
   in_place.arrival = extract.arrival = ArrivalMode::kLoopClip;
   Player a, b;
@@ -447,7 +451,7 @@ TEST_F(PlayerTest, RootMotionInPlaceAndExtractAgreeOnScreen) {
   ASSERT_TRUE(b.Init(asset_, extract).IsOk());
   ASSERT_TRUE(a.Play(3).IsOk());
   ASSERT_TRUE(b.Play(3).IsOk());
-  const glm::vec2 anchor = asset_.Frame(3).centroid;
+  const glm::vec2 anchor = asset_.Frame(3).anchor;
   glm::vec2 object(0.0f);
   std::mt19937 rng(4);
   bool moved = false;
@@ -466,9 +470,10 @@ TEST_F(PlayerTest, RootMotionInPlaceAndExtractAgreeOnScreen) {
     // Same place on screen: object + sprite offset.
     EXPECT_NEAR(object.x + sb.offset.x, sa.offset.x, 1e-3f);
     EXPECT_NEAR(object.y + sb.offset.y, sa.offset.y, 1e-3f);
-    // Extracted: the centroid stays pinned where it started, relative to the object.
-    EXPECT_NEAR(sb.offset.x + asset_.Frame(sb.frame).centroid.x, anchor.x, 1e-3f);
-    EXPECT_NEAR(sb.offset.y + asset_.Frame(sb.frame).centroid.y, anchor.y, 1e-3f);
+    // Extracted: the anchor stays pinned where it started, relative to the object.
+    EXPECT_EQ(sb.anchor, asset_.Frame(sb.frame).anchor);
+    EXPECT_NEAR(sb.offset.x + sb.anchor.x, anchor.x, 1e-3f);
+    EXPECT_NEAR(sb.offset.y + sb.anchor.y, anchor.y, 1e-3f);
     EXPECT_EQ(sa.scale, sb.scale);
     moved = moved || sb.root_delta != glm::vec2(0.0f);
   }

@@ -97,6 +97,7 @@ class Measured : public ::testing::Test {
       auto& f = contents_.frames[std::size_t(i)];
       f.centroid.x = cx[i], f.centroid.y = cy[i], f.velocity.x = vx[i], f.velocity.y = vy[i];
       f.pixel_volume = vol[i];
+      f.anchor = f.centroid;  // the paper's anchor
     }
     bytes_ = test::Bytes(bake::BuildAssetBytes(contents_));
     ASSERT_TRUE(asset_.Open(bytes_.span()).IsOk());
@@ -134,6 +135,75 @@ TEST_F(Measured, VelocityMatchingAcrossSeveralJumps) {
     EXPECT_EQ(seq[k].offset + c, stage[k]) << k;
     EXPECT_TRUE(seq[k].starts_subsequence) << k;
   }
+}
+
+TEST_F(Measured, AnchorVelocityIsTheStepToTheNextFrame) {
+  EXPECT_EQ(AnchorVelocity(asset_, 0), glm::vec2(10, 0));
+  EXPECT_EQ(AnchorVelocity(asset_, 2), glm::vec2(10, 0));  // clip end: the step into it
+  EXPECT_EQ(AnchorVelocity(asset_, 4), glm::vec2(0, 4));
+  EXPECT_EQ(AnchorVelocity(asset_, -1), glm::vec2(0, 0));
+  EXPECT_EQ(AnchorVelocity(asset_, 6), glm::vec2(0, 0));
+}
+
+TEST_F(Measured, PlacementIsByTheAnchorNotTheCentroid) {
+  // Ground anchors: 20 px below each centroid in clip 0, 30 px in clip 1, and clip 1's ground
+  // point moves right by 2 px a frame while its centroid moves down.
+  for (auto& f : contents_.frames) {
+    f.anchor = f.centroid + glm::vec2(f.clip == 0 ? 0.0f : 2.0f * float(f.index_in_clip),
+                                      f.clip == 0 ? 20.0f : 30.0f);
+  }
+  test::Bytes bytes(bake::BuildAssetBytes(contents_));
+  Asset asset;
+  ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
+  const auto seq = Reseq(asset, {0, 1, 2, 3, 4, 5});
+  // Frame 3's anchor (300, 110) lands at frame 2's anchor (120, 70) plus its velocity (10, 0).
+  EXPECT_EQ(seq[3].offset, glm::vec2(130 - 300, 70 - 110));
+  EXPECT_EQ(seq[5].offset, seq[3].offset);
+}
+
+TEST(Resequence, LoopWrapIsNotAJump) {
+  // A chain in two clips, plus 4 - 0 so the wrap of clip 0 has a cost.
+  bake::AssetContents c = test::MakeContents({5, 5}, {{0, 1, 1, 0.5f},
+                                                      {1, 2, 1, 0.5f},
+                                                      {2, 3, 1, 0.5f},
+                                                      {3, 4, 1, 0.5f},
+                                                      {4, 0, 1, 0.5f},
+                                                      {4, 5, 1, 0.5f},
+                                                      {5, 6, 1, 0.5f},
+                                                      {6, 7, 1, 0.5f},
+                                                      {7, 8, 1, 0.5f},
+                                                      {8, 9, 1, 0.5f}});
+  c.clips[0].loops = true;
+  test::Bytes bytes(bake::BuildAssetBytes(c));
+  Asset asset;
+  ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
+  ASSERT_TRUE(asset.Clip(0).loops);
+  // Anchors at x = 100 + i: the wrap 4 -> 0 is drawn motion, so the offset stays 0 and the
+  // velocity at 4 is the step to 0.
+  EXPECT_EQ(AnchorVelocity(asset, 4), glm::vec2(-4, 0));
+  const auto seq = Reseq(asset, {3, 4, 0, 1});
+  ASSERT_EQ(seq.size(), 4u);
+  EXPECT_FALSE(seq[2].starts_subsequence);
+  for (const auto& f : seq) EXPECT_EQ(f.offset, glm::vec2(0, 0));
+  // Clip 1 does not loop: 9 -> 5 is a jump, placed at 9's anchor + its velocity.
+  const auto other = Reseq(asset, {8, 9, 5});
+  EXPECT_TRUE(other[2].starts_subsequence);
+  EXPECT_EQ(other[2].offset, glm::vec2(109 + 1 - 105, 0));
+}
+
+TEST_F(Measured, DrawScaleCountsInVolumesAndScales) {
+  // Clip 1 drawn at half the size: drawn at 2x, its volume 100 counts as 400, the same as clip
+  // 0's: no correction, and clip 1's frames are drawn at 2.
+  contents_.clips[1].draw_scale = 2.0f;
+  test::Bytes bytes(bake::BuildAssetBytes(contents_));
+  Asset asset;
+  ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
+  const auto seq = Reseq(asset, {0, 1, 2, 3, 4, 5});
+  for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(seq[std::size_t(k)].scale, 1.0f);
+  for (int k = 3; k < 6; ++k) EXPECT_FLOAT_EQ(seq[std::size_t(k)].scale, 2.0f);
+  ResequenceOptions o;
+  o.correct_scale = false;
+  EXPECT_EQ(Reseq(asset, {2, 3}, o)[1].scale, 2.0f);
 }
 
 TEST_F(Measured, StartOffsetAndMatchingOff) {
