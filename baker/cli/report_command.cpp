@@ -94,7 +94,8 @@ int RunReport(Args& args) {
 }
 
 int RunRenderPath(Args& args) {
-  ResequenceOptions resequence;
+  PlayerOptions player;
+  ResequenceOptions& resequence = player.resequence;
   RenderPathOptions render;
   const auto output = args.String("-o");
   const auto fps = args.Float("--fps", 0.0f, 100.0f, true);
@@ -102,6 +103,15 @@ int RunRenderPath(Args& args) {
   if (auto v = args.Int("--fill-window", 1, 1024)) resequence.fill_window = *v;
   resequence.match_velocity = !args.Flag("--no-velocity");
   resequence.correct_scale = !args.Flag("--no-scale");
+  if (args.Flag("--paper")) {
+    // The paper's placement: corrections kept for good, scale per subsequence, no crossfade.
+    player.offset_half_life = 0.0f;
+    player.scale_step = 0.0f;
+    player.mix_time = 0.0f;
+  }
+  if (auto v = args.Float("--half-life", 0.0f, 60.0f)) player.offset_half_life = *v;
+  if (auto v = args.Float("--mix", 0.0f, 60.0f)) player.mix_time = *v;
+  const int hold = args.Int("--hold", 0, 100000).value_or(12);
   if (auto v = args.Int("--margin", 0, 4096)) render.margin = *v;
   if (auto v = args.String("--background")) render.background = ParseColour("render-path", *v);
   const auto root = args.String("--frames-root");
@@ -124,11 +134,13 @@ int RunRenderPath(Args& args) {
   }
   RequireWritableFolder(to_folder ? *output : fs::absolute(*output).parent_path().string());
   const std::vector<int> path = PathThrough(asset->view(), keys);
-  const std::vector<SequenceFrame> sequence = ResequencePath(asset->view(), path, resequence);
+  // As a game shows it: the Player, one Update per drawn frame of the first clip.
+  const float clip_fps = a.clips[std::size_t(a.frames[std::size_t(keys[0])].clip)].fps;
+  const std::vector<SpriteState> states = PlayPath(asset->view(), keys, player, clip_fps, hold);
   SourceFrames sources(&a, positional[0], root.value_or(""));
   float origin[2] = {0, 0};
-  const std::vector<RgbaImage> frames = RenderSequence(sources, a, sequence, render, origin);
-  const float rate = fps ? *fps : a.clips[a.frames[sequence[0].frame].clip].fps;
+  const std::vector<RgbaImage> frames = RenderStates(sources, a, states, render, origin);
+  const float rate = fps ? *fps : clip_fps;
   const int delay = std::max(2, int(std::lround(100.0 / rate)));
   if (to_folder) {
     for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -140,23 +152,23 @@ int RunRenderPath(Args& args) {
     WriteAnimatedGif(*output, frames, delay);
   }
   if (list) {
-    std::printf("# k frame clip:index offset_x offset_y scale cost quality\n");
-    for (std::size_t i = 0; i < sequence.size(); ++i) {
-      const SequenceFrame& s = sequence[i];
-      const FrameInfo& f = a.frames[s.frame];
-      std::printf("%zu %d %s:%d %.3f %.3f %.4f %.4f %s%s\n", i, s.frame,
-                  a.clips[f.clip].name.c_str(), f.index_in_clip, s.offset.x, s.offset.y, s.scale,
-                  s.cost, ctex::TransitionQualityName(s.quality), s.filled ? " filled" : "");
+    std::printf("# k frame clip:index offset_x offset_y scale blend_from blend_weight\n");
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      const SpriteState& s = states[i];
+      const FrameInfo& f = a.frames[std::size_t(s.frame)];
+      std::printf("%zu %d %s:%d %.3f %.3f %.4f %d %.3f\n", i, s.frame,
+                  a.clips[std::size_t(f.clip)].name.c_str(), f.index_in_clip, s.offset.x,
+                  s.offset.y, s.scale, s.blend_from_frame, s.blend_weight);
     }
   }
   if (quiet) return 0;
-  int jumps = 0, filled = 0;
-  for (const SequenceFrame& s : sequence) jumps += s.starts_subsequence, filled += s.filled;
+  int blended = 0;
+  for (const SpriteState& s : states) blended += s.blend_weight > 0.0f;
   std::printf(
-      "wrote %zu frames (%dx%d, origin %g,%g, %d cs per frame) to %s: path %zu frames, %d filled, "
-      "%d subsequences\n",
+      "wrote %zu frames (%dx%d, origin %g,%g, %d cs per frame) to %s: path %zu frames, %d "
+      "crossfaded, %d held after arrival\n",
       frames.size(), frames[0].width, frames[0].height, origin[0], origin[1], delay,
-      output->c_str(), path.size(), filled, jumps);
+      output->c_str(), path.size(), blended, hold);
   return 0;
 }
 
@@ -174,10 +186,13 @@ const Command kReportCommand = {
 const Command kRenderPathCommand = {
     "render-path",
     "  render-path sprite.ctex A B [C ...] -o out.gif | -o DIR/ [--fps F] [--no-fill]\n"
-    "         [--fill-window N] [--no-velocity] [--no-scale] [--margin PX]\n"
-    "         [--background #rrggbb] [--frames-root DIR] [--list]\n"
-    "      the re-sequenced animation through keyframes as a game draws it (offsets and\n"
-    "      scale applied, on the source background): an animated GIF or PNG frames\n",
+    "         [--fill-window N] [--no-velocity] [--no-scale] [--paper] [--half-life S]\n"
+    "         [--mix S] [--hold TICKS] [--margin PX] [--background #rrggbb]\n"
+    "         [--frames-root DIR] [--list]\n"
+    "      the animation through keyframes as a game's Player shows it (one tick per drawn\n"
+    "      frame: offsets decaying, scale, crossfades, then --hold ticks after arrival,\n"
+    "      default 12; --paper: the paper's placement), on the source background: an\n"
+    "      animated GIF or PNG frames\n",
     RunRenderPath};
 
 }  // namespace ctex::bake::cli

@@ -14,86 +14,148 @@
 
 namespace ctex::bake {
 
-std::vector<RgbaImage> RenderSequence(SourceFrames& sources, const AssetContents& contents,
-                                      const std::vector<SequenceFrame>& sequence,
-                                      const RenderPathOptions& options, float origin[2]) {
-  if (sequence.empty()) throw Error("render: empty sequence");
-  // The canvas: the source canvases and every placed frame's box.
+namespace {
+
+// The canvas box that state `s` of `frame` places the frame's coverage box in.
+void PlacedBox(const FrameInfo& f, glm::vec2 anchor, glm::vec2 offset, float scale, double box[4]) {
+  box[0] = anchor.x + offset.x + scale * (f.bounds.x0 - anchor.x);
+  box[1] = anchor.y + offset.y + scale * (f.bounds.y0 - anchor.y);
+  box[2] = anchor.x + offset.x + scale * (f.bounds.x1 - anchor.x);
+  box[3] = anchor.y + offset.y + scale * (f.bounds.y1 - anchor.y);
+}
+
+// Adds `weight` x the frame `src` placed by (anchor, offset, scale) to the premultiplied RGBA
+// layer `acc` (width x height, canvas origin ox, oy): a bilinear premultiplied sample per canvas
+// pixel centre.
+void AddPlaced(const RgbaImage& src, const FrameInfo& f, glm::vec2 anchor, glm::vec2 offset,
+               float scale, float weight, int ox, int oy, int width, int height,
+               std::vector<float>& acc) {
+  double box[4];
+  PlacedBox(f, anchor, offset, scale, box);
+  const int px0 = std::max(0, int(std::floor(box[0] - scale)) - ox);
+  const int px1 = std::min(width, int(std::ceil(box[2] + scale)) - ox);
+  const int py0 = std::max(0, int(std::floor(box[1] - scale)) - oy);
+  const int py1 = std::min(height, int(std::ceil(box[3] + scale)) - oy);
+  for (int y = py0; y < py1; ++y) {
+    for (int x = px0; x < px1; ++x) {
+      // The source point this canvas pixel centre shows.
+      const double sx = anchor.x + (x + ox + 0.5 - anchor.x - offset.x) / scale - 0.5;
+      const double sy = anchor.y + (y + oy + 0.5 - anchor.y - offset.y) / scale - 0.5;
+      const int ix = int(std::floor(sx)), iy = int(std::floor(sy));
+      const double fx = sx - ix, fy = sy - iy;
+      double sample[4] = {0, 0, 0, 0};
+      for (int dy = 0; dy < 2; ++dy) {
+        for (int dx = 0; dx < 2; ++dx) {
+          const int qx = ix + dx, qy = iy + dy;
+          if (qx < 0 || qy < 0 || qx >= src.width || qy >= src.height) continue;
+          const double w = (dx ? fx : 1 - fx) * (dy ? fy : 1 - fy);
+          const std::uint8_t* p = src.At(qx, qy);
+          const double a = p[3] / 255.0;
+          for (int c = 0; c < 3; ++c) sample[c] += w * a * p[c];
+          sample[3] += w * a;
+        }
+      }
+      float* d = &acc[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4];
+      for (int c = 0; c < 4; ++c) d[c] += float(weight * sample[c]);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<SpriteState> PlayPath(const ctex::Asset& asset, const std::vector<int>& keyframes,
+                                  const PlayerOptions& options, float fps, int hold_ticks,
+                                  int max_ticks) {
+  if (keyframes.empty()) throw Error("play: no keyframes");
+  if (!(fps > 0.0f) || !std::isfinite(fps)) throw Error("play: fps must be positive");
+  Player player;
+  PlayerOptions play = options;
+  play.max_targets = std::max(play.max_targets, int(keyframes.size()));
+  auto check = [](const Status& status, const char* what) {
+    if (!status.IsOk()) {
+      throw Error(std::string("play: ") + what + ": " + StatusCodeName(status.Code()) + ": " +
+                  status.Message());
+    }
+  };
+  check(player.Init(asset, play), "player");
+  check(player.Play(keyframes[0]), "play");
+  for (std::size_t i = 1; i < keyframes.size(); ++i) check(player.Queue(keyframes[i]), "queue");
+  std::vector<SpriteState> states;
+  SpriteState state;
+  check(player.Update(0.0f, &state), "update");
+  states.push_back(state);
+  int hold = -1;
+  while (int(states.size()) < max_ticks && hold < hold_ticks) {
+    check(player.Update(1.0f / fps, &state), "update");
+    states.push_back(state);
+    if (hold >= 0 || player.PendingTargetCount() == 0) ++hold;
+  }
+  return states;
+}
+
+std::vector<RgbaImage> RenderStates(SourceFrames& sources, const AssetContents& contents,
+                                    const std::vector<SpriteState>& states,
+                                    const RenderPathOptions& options, float origin[2]) {
+  if (states.empty()) throw Error("render: no frames to draw");
+  for (const SpriteState& s : states) {
+    if (s.frame < 0 || s.frame >= int(contents.frames.size()) ||
+        s.blend_from_frame >= int(contents.frames.size())) {
+      throw Error("render: a state names a frame outside the asset");
+    }
+  }
+  // The canvas: the source canvases and every placed frame's box (blended ones too).
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  for (const SequenceFrame& s : sequence) {
-    const FrameInfo& f = contents.frames[s.frame];
+  auto include = [&](int frame, glm::vec2 anchor, glm::vec2 offset, float scale) {
+    const FrameInfo& f = contents.frames[std::size_t(frame)];
     x1 = std::max(x1, double(f.source_width));
     y1 = std::max(y1, double(f.source_height));
-    const double cx = f.centroid.x, cy = f.centroid.y;
-    const double bx[2] = {double(f.bounds.x0), double(f.bounds.x1)};
-    const double by[2] = {double(f.bounds.y0), double(f.bounds.y1)};
-    for (double bxv : bx) {
-      const double x = cx + s.offset.x + s.scale * (bxv - cx);
-      x0 = std::min(x0, x), x1 = std::max(x1, x);
-    }
-    for (double byv : by) {
-      const double y = cy + s.offset.y + s.scale * (byv - cy);
-      y0 = std::min(y0, y), y1 = std::max(y1, y);
+    double box[4];
+    PlacedBox(f, anchor, offset, scale, box);
+    x0 = std::min({x0, box[0], box[2]}), x1 = std::max({x1, box[0], box[2]});
+    y0 = std::min({y0, box[1], box[3]}), y1 = std::max({y1, box[1], box[3]});
+  };
+  for (const SpriteState& s : states) {
+    include(s.frame, s.anchor, s.offset, s.scale);
+    if (s.blend_weight > 0.0f && s.blend_from_frame >= 0) {
+      include(s.blend_from_frame, s.blend_from_anchor, s.blend_from_offset, s.blend_from_scale);
     }
   }
   const int ox = int(std::floor(x0)) - options.margin, oy = int(std::floor(y0)) - options.margin;
   const int width = int(std::ceil(x1)) + options.margin - ox;
   const int height = int(std::ceil(y1)) + options.margin - oy;
   if (width > 8192 || height > 8192) {
-    throw Error("render: the sequence spans " + std::to_string(width) + "x" +
+    throw Error("render: the animation spans " + std::to_string(width) + "x" +
                 std::to_string(height) + " pixels (more than 8192 on a side)");
   }
   origin[0] = float(ox), origin[1] = float(oy);
   plot::Colour background = options.background;
   if (background.a == 0) {
-    background = sources.Background(sequence[0].frame);
+    background = sources.Background(states[0].frame);
     if (background.a == 0) background = {255, 255, 255, 255};
   }
   std::vector<RgbaImage> frames;
-  frames.reserve(sequence.size());
-  for (const SequenceFrame& s : sequence) {
-    const RgbaImage& src = sources.Load(s.frame);
-    const FrameInfo& f = contents.frames[s.frame];
-    RgbaImage out(width, height);
-    for (std::size_t i = 0; i < out.pixels.size(); i += 4) {
-      out.pixels[i] = background.r, out.pixels[i + 1] = background.g;
-      out.pixels[i + 2] = background.b, out.pixels[i + 3] = 255;
+  frames.reserve(states.size());
+  std::vector<float> layer(std::size_t(width) * std::size_t(height) * 4);
+  for (const SpriteState& s : states) {
+    std::fill(layer.begin(), layer.end(), 0.0f);
+    const bool blend = s.blend_weight > 0.0f && s.blend_from_frame >= 0;
+    const float w = blend ? std::clamp(s.blend_weight, 0.0f, 1.0f) : 0.0f;
+    AddPlaced(sources.Load(s.frame), contents.frames[std::size_t(s.frame)], s.anchor, s.offset,
+              s.scale, 1.0f - w, ox, oy, width, height, layer);
+    if (blend) {
+      AddPlaced(sources.Load(s.blend_from_frame), contents.frames[std::size_t(s.blend_from_frame)],
+                s.blend_from_anchor, s.blend_from_offset, s.blend_from_scale, w, ox, oy, width,
+                height, layer);
     }
-    const double cx = f.centroid.x, cy = f.centroid.y, scale = s.scale;
-    // Canvas pixels the placed box can touch.
-    const int px0 =
-        std::max(0, int(std::floor(cx + s.offset.x + scale * (f.bounds.x0 - 1 - cx))) - ox);
-    const int px1 =
-        std::min(width, int(std::ceil(cx + s.offset.x + scale * (f.bounds.x1 + 1 - cx))) - ox);
-    const int py0 =
-        std::max(0, int(std::floor(cy + s.offset.y + scale * (f.bounds.y0 - 1 - cy))) - oy);
-    const int py1 =
-        std::min(height, int(std::ceil(cy + s.offset.y + scale * (f.bounds.y1 + 1 - cy))) - oy);
-    for (int y = py0; y < py1; ++y) {
-      for (int x = px0; x < px1; ++x) {
-        // The source point this canvas pixel centre shows, and a bilinear premultiplied sample.
-        const double sx = cx + (x + ox + 0.5 - cx - s.offset.x) / scale - 0.5;
-        const double sy = cy + (y + oy + 0.5 - cy - s.offset.y) / scale - 0.5;
-        const int ix = int(std::floor(sx)), iy = int(std::floor(sy));
-        const double fx = sx - ix, fy = sy - iy;
-        double acc[4] = {0, 0, 0, 0};
-        for (int dy = 0; dy < 2; ++dy) {
-          for (int dx = 0; dx < 2; ++dx) {
-            const int qx = ix + dx, qy = iy + dy;
-            if (qx < 0 || qy < 0 || qx >= src.width || qy >= src.height) continue;
-            const double w = (dx ? fx : 1 - fx) * (dy ? fy : 1 - fy);
-            const std::uint8_t* p = src.At(qx, qy);
-            const double a = p[3] / 255.0;
-            for (int c = 0; c < 3; ++c) acc[c] += w * a * p[c];
-            acc[3] += w * a;
-          }
-        }
-        if (acc[3] <= 0) continue;
-        std::uint8_t* d = out.At(x, y);
-        for (int c = 0; c < 3; ++c) {
-          d[c] = std::uint8_t(std::clamp(std::lround(acc[c] + (1 - acc[3]) * d[c]), 0L, 255L));
-        }
+    RgbaImage out(width, height);
+    const float bg[3] = {float(background.r), float(background.g), float(background.b)};
+    for (std::size_t i = 0, p = 0; i < out.pixels.size(); i += 4, p += 4) {
+      const float a = std::min(layer[p + 3], 1.0f);
+      for (int c = 0; c < 3; ++c) {
+        out.pixels[i + std::size_t(c)] = std::uint8_t(
+            std::clamp(std::lround(layer[p + std::size_t(c)] + (1 - a) * bg[c]), 0L, 255L));
       }
+      out.pixels[i + 3] = 255;
     }
     frames.push_back(std::move(out));
   }

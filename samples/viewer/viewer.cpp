@@ -187,6 +187,21 @@ void Viewer::DrawStage(Box box) {
     const glm::vec2 p1 = place(glm::vec2(float(f.source_width), float(f.source_height)));
     draw->PushClipRect(origin, {origin.x + avail.x, origin.y + avail.y}, true);
     draw->AddImage(ImTextureID(std::intptr_t(Texture(s.frame))), to_screen(p0), to_screen(p1));
+    // The crossfade hint, as an engine with alpha only draws it (player.h): the from-frame over
+    // the frame with alpha blend_weight.
+    if (s.blend_weight > 0.0f && s.blend_from_frame >= 0) {
+      const bake::FrameInfo& from = a.frames[std::size_t(s.blend_from_frame)];
+      auto place_from = [&](glm::vec2 x) {
+        return object_ + s.blend_from_anchor + s.blend_from_offset +
+               s.blend_from_scale * (x - s.blend_from_anchor);
+      };
+      const glm::vec2 q1 =
+          place_from(glm::vec2(float(from.source_width), float(from.source_height)));
+      draw->AddImage(ImTextureID(std::intptr_t(Texture(s.blend_from_frame))),
+                     to_screen(place_from(glm::vec2(0.0f))), to_screen(q1), ImVec2(0, 0),
+                     ImVec2(1, 1), IM_COL32(255, 255, 255, int(std::lround(255 * s.blend_weight))));
+      layout_.crossfade = s.blend_weight;
+    }
     draw->PopClipRect();
     const ImVec2 centroid = to_screen(place(f.centroid));
     const ImVec2 b0 = to_screen(place(glm::vec2(float(f.bounds.x0), float(f.bounds.y0))));

@@ -269,7 +269,7 @@ TEST_F(ReportTest, ReadsAGivenDistanceMatrixAndRefusesAWrongOne) {
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
 }
 
-TEST_F(ReportTest, RenderPathGifShowsTheSpriteWhereTheResequencerPutsIt) {
+TEST_F(ReportTest, RenderPathGifShowsTheSpriteWhereThePlayerPutsIt) {
   const fs::path gif = kDir / "path.gif";
   std::string out;
   ASSERT_EQ(
@@ -277,13 +277,14 @@ TEST_F(ReportTest, RenderPathGifShowsTheSpriteWhereTheResequencerPutsIt) {
                  {Asset().string(), "walk:0", "jump:20", "wave:10", "-o", gif.string()}, &out),
       0)
       << out;
-  // The expected sequence through the library, as the command computes it.
+  // The expected states through the library, as the command computes them: the Player with
+  // its default options, one tick per drawn frame, 12 ticks held after arrival.
   const std::unique_ptr<OpenedAsset> asset = OpenAsset(Asset().string());
   const AssetContents& a = asset->contents;
-  const std::vector<int> path = PathThrough(
-      asset->view(),
-      {a.clips[2].first_frame, a.clips[1].first_frame + 20, a.clips[3].first_frame + 10});
-  const std::vector<ctex::SequenceFrame> sequence = ResequencePath(asset->view(), path, {});
+  const std::vector<int> keys = {a.clips[2].first_frame, a.clips[1].first_frame + 20,
+                                 a.clips[3].first_frame + 10};
+  const std::vector<ctex::SpriteState> sequence =
+      PlayPath(asset->view(), keys, ctex::PlayerOptions(), a.clips[2].fps, 12);
   float ox = 0, oy = 0;
   ASSERT_EQ(std::sscanf(out.substr(out.find("origin ")).c_str(), "origin %f,%f", &ox, &oy), 2)
       << out;
@@ -291,9 +292,11 @@ TEST_F(ReportTest, RenderPathGifShowsTheSpriteWhereTheResequencerPutsIt) {
   const Decoded d = Decode(gif.string());
   ASSERT_EQ(d.frames.size(), sequence.size());
   bool some_offset = false;
+  int blended = 0, checked = 0;
   for (std::size_t k = 0; k < sequence.size(); ++k) {
-    const ctex::SequenceFrame& s = sequence[k];
-    const FrameInfo& f = a.frames[s.frame];
+    const ctex::SpriteState& s = sequence[k];
+    const FrameInfo& f = a.frames[std::size_t(s.frame)];
+    EXPECT_EQ(s.anchor, f.anchor);
     // The silhouette: pixels away from the background (the corner).
     const std::uint8_t* bg = Pixel(d, int(k), 0, 0);
     double sx = 0, sy = 0, count = 0;
@@ -306,12 +309,24 @@ TEST_F(ReportTest, RenderPathGifShowsTheSpriteWhereTheResequencerPutsIt) {
       }
     }
     ASSERT_GT(count, 100) << "frame " << k;
-    const double want_x = f.centroid.x + s.offset.x - ox, want_y = f.centroid.y + s.offset.y - oy;
-    EXPECT_NEAR(sx / count, want_x, 2.0) << "frame " << k << " (asset frame " << s.frame << ")";
-    EXPECT_NEAR(sy / count, want_y, 2.0) << "frame " << k << " (asset frame " << s.frame << ")";
     some_offset = some_offset || std::hypot(s.offset.x, s.offset.y) > 5;
+    if (s.blend_weight > 0.0f) {  // two frames drawn: the silhouette is their mix
+      ++blended;
+      continue;
+    }
+    // The centroid lands where the player's formula puts it: anchor + offset + scale (c - anchor).
+    const glm::vec2 want = s.anchor + s.offset + s.scale * (f.centroid - s.anchor);
+    EXPECT_NEAR(sx / count, want.x - ox, 2.0)
+        << "frame " << k << " (asset frame " << s.frame << ")";
+    EXPECT_NEAR(sy / count, want.y - oy, 2.0)
+        << "frame " << k << " (asset frame " << s.frame << ")";
+    ++checked;
   }
   EXPECT_TRUE(some_offset) << "a path across clips should move frames by velocity matching";
+  EXPECT_GT(checked, int(sequence.size()) / 2);
+  // After arrival the offset has decayed: the last state is drawn where its clip draws it.
+  EXPECT_LT(std::hypot(sequence.back().offset.x, sequence.back().offset.y), 1.0f);
+  RecordProperty("crossfaded_frames", blended);
 
   // The same as a PNG sequence.
   const fs::path dir = kDir / "path_png";
