@@ -47,6 +47,8 @@ int ParseDims(Args& args) {
 PathOptions ParsePathOptions(Args& args) {
   PathOptions paths;
   if (auto v = args.Float("--path-slack", 0.0f, 1.0f)) paths.slack = *v;
+  if (auto v = args.Float("--continuity", 0.0f, kMaxContinuityWeight)) paths.continuity = *v;
+  if (auto v = args.Int("--continuity-edges", 0, 64)) paths.continuity_edges = *v;
   if (auto v = args.String("--path-order")) {
     bool known = false;
     std::string names;
@@ -70,6 +72,12 @@ int RunBake(Args& args) {
   if (auto v = args.Float("--abrupt", 0.0f, 1e30f)) options.abrupt = *v;
   options.isomap_curve = !args.Flag("--no-isomap-curve");
   options.paths = ParsePathOptions(args);
+  for (const std::string& clip : args.Strings("--loop")) {
+    options.loop_overrides.push_back({clip, true});
+  }
+  for (const std::string& clip : args.Strings("--no-loop")) {
+    options.loop_overrides.push_back({clip, false});
+  }
   const RenderOptions render = ParseRenderOptions(args, /*with_fps=*/false);
   BakeInputs inputs;
   if (auto v = args.String("--distances")) inputs.distances_file = *v;
@@ -89,7 +97,14 @@ int RunBake(Args& args) {
   inputs.models = &models;
 
   TerminalProgress progress(quiet);
-  const BakeResult result = Bake(inputs, options, &progress);
+  BakeResult result;
+  try {
+    result = Bake(inputs, options, &progress);
+  } catch (const UnknownClipError& e) {
+    // Only the loaded inputs know their clip names, so this usage error comes from the bake.
+    throw UsageError(std::string("bake: ") + (e.loops ? "--loop " : "--no-loop ") + e.clip + ": " +
+                     e.what());
+  }
   StageTimer write_stage(&progress, "write asset", 0);
   WriteFileAtomically(*output, result.bytes);
   write_stage.Finish();
@@ -113,9 +128,14 @@ const Command kBakeCommand = {
     "  bake INPUTS... -o sprite.ctex [--k 7] [--temporal 2] [--temporal-factor C]\n"
     "       [--dims auto|N] [--connect auto|grow|bridge] [--distances D.npy] [--good G]\n"
     "       [--abrupt A] [--path-slack S] [--path-order bake|dfs|dfs-nearest|bfs|spt|mst]\n"
+    "       [--continuity W] [--continuity-edges N] [--loop CLIP] [--no-loop CLIP]\n"
     "       [--no-isomap-curve] [load options] [render options for .glb inputs]\n"
     "      ST-Isomap embedding, path tables and thresholds into a .ctex asset; an input may\n"
-    "      be a folder, an image or multi-frame file, or a glTF model (toon-rendered first)\n",
+    "      be a folder, an image or multi-frame file, or a glTF model (toon-rendered first).\n"
+    "      --continuity W weighs the continuity error in the paths (default 4; 0 = the\n"
+    "      paper's paths), --continuity-edges N adds N jumps per frame toward the look-alikes\n"
+    "      of its next frame (default 3), --loop / --no-loop CLIP (repeatable) override the\n"
+    "      detected loop flags (docs/PATHS.md)\n",
     RunBake};
 
 }  // namespace ctex::bake::cli

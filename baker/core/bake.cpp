@@ -2,6 +2,7 @@
 // The whole bake: inputs -> frames -> distances -> graph -> embedding -> path tables -> asset.
 #include "ctex/bake/bake.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +82,42 @@ BakeOptions FitToFrameCount(const BakeOptions& options, int frame_count, Progres
   return fitted;
 }
 
+// Loop flags: detected from the distances (DetectLoops), then the overrides by name; a note
+// lists the clips that loop.
+std::vector<ClipInfo> ClipsWithLoops(const std::vector<ClipInfo>& given,
+                                     const Eigen::MatrixXf& distances, const BakeOptions& options,
+                                     ProgressSink* progress) {
+  std::vector<ClipInfo> clips = given;
+  const std::vector<bool> detected = DetectLoops(distances, clips);
+  for (std::size_t c = 0; c < clips.size(); ++c) clips[c].loops = detected[c];
+  for (const auto& [name, loops] : options.loop_overrides) {
+    auto it = std::find_if(clips.begin(), clips.end(),
+                           [&](const ClipInfo& clip) { return clip.name == name; });
+    if (it == clips.end()) {
+      std::string names;
+      for (const ClipInfo& clip : clips) names += (names.empty() ? "" : ", ") + clip.name;
+      throw UnknownClipError("loops: no clip named '" + name + "' (clips: " + names + ")", name,
+                             loops);
+    }
+    it->loops = loops;
+  }
+  if (progress) {
+    std::string detected_names, given_names;
+    for (std::size_t c = 0; c < clips.size(); ++c) {
+      if (!clips[c].loops) continue;
+      std::string& list = clips[c].loops == detected[c] ? detected_names : given_names;
+      list += (list.empty() ? "" : ", ") + clips[c].name;
+    }
+    std::string note = "loops: " + (detected_names.empty() ? std::string("no clip detected")
+                                                           : "detected " + detected_names);
+    if (!given_names.empty()) note += "; given " + given_names;
+    note += " (last frame within " + std::to_string(kLoopFactor).substr(0, 4) +
+            "x the clip's median drawn step of its first; --loop/--no-loop override)";
+    progress->Note(note);
+  }
+  return clips;
+}
+
 }  // namespace
 
 void CheckDistancesMatch(const std::string& path, const Eigen::MatrixXf& distances,
@@ -141,6 +178,7 @@ void BakeOptions::Validate(int frame_count) const {
     throw Error("thresholds: good " + std::to_string(*good) + " exceeds abrupt " +
                 std::to_string(*abrupt));
   }
+  paths.Validate();
 }
 
 BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSink* progress) {
@@ -193,6 +231,7 @@ AssetContents BakeFromDistances(const FrameSet& frames, const Eigen::MatrixXf& d
                 std::to_string(distances.cols()) + " matrix for " + std::to_string(n) + " frames");
   }
   const std::vector<int> clip_of = ClipOfFrame(frames);
+  const std::vector<ClipInfo> clips = ClipsWithLoops(frames.clips, distances, options, progress);
 
   NeighbourGraph graph;
   {
@@ -238,11 +277,26 @@ AssetContents BakeFromDistances(const FrameSet& frames, const Eigen::MatrixXf& d
         EmbedGeodesics(GeodesicDistances(plain_graph), plain_embedding).residual_variance;
   }
   const int dims = embedding.dimension;
+  // Continuity-aware paths (docs/PATHS.md) travel a graph with Video Textures' jumps added; the
+  // embedding above was made without them. At weight 0 the graph and weights are the paper's.
+  const float continuity_weight = options.paths.continuity;
+  if (continuity_weight > 0.0f && options.paths.continuity_edges > 0) {
+    int added = 0;
+    graph = AddContinuityEdges(graph, distances, NextFrames(clips),
+                               std::min(options.paths.continuity_edges, n - 1), &added);
+    if (progress && added > 0) {
+      progress->Note("graph: " + std::to_string(added) +
+                     " continuity edges added (frame to the nearest frames of its next)");
+    }
+  }
   const std::vector<float> weights = EmbeddingEdgeWeights(graph, embedding, dims);
-  PathTables tables = ComputePathTables(graph, weights, progress, options.paths);
+  std::vector<float> continuity = ContinuityErrors(graph, distances, clips);
+  ContinuityWeights path_weights = ContinuityPathWeights(graph, weights, continuity, embedding,
+                                                         dims, distances, clips, continuity_weight);
+  PathTables tables = ComputePathTables(graph, path_weights.weights, progress, options.paths);
 
   std::vector<std::pair<int, int>> ranges;
-  for (const ClipInfo& clip : frames.clips) ranges.push_back({clip.first_frame, clip.frame_count});
+  for (const ClipInfo& clip : clips) ranges.push_back({clip.first_frame, clip.frame_count});
   DerivedThresholds thresholds = DeriveThresholds(distances, ranges);
   if (options.good || options.abrupt) {
     if (options.good) thresholds.good = *options.good;
@@ -269,7 +323,11 @@ AssetContents BakeFromDistances(const FrameSet& frames, const Eigen::MatrixXf& d
   a.working_width = frames.working_width;
   a.working_height = frames.working_height;
   a.working_scale = frames.working_scale;
-  a.clips = frames.clips;
+  a.anchor = frames.anchor;
+  a.pivot = frames.pivot;
+  a.clip_scale_auto = frames.clip_scale_auto;
+  a.clips = clips;
+  a.continuity_weight = continuity_weight;
   a.frames = frames.frames;
   a.dimension = dims;
   a.stored_dims = int(embedding.coordinates.cols());
@@ -292,8 +350,8 @@ AssetContents BakeFromDistances(const FrameSet& frames, const Eigen::MatrixXf& d
     }
   }
   a.temporal = graph.is_temporal;
-  a.continuity = ContinuityErrors(graph, distances, frames.clips);
-  a.path_cost = weights;
+  a.continuity = std::move(continuity);
+  a.path_cost = std::move(path_weights.weights);
   a.first_moves = std::move(tables.moves);
   a.max_path_frames = tables.max_path_frames;
   a.good_threshold = thresholds.good;

@@ -12,8 +12,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "ctex/bake/graph.h"
 #include "ctex/bake/error.h"
+#include "ctex/bake/graph.h"
 
 namespace ctex::bake {
 namespace {
@@ -444,6 +444,94 @@ NeighbourGraph BuildNeighbourGraph(const Eigen::MatrixXf& distances,
   }
   for (int i = 0; i < n; ++i) graph.offsets[i + 1] += graph.offsets[i];
   return graph;
+}
+
+NeighbourGraph AddContinuityEdges(const NeighbourGraph& graph, const Eigen::MatrixXf& distances,
+                                  const std::vector<int>& next_frame, int count, int* added) {
+  const int n = graph.FrameCount();
+  if (distances.rows() != n || distances.cols() != n || int(next_frame.size()) != n) {
+    throw Error("continuity edges: " + std::to_string(distances.rows()) + "x" +
+                std::to_string(distances.cols()) + " distances and " +
+                std::to_string(next_frame.size()) + " next frames for a graph of " +
+                std::to_string(n) + " frames");
+  }
+  if (count < 0 || count > n - 1) {
+    throw Error("continuity edges: " + std::to_string(count) + " per frame is out of range [0, " +
+                std::to_string(n - 1) + "]");
+  }
+  for (int next : next_frame) {
+    if (next < -1 || next >= n) throw Error("continuity edges: a next frame is out of range");
+  }
+  auto has_edge = [&](std::uint32_t a, std::uint32_t b) {
+    const auto begin = graph.neighbours.begin() + graph.offsets[a];
+    const auto end = graph.neighbours.begin() + graph.offsets[a + 1];
+    return std::binary_search(begin, end, b);
+  };
+  // One more than asked: next(a)'s nearest may include a itself, which is skipped.
+  const int m = std::min(n - 1, count + 1);
+  const std::vector<std::uint32_t> nearest =
+      m > 0 ? NearestFrames(distances, m) : std::vector<std::uint32_t>();
+  std::vector<Edge> extra;
+  for (int a = 0; a < n; ++a) {
+    const int next = next_frame[std::size_t(a)];
+    if (next < 0) continue;
+    auto add = [&](std::uint32_t b) {
+      if (b == std::uint32_t(a) || has_edge(std::uint32_t(a), b)) return;
+      extra.push_back({std::uint32_t(a), b});
+      extra.push_back({b, std::uint32_t(a)});
+    };
+    add(std::uint32_t(next));
+    int taken = 0;
+    for (int r = 0; r < m && taken < count; ++r) {
+      const std::uint32_t b = nearest[std::size_t(next) * m + r];
+      if (b == std::uint32_t(a)) continue;
+      add(b);
+      ++taken;
+    }
+  }
+  std::sort(extra.begin(), extra.end());
+  extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
+  *added = int(extra.size() / 2);
+  if (extra.empty()) return graph;
+
+  // Merge row by row: the old entries and the new ones, both sorted by neighbour.
+  NeighbourGraph out;
+  out.k_used = graph.k_used;
+  out.components_before = graph.components_before;
+  out.bridges_added = graph.bridges_added;
+  const std::size_t total = graph.neighbours.size() + extra.size();
+  out.offsets.assign(std::size_t(n) + 1, 0);
+  out.neighbours.reserve(total);
+  out.frame_distance.reserve(total);
+  out.graph_weight.reserve(total);
+  out.is_temporal.reserve(total);
+  std::size_t x = 0;
+  for (int a = 0; a < n; ++a) {
+    std::uint32_t e = graph.offsets[a];
+    const std::uint32_t end = graph.offsets[a + 1];
+    for (;;) {
+      const bool old_left = e < end;
+      const bool new_left = x < extra.size() && extra[x].a == std::uint32_t(a);
+      if (!old_left && !new_left) break;
+      if (old_left && (!new_left || graph.neighbours[e] < extra[x].b)) {
+        out.neighbours.push_back(graph.neighbours[e]);
+        out.frame_distance.push_back(graph.frame_distance[e]);
+        out.graph_weight.push_back(graph.graph_weight[e]);
+        out.is_temporal.push_back(graph.is_temporal[e]);
+        ++e;
+      } else {
+        const std::uint32_t b = extra[x++].b;
+        // The same symmetric mean as BuildNeighbourGraph's edges.
+        const float fd = 0.5f * (distances(a, b) + distances(b, a)) + 0.0f;
+        out.neighbours.push_back(b);
+        out.frame_distance.push_back(fd);
+        out.graph_weight.push_back(fd);
+        out.is_temporal.push_back(0);
+      }
+    }
+    out.offsets[std::size_t(a) + 1] = std::uint32_t(out.neighbours.size());
+  }
+  return out;
 }
 
 int CountComponents(const NeighbourGraph& graph) {

@@ -40,6 +40,20 @@ std::vector<float> EmbeddingEdgeWeights(const NeighbourGraph& graph, const Embed
   return weights;
 }
 
+void PathOptions::Validate() const {
+  if (!(slack >= 0.0f && slack <= 1.0f)) {
+    throw Error("paths: slack " + std::to_string(slack) + " is outside [0, 1]");
+  }
+  if (!(continuity >= 0.0f && continuity <= kMaxContinuityWeight)) {
+    throw Error("paths: continuity weight " + std::to_string(continuity) + " is outside [0, " +
+                std::to_string(int(kMaxContinuityWeight)) + "]");
+  }
+  if (continuity_edges < 0 || continuity_edges > 64) {
+    throw Error("paths: continuity_edges " + std::to_string(continuity_edges) +
+                " is outside [0, 64]");
+  }
+}
+
 PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<float>& weights,
                              ProgressSink* progress, const PathOptions& options) {
   const int n = graph.FrameCount();
@@ -55,9 +69,7 @@ PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<floa
   for (float w : weights) {
     if (!std::isfinite(w) || w < 0) throw Error("paths: an edge weight is negative or not finite");
   }
-  if (!(options.slack >= 0.0f && options.slack <= 1.0f)) {
-    throw Error("paths: slack " + std::to_string(options.slack) + " is outside [0, 1]");
-  }
+  options.Validate();
   // The slack's unit: the median edge weight (of the non-zero ones: held drawings weigh 0).
   double step_slack = 0.0;
   if (options.slack > 0.0f) {
@@ -71,7 +83,8 @@ PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<floa
     }
   }
   // For the edge u -> v at CSR position e, the index of u among v's neighbours: Dijkstra from a
-  // target reaches v from u, and v's first move is then that edge of v's own row.
+  // target reaches v from u over the reversed edge v -> u, whose weight is weights[offsets[v] +
+  // back_edge[e]], and v's first move is then that edge of v's own row.
   std::vector<std::uint16_t> back_edge(graph.neighbours.size());
   for (int u = 0; u < n; ++u) {
     for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
@@ -132,7 +145,8 @@ PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<floa
           deepest = std::max(deepest, depth[std::size_t(u)]);
           for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
             const std::size_t v = graph.neighbours[e];
-            const double candidate = d + weights[e];
+            // The step v -> u (directed): distances are to the target.
+            const double candidate = d + weights[graph.offsets[v] + back_edge[e]];
             if (candidate < distance[v]) {
               distance[v] = candidate;
               parent_edge[v] = back_edge[e];  // from v, the first move toward target is u
@@ -163,9 +177,11 @@ PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<floa
             builder.Add(source, std::uint32_t(first + b), exact);
             continue;
           }
-          // Any neighbour fewer steps from the target (in its shortest-path tree) whose step costs
-          // at most step_slack more than the best: walks then never take more frames than the
-          // shortest path, and each frame costs at most step_slack extra.
+          // Any out-neighbour fewer steps from the target (in its shortest-path tree) whose step
+          // plus distance-to-go is at most step_slack more than the best: walks then never take
+          // more frames than the shortest path, and each frame costs at most step_slack extra.
+          // (distance, steps to go) strictly falls along any walk, so none can cycle, whether or
+          // not the weights are symmetric.
           const double* d = block_distance.data() + at;
           const std::uint32_t* h = block_depth.data() + at;
           const double budget = d[source] + step_slack;
@@ -320,6 +336,99 @@ int NextFrameInClip(const std::vector<ClipInfo>& clips, const std::vector<int>& 
   const ClipInfo& clip = clips[std::size_t(clip_of[std::size_t(frame)])];
   if (frame + 1 < clip.first_frame + clip.frame_count) return frame + 1;
   return clip.loops && clip.frame_count > 1 ? clip.first_frame : -1;
+}
+
+std::vector<int> NextFrames(const std::vector<ClipInfo>& clips) {
+  int n = 0;
+  for (const ClipInfo& clip : clips) n = std::max(n, clip.first_frame + clip.frame_count);
+  std::vector<int> next(std::size_t(n), -1);
+  for (const ClipInfo& clip : clips) {
+    for (int i = clip.first_frame; i < clip.first_frame + clip.frame_count; ++i) {
+      if (i < 0) throw Error("clips: clip " + clip.name + " starts before frame 0");
+      next[std::size_t(i)] = i + 1 < clip.first_frame + clip.frame_count ? i + 1
+                             : clip.loops && clip.frame_count > 1        ? clip.first_frame
+                                                                         : -1;
+    }
+  }
+  return next;
+}
+
+std::vector<bool> DetectLoops(const Eigen::MatrixXf& distances,
+                              const std::vector<ClipInfo>& clips) {
+  std::vector<bool> loops(clips.size(), false);
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    const int first = clips[c].first_frame, last = first + clips[c].frame_count - 1;
+    if (first < 0 || last >= distances.rows() || last >= distances.cols()) {
+      throw Error("clips: clip " + clips[c].name + " has frames outside the distance matrix");
+    }
+    std::vector<float> steps;
+    for (int i = first; i < last; ++i) {
+      if (distances(i, i + 1) > 0.0f) steps.push_back(distances(i, i + 1));
+    }
+    if (steps.size() < 2) continue;  // stills and held drawings: nothing to judge by
+    loops[c] = distances(last, first) <= kLoopFactor * Median(steps);
+  }
+  return loops;
+}
+
+ContinuityWeights ContinuityPathWeights(const NeighbourGraph& graph,
+                                        const std::vector<float>& manifold,
+                                        const std::vector<float>& continuity,
+                                        const Embedding& embedding, int dims,
+                                        const Eigen::MatrixXf& distances,
+                                        const std::vector<ClipInfo>& clips, float weight) {
+  const std::size_t edges = graph.neighbours.size();
+  if (manifold.size() != edges || continuity.size() != edges) {
+    throw Error("path weights: " + std::to_string(manifold.size()) + " manifold and " +
+                std::to_string(continuity.size()) + " continuity values for " +
+                std::to_string(edges) + " edges");
+  }
+  if (!(weight >= 0.0f) || !std::isfinite(weight)) {
+    throw Error("path weights: continuity weight " + std::to_string(weight) +
+                " must be finite and >= 0");
+  }
+  ContinuityWeights out;
+  out.weights = manifold;
+  if (weight == 0.0f) return out;  // the paper's paths, bit for bit
+  const Eigen::MatrixXf& x = embedding.coordinates;
+  if (x.rows() != distances.rows() || dims < 1 || dims > x.cols()) {
+    throw Error("path weights: the embedding does not fit the distances or dims");
+  }
+  // The drawn steps measure both units: the same motion in frame distance and in the embedding.
+  std::vector<float> drawn, embedded;
+  for (const ClipInfo& clip : clips) {
+    for (int i = clip.first_frame; i + 1 < clip.first_frame + clip.frame_count; ++i) {
+      const float d = distances(i, i + 1);
+      if (!(d > 0.0f)) continue;  // held drawings
+      float sum = 0.0f;
+      for (int k = 0; k < dims; ++k) {
+        const float diff = x(i, k) - x(i + 1, k);
+        sum += diff * diff;
+      }
+      drawn.push_back(d);
+      embedded.push_back(std::sqrt(sum));
+    }
+  }
+  if (drawn.empty()) {
+    // No animation (stills only): the graph's edges give both medians instead.
+    for (std::size_t e = 0; e < edges; ++e) {
+      if (graph.frame_distance[e] > 0.0f) {
+        drawn.push_back(graph.frame_distance[e]);
+        embedded.push_back(manifold[e]);
+      }
+    }
+  }
+  const float drawn_median = drawn.empty() ? 0.0f : Median(drawn);
+  const float embedded_median = embedded.empty() ? 0.0f : Median(embedded);
+  out.scale = drawn_median > 0.0f ? embedded_median / drawn_median : 0.0f;
+  out.step_cost = kStepCostFactor * embedded_median;
+  const float factor = weight * out.scale;
+  for (std::size_t e = 0; e < edges; ++e) {
+    // An unknown (NaN) continuity adds nothing beyond the manifold cost and the step cost.
+    const float c = std::isnan(continuity[e]) ? 0.0f : continuity[e];
+    out.weights[e] = manifold[e] + factor * c + out.step_cost;
+  }
+  return out;
 }
 
 std::vector<float> ContinuityErrors(const NeighbourGraph& graph, const Eigen::MatrixXf& distances,

@@ -7,11 +7,13 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ctex/bake/asset.h"
 #include "ctex/bake/distances.h"
 #include "ctex/bake/embedding.h"
+#include "ctex/bake/error.h"
 #include "ctex/bake/frameset.h"
 #include "ctex/bake/graph.h"
 #include "ctex/bake/path_tables.h"
@@ -30,10 +32,23 @@ struct BakeOptions {
   bool isomap_curve = true;
   std::optional<float> good;    ///< overrides the derived good threshold; finite, >= 0
   std::optional<float> abrupt;  ///< overrides the derived abrupt threshold; finite, >= good
-  PathOptions paths;            ///< slack and frame order of the first-move tables
+  PathOptions paths;  ///< slack, frame order and continuity weight of the first-move tables
+  /// Clip loop flags given by name (true: loops), overriding DetectLoops for those clips; a name
+  /// the inputs do not have is an UnknownClipError.
+  std::vector<std::pair<std::string, bool>> loop_overrides;
 
   /// Throws Error naming the first option out of range for `frame_count` frames.
   void Validate(int frame_count) const;
+};
+
+/// Thrown when BakeOptions::loop_overrides names a clip the inputs do not have: what() names it
+/// and lists the clips; `clip` is the name, `loops` the override it came with.
+class UnknownClipError : public Error {
+ public:
+  UnknownClipError(const std::string& message, std::string clip_name, bool loop_flag)
+      : Error(message), clip(std::move(clip_name)), loops(loop_flag) {}
+  std::string clip;
+  bool loops;
 };
 
 /// Turns a model file (a rigged, animated character) into clips of decoded frames for Bake. The

@@ -85,6 +85,16 @@ NeighbourGraph BuildNeighbourGraph(const Eigen::MatrixXf& distances,
                                    const std::vector<int>& clip_of_frame,
                                    const GraphOptions& options);
 
+/// Continuity edges for directed paths (docs/PATHS.md): for every frame a with a next frame
+/// next_frame[a] >= 0, the edge a - next(a) and the edges a - b for the `count` nearest frames b of
+/// next(a) under `distances` (b != a; ties by index), each stored both ways, unless the graph has
+/// it already. New edges are spatial (is_temporal 0), frame_distance and graph_weight the mean of
+/// D(a, b) and D(b, a); the neighbourhood counters are kept. Returns the enlarged graph (the input
+/// when nothing is added) and, in `added`, how many undirected edges were new. `next_frame` has N
+/// entries (-1 or a frame index). Throws Error when sizes do not match.
+NeighbourGraph AddContinuityEdges(const NeighbourGraph& graph, const Eigen::MatrixXf& distances,
+                                  const std::vector<int>& next_frame, int count, int* added);
+
 /// Number of connected components of `graph` (0 for an empty graph).
 int CountComponents(const NeighbourGraph& graph);
 

@@ -25,11 +25,55 @@ std::vector<float> EmbeddingEdgeWeights(const NeighbourGraph& graph, const Embed
 /// a clip's last frame its first when the clip loops, otherwise -1.
 int NextFrameInClip(const std::vector<ClipInfo>& clips, const std::vector<int>& clip_of, int frame);
 
+/// NextFrameInClip for every frame of `clips` (contiguous, in frame order, covering 0..N-1 for
+/// N = the frames they hold): the frame drawn after each one, -1 where there is none.
+std::vector<int> NextFrames(const std::vector<ClipInfo>& clips);
+
+/// A clip loops when its last frame leads back to its first: D(last, first) is at most
+/// kLoopFactor times the median of the clip's non-zero drawn steps D(i, i + 1) (docs/PATHS.md).
+/// A clip with fewer than 2 non-zero steps never loops.
+inline constexpr float kLoopFactor = 1.75f;
+
+/// For each of `clips`, whether it loops by the rule above, from the N x N frame distances.
+std::vector<bool> DetectLoops(const Eigen::MatrixXf& distances, const std::vector<ClipInfo>& clips);
+
+/// The directed step weights the tables minimise, and the constants that made them.
+struct ContinuityWeights {
+  std::vector<float> weights;  ///< per edge (CSR order): the step weight w(a -> b)
+  float scale = 0.0f;          ///< s: embedding units per frame-distance unit
+  float step_cost = 0.0f;      ///< the per-step constant (embedding units)
+};
+
+/// The per-step constant, as a fraction of the median drawn step in the embedding: a time cost
+/// that keeps continuity-aware transitions short (docs/PATHS.md).
+inline constexpr float kStepCostFactor = 1.0f;
+
+/// The step weight of every edge (docs/PATHS.md): w(a -> b) = manifold[e] + weight * s *
+/// continuity[e] + step_cost, with s = (median embedding distance over the drawn steps i -> i + 1
+/// of the clips, held drawings excluded) / (median frame distance D(i, i + 1) over the same
+/// steps), and step_cost = kStepCostFactor times that median embedding distance. With weight 0
+/// the weights are `manifold` exactly (no step cost either): the paper's paths. `manifold` and
+/// `continuity` are per edge of `graph`; `embedding` (its first `dims` axes) and `distances`
+/// measure the drawn steps. Throws Error when sizes differ or weight is negative or not finite.
+ContinuityWeights ContinuityPathWeights(const NeighbourGraph& graph,
+                                        const std::vector<float>& manifold,
+                                        const std::vector<float>& continuity,
+                                        const Embedding& embedding, int dims,
+                                        const Eigen::MatrixXf& distances,
+                                        const std::vector<ClipInfo>& clips, float weight);
+
 /// The continuity error of every edge of `graph`, directed, in CSR order (docs/PATHS.md): for
 /// the edge a -> b, D(next(a), b) with next as NextFrameInClip (so 0 when b is next(a)), and
 /// D(a, b) when a has no next frame. `distances` is the N x N frame-distance matrix.
 std::vector<float> ContinuityErrors(const NeighbourGraph& graph, const Eigen::MatrixXf& distances,
                                     const std::vector<ClipInfo>& clips);
+
+/// The default --continuity: chosen by measurement on the real sets (docs/PATHS.md).
+inline constexpr float kDefaultContinuityWeight = 4.0f;
+/// The largest continuity weight accepted.
+inline constexpr float kMaxContinuityWeight = 1000.0f;
+/// The default number of continuity edges per frame (docs/PATHS.md).
+inline constexpr int kDefaultContinuityEdges = 3;
 
 /// All-pairs shortest paths over a graph, as compressed first moves (paper 3.5, docs/FORMAT.md).
 struct PathTables {
@@ -58,14 +102,29 @@ struct PathOptions {
   float slack = 0.1f;
   /// The target order of the compressed rows.
   FrameOrder order = kDefaultFrameOrder;
+  /// W, the weight of the continuity error in the step weight the tables minimise
+  /// (ContinuityPathWeights, docs/PATHS.md). 0 gives the paper's paths exactly: the embedding
+  /// weights alone and no continuity edges. Finite, in [0, kMaxContinuityWeight]. Used by the
+  /// bake (BakeFromDistances), not by ComputePathTables, which takes the weights as given.
+  float continuity = kDefaultContinuityWeight;
+  /// With continuity > 0, each frame a with a next frame also gets edges to the
+  /// `continuity_edges` nearest frames of next(a), and to next(a) itself (AddContinuityEdges), so
+  /// that Video Textures' jumps exist in the graph. In [0, 64].
+  int continuity_edges = kDefaultContinuityEdges;
+
+  /// Throws Error naming the field when an option is out of range.
+  void Validate() const;
 };
 
-/// Runs Dijkstra from every target over `graph` with edge weights `weights` (CSR order, finite,
-/// >= 0), in parallel. Targets go in blocks, in `options.order`'s rank order, into the compressed
-/// rows as they come, so memory stays O(N x block + runs), not N^2. A source's first move toward
-/// a target is the parent in the target's shortest-path tree, or, within options.slack, any
-/// neighbour closer to the target whose step costs at most the slack more; each row keeps one move
-/// for as many consecutive targets as it can (FirstMoveRowBuilder). Every walk strictly
+/// Runs Dijkstra toward every target over `graph` with directed edge weights `weights` (CSR
+/// order: weights[e] is the step from the row's frame to neighbours[e]; finite, >= 0; the two
+/// directions of an edge may differ), in parallel, over reversed edges, so each frame gets its
+/// distance *to* the target. Targets go in blocks, in `options.order`'s rank order, into the
+/// compressed rows as they come, so memory stays O(N x block + runs), not N^2. A source's first
+/// move toward a target is the out-neighbour n minimising weights(source -> n) + distance(n,
+/// target) (its parent in the target's tree), or, within options.slack, any out-neighbour fewer
+/// tree steps from the target whose step plus distance is at most the slack more; each row keeps
+/// one move for as many consecutive targets as it can (FirstMoveRowBuilder). Every walk strictly
 /// approaches its target (by distance, then by tree depth), so none can cycle; all N^2 walks are
 /// then measured for max_path_frames, which also proves each reaches its target. Deterministic:
 /// ties go by (distance, index) and nothing depends on thread count. Throws Error when the graph
