@@ -296,8 +296,13 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
 
   const auto* anchors = root->anchors();
   if (!SizeIs(anchors, n)) return Corrupt("anchors: missing or not one per frame");
+  // ClipShift's reference R: the mean anchor over every frame (= the frame-count-weighted mean
+  // of the clips' mean anchors).
+  double anchor_sum_x = 0.0, anchor_sum_y = 0.0;
   for (const fbs::Vec2* anchor : *anchors) {
     if (!Finite(*anchor)) return Corrupt("anchors: not finite");
+    anchor_sum_x += anchor->x();
+    anchor_sum_y += anchor->y();
   }
 
   // Graph, CSR both directions.
@@ -386,6 +391,8 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   view.anchors_ = anchors->Data();
   view.continuity_weight_ = params->continuity_weight();
   view.anchor_mode_ = static_cast<AnchorMode>(params->anchor());
+  view.anchor_mean_x_ = anchor_sum_x / double(n);
+  view.anchor_mean_y_ = anchor_sum_y / double(n);
   view.target_rank_ = paths->target_rank()->data();
   view.edge_bits_ = paths->edge_bits();
   view.edge_mask_ = (1u << std::min<std::uint32_t>(view.edge_bits_, 16)) - 1u;
@@ -504,6 +511,20 @@ int Asset::EdgeIndex(int from, int to) const {
 float Asset::TransitionCost(int from, int to) const {
   const int e = EdgeIndex(from, to);
   return e < 0 ? std::numeric_limits<float>::quiet_NaN() : costs_[offsets_[from] + unsigned(e)];
+}
+
+glm::vec2 Asset::ClipShift(int clip) const {
+  if (clip_count_ <= 1 || clip < 0 || clip >= clip_count_) return glm::vec2(0.0f);
+  const fbs::Clip* c = Root(root_)->clips()->Get(flatbuffers::uoffset_t(clip));
+  const std::uint32_t first = c->first_frame(), count = c->frame_count();
+  if (count == 0) return glm::vec2(0.0f);
+  const auto* anchors = static_cast<const fbs::Vec2*>(anchors_);
+  double sx = 0.0, sy = 0.0;
+  for (std::uint32_t i = first; i < first + count; ++i) {
+    sx += anchors[i].x();
+    sy += anchors[i].y();
+  }
+  return {float(anchor_mean_x_ - sx / double(count)), float(anchor_mean_y_ - sy / double(count))};
 }
 
 int Asset::NextFrame(int frame) const {

@@ -184,6 +184,16 @@ ctex_status ctex_asset_clip(const ctex_asset* a, int32_t clip, ctex_clip_info* o
   return CTEX_OK;
 }
 
+ctex_status ctex_asset_clip_shift(const ctex_asset* a, int32_t clip, float* x, float* y) {
+  if (a == nullptr || x == nullptr || y == nullptr || clip < 0 || clip >= a->asset.ClipCount()) {
+    return kInvalid;
+  }
+  const glm::vec2 shift = a->asset.ClipShift(clip);
+  *x = shift.x;
+  *y = shift.y;
+  return CTEX_OK;
+}
+
 const char* ctex_asset_source_file(const ctex_asset* a, int32_t index) {
   if (a == nullptr || index < 0 || index >= a->asset.SourceFileCount()) return nullptr;
   return a->asset.SourceFile(index).data();
@@ -379,6 +389,10 @@ ctex_status ctex_player_update(ctex_player* p, float seconds, ctex_sprite_state*
     state->blend_from_offset_y = s.blend_from_offset.y;
     state->blend_from_scale = s.blend_from_scale;
     state->blend_weight = s.blend_weight;
+    state->position_x = s.position.x;
+    state->position_y = s.position.y;
+    state->blend_from_position_x = s.blend_from_position.x;
+    state->blend_from_position_y = s.blend_from_position.y;
   }
   return ToC(status);
 }

@@ -102,10 +102,13 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
   p.targets_ = Allocate<Target>(options.max_targets);
   p.targets_scratch_ = Allocate<Target>(options.max_targets);
   p.events_ = Allocate<PlayerEvent>(options.event_capacity);
+  p.clip_shift_ = Allocate<glm::vec2>(std::max(asset.ClipCount(), 1));
   if (!p.path_ || !p.keyframes_ || !p.leg_ends_ || !p.plan_ || !p.plan_scratch_ || !p.targets_ ||
-      !p.targets_scratch_ || !p.events_) {
+      !p.targets_scratch_ || !p.events_ || !p.clip_shift_) {
     return Status(StatusCode::kOutOfMemory, "out of memory sizing the player");
   }
+  // Clip alignment, once: Asset::ClipShift is O(frames of the clip).
+  for (int c = 0; c < asset.ClipCount(); ++c) p.clip_shift_[std::size_t(c)] = asset.ClipShift(c);
   if (options.transition_budget > 0.0f) {
     float fps = 0.0f;
     for (int c = 0; c < asset.ClipCount(); ++c) fps = std::max(fps, asset.Clip(c).fps);
@@ -294,6 +297,10 @@ Status Player::Update(float seconds, SpriteState* state) {
   return Status();
 }
 
+glm::vec2 Player::ShiftOf(int clip) const {
+  return clip >= 0 && clip < asset_.ClipCount() ? clip_shift_[std::size_t(clip)] : glm::vec2(0.0f);
+}
+
 float Player::CorrectionOf(const SequenceFrame& s) const {
   const float d = asset_.Clip(asset_.Frame(s.frame).clip).draw_scale;
   return d > 0.0f ? s.scale / d : 1.0f;
@@ -356,10 +363,11 @@ bool Player::Advance() {
     quality = Classify(cost, options_.resequence.thresholds.value_or(asset_.DefaultThresholds()));
   }
   const FrameRecord after = asset_.Frame(next);
-  // The paper's correction at a jump: the new anchor where the old one was going.
+  const glm::vec2 shift_before = ShiftOf(before.clip), shift_after = ShiftOf(after.clip);
+  // The paper's correction at a jump: the new (aligned) anchor where the old one was going.
   double kick_x = 0.0, kick_y = 0.0;
   if (jump && options_.resequence.match_velocity) {
-    const glm::vec2 k = JumpCorrection(asset_, frame_, next);
+    const glm::vec2 k = JumpCorrection(asset_, frame_, next, shift_before, shift_after);
     kick_x = k.x;
     kick_y = k.y;
   }
@@ -370,9 +378,11 @@ bool Player::Advance() {
     blend_time_ = 0.0;
   }
   if (options_.root_motion == RootMotion::kExtract) {
-    // The anchor's stage motion goes to the object; the anchor stays pinned to it.
-    const double drawn_x = double(after.anchor.x) - before.anchor.x;
-    const double drawn_y = double(after.anchor.y) - before.anchor.y;
+    // The aligned anchor's stage motion goes to the object; the anchor stays pinned to it.
+    const double drawn_x =
+        (double(after.anchor.x) + shift_after.x) - (double(before.anchor.x) + shift_before.x);
+    const double drawn_y =
+        (double(after.anchor.y) + shift_after.y) - (double(before.anchor.y) + shift_before.y);
     delta_x_ += drawn_x + kick_x;
     delta_y_ += drawn_y + kick_y;
     off_x_ -= drawn_x;
@@ -517,6 +527,7 @@ void Player::RefreshState() {
   state_.subimage = f.subimage;
   state_.anchor = f.anchor;
   state_.offset = glm::vec2(float(off_x_), float(off_y_));
+  state_.position = f.anchor + ShiftOf(f.clip) + state_.offset;
   state_.scale = clip.draw_scale * correction_;
   state_.travelling = travelling_;
   state_.deadline_missed = deadline_missed_;
@@ -527,6 +538,7 @@ void Player::RefreshState() {
     state_.blend_from_subimage = b.subimage;
     state_.blend_from_anchor = b.anchor;
     state_.blend_from_offset = glm::vec2(float(blend_x_), float(blend_y_));
+    state_.blend_from_position = b.anchor + ShiftOf(b.clip) + state_.blend_from_offset;
     state_.blend_from_scale = asset_.Clip(b.clip).draw_scale * correction_;
     state_.blend_weight = float(1.0 - blend_time_ / double(options_.mix_time));
   } else {
@@ -535,6 +547,7 @@ void Player::RefreshState() {
     state_.blend_from_subimage = 0;
     state_.blend_from_anchor = glm::vec2(0.0f);
     state_.blend_from_offset = glm::vec2(0.0f);
+    state_.blend_from_position = glm::vec2(0.0f);
     state_.blend_from_scale = 1.0f;
     state_.blend_weight = 0.0f;
   }

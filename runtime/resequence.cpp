@@ -37,12 +37,20 @@ int ResequenceCapacity(int path_length, const ResequenceOptions& options) {
   return frames > kMaxOutput ? int(kMaxOutput) : int(frames);
 }
 
+glm::vec2 JumpCorrection(const Asset& asset, int a, int b, glm::vec2 shift_a, glm::vec2 shift_b) {
+  const int n = asset.FrameCount();
+  if (a < 0 || a >= n || b < 0 || b >= n) return glm::vec2(0.0f);
+  glm::vec2 k = (asset.Frame(a).anchor + shift_a) + AnchorVelocity(asset, a) -
+                (asset.Frame(b).anchor + shift_b);
+  if (asset.Anchor() == AnchorMode::kGround) k.y = 0.0f;
+  return k;
+}
+
 glm::vec2 JumpCorrection(const Asset& asset, int a, int b) {
   const int n = asset.FrameCount();
   if (a < 0 || a >= n || b < 0 || b >= n) return glm::vec2(0.0f);
-  glm::vec2 k = asset.Frame(a).anchor + AnchorVelocity(asset, a) - asset.Frame(b).anchor;
-  if (asset.Anchor() == AnchorMode::kGround) k.y = 0.0f;
-  return k;
+  return JumpCorrection(asset, a, b, asset.ClipShift(asset.Frame(a).clip),
+                        asset.ClipShift(asset.Frame(b).clip));
 }
 
 Status Resequence(const Asset& asset, std::span<const int> path, const ResequenceOptions& options,
@@ -107,6 +115,9 @@ Status Resequence(const Asset& asset, std::span<const int> path, const Resequenc
   seq[0].cost = 0.0f;
   seq[0].quality = TransitionQuality::kGood;
   double volume_sum = drawn_volume(prev);
+  // The alignment of the clip the sequence is in, recomputed only when a jump changes clips.
+  int shift_clip = prev.clip;
+  glm::vec2 shift = asset.ClipShift(shift_clip);
   for (std::size_t k = 1; k < seq.size(); ++k) {
     const FrameRecord cur = asset.Frame(seq[k].frame);
     const bool jump = asset.NextFrame(seq[k - 1].frame) != seq[k].frame;
@@ -116,9 +127,16 @@ Status Resequence(const Asset& asset, std::span<const int> path, const Resequenc
                       : asset.TransitionCost(seq[k - 1].frame, seq[k].frame);
     seq[k].quality = Classify(seq[k].cost, thresholds);
     seq[k].offset = seq[k - 1].offset;
-    if (jump && options.match_velocity) {
-      // Previous frame's anchor advanced by its velocity, in stage coordinates.
-      seq[k].offset += JumpCorrection(asset, seq[k - 1].frame, seq[k].frame);
+    if (cur.clip != shift_clip) {
+      const glm::vec2 from = shift;
+      shift_clip = cur.clip;
+      shift = asset.ClipShift(shift_clip);
+      if (jump && options.match_velocity) {
+        seq[k].offset += JumpCorrection(asset, seq[k - 1].frame, seq[k].frame, from, shift);
+      }
+    } else if (jump && options.match_velocity) {
+      // Previous frame's aligned anchor advanced by its velocity, in stage coordinates.
+      seq[k].offset += JumpCorrection(asset, seq[k - 1].frame, seq[k].frame, shift, shift);
     }
     volume_sum += drawn_volume(cur);
     prev = cur;

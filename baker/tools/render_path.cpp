@@ -16,22 +16,24 @@ namespace ctex::bake {
 
 namespace {
 
-// The canvas box that state `s` of `frame` places the frame's coverage box in.
-void PlacedBox(const FrameInfo& f, glm::vec2 anchor, glm::vec2 offset, float scale, double box[4]) {
-  box[0] = anchor.x + offset.x + scale * (f.bounds.x0 - anchor.x);
-  box[1] = anchor.y + offset.y + scale * (f.bounds.y0 - anchor.y);
-  box[2] = anchor.x + offset.x + scale * (f.bounds.x1 - anchor.x);
-  box[3] = anchor.y + offset.y + scale * (f.bounds.y1 - anchor.y);
+// The canvas box that a state places the frame's coverage box in: source pixel x lands at
+// position + scale * (x - anchor) (SpriteState).
+void PlacedBox(const FrameInfo& f, glm::vec2 anchor, glm::vec2 position, float scale,
+               double box[4]) {
+  box[0] = position.x + scale * (f.bounds.x0 - anchor.x);
+  box[1] = position.y + scale * (f.bounds.y0 - anchor.y);
+  box[2] = position.x + scale * (f.bounds.x1 - anchor.x);
+  box[3] = position.y + scale * (f.bounds.y1 - anchor.y);
 }
 
-// Adds `weight` x the frame `src` placed by (anchor, offset, scale) to the premultiplied RGBA
+// Adds `weight` x the frame `src` placed by (anchor, position, scale) to the premultiplied RGBA
 // layer `acc` (width x height, canvas origin ox, oy): a bilinear premultiplied sample per canvas
 // pixel centre.
-void AddPlaced(const RgbaImage& src, const FrameInfo& f, glm::vec2 anchor, glm::vec2 offset,
+void AddPlaced(const RgbaImage& src, const FrameInfo& f, glm::vec2 anchor, glm::vec2 position,
                float scale, float weight, int ox, int oy, int width, int height,
                std::vector<float>& acc) {
   double box[4];
-  PlacedBox(f, anchor, offset, scale, box);
+  PlacedBox(f, anchor, position, scale, box);
   const int px0 = std::max(0, int(std::floor(box[0] - scale)) - ox);
   const int px1 = std::min(width, int(std::ceil(box[2] + scale)) - ox);
   const int py0 = std::max(0, int(std::floor(box[1] - scale)) - oy);
@@ -39,8 +41,8 @@ void AddPlaced(const RgbaImage& src, const FrameInfo& f, glm::vec2 anchor, glm::
   for (int y = py0; y < py1; ++y) {
     for (int x = px0; x < px1; ++x) {
       // The source point this canvas pixel centre shows.
-      const double sx = anchor.x + (x + ox + 0.5 - anchor.x - offset.x) / scale - 0.5;
-      const double sy = anchor.y + (y + oy + 0.5 - anchor.y - offset.y) / scale - 0.5;
+      const double sx = anchor.x + (x + ox + 0.5 - position.x) / scale - 0.5;
+      const double sy = anchor.y + (y + oy + 0.5 - position.y) / scale - 0.5;
       const int ix = int(std::floor(sx)), iy = int(std::floor(sy));
       const double fx = sx - ix, fy = sy - iy;
       double sample[4] = {0, 0, 0, 0};
@@ -105,19 +107,19 @@ std::vector<RgbaImage> RenderStates(SourceFrames& sources, const AssetContents& 
   }
   // The canvas: the source canvases and every placed frame's box (blended ones too).
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  auto include = [&](int frame, glm::vec2 anchor, glm::vec2 offset, float scale) {
+  auto include = [&](int frame, glm::vec2 anchor, glm::vec2 position, float scale) {
     const FrameInfo& f = contents.frames[std::size_t(frame)];
     x1 = std::max(x1, double(f.source_width));
     y1 = std::max(y1, double(f.source_height));
     double box[4];
-    PlacedBox(f, anchor, offset, scale, box);
+    PlacedBox(f, anchor, position, scale, box);
     x0 = std::min({x0, box[0], box[2]}), x1 = std::max({x1, box[0], box[2]});
     y0 = std::min({y0, box[1], box[3]}), y1 = std::max({y1, box[1], box[3]});
   };
   for (const SpriteState& s : states) {
-    include(s.frame, s.anchor, s.offset, s.scale);
+    include(s.frame, s.anchor, s.position, s.scale);
     if (s.blend_weight > 0.0f && s.blend_from_frame >= 0) {
-      include(s.blend_from_frame, s.blend_from_anchor, s.blend_from_offset, s.blend_from_scale);
+      include(s.blend_from_frame, s.blend_from_anchor, s.blend_from_position, s.blend_from_scale);
     }
   }
   const int ox = int(std::floor(x0)) - options.margin, oy = int(std::floor(y0)) - options.margin;
@@ -140,11 +142,11 @@ std::vector<RgbaImage> RenderStates(SourceFrames& sources, const AssetContents& 
     std::fill(layer.begin(), layer.end(), 0.0f);
     const bool blend = s.blend_weight > 0.0f && s.blend_from_frame >= 0;
     const float w = blend ? std::clamp(s.blend_weight, 0.0f, 1.0f) : 0.0f;
-    AddPlaced(sources.Load(s.frame), contents.frames[std::size_t(s.frame)], s.anchor, s.offset,
+    AddPlaced(sources.Load(s.frame), contents.frames[std::size_t(s.frame)], s.anchor, s.position,
               s.scale, 1.0f - w, ox, oy, width, height, layer);
     if (blend) {
       AddPlaced(sources.Load(s.blend_from_frame), contents.frames[std::size_t(s.blend_from_frame)],
-                s.blend_from_anchor, s.blend_from_offset, s.blend_from_scale, w, ox, oy, width,
+                s.blend_from_anchor, s.blend_from_position, s.blend_from_scale, w, ox, oy, width,
                 height, layer);
     }
     RgbaImage out(width, height);

@@ -208,6 +208,15 @@ class Asset {
   float ContinuityWeight() const { return continuity_weight_; }
   /// Which point FrameRecord::anchor holds.
   AnchorMode Anchor() const { return anchor_mode_; }
+  /// Clip alignment, source pixels: R - O(clip), where O(clip) is the mean anchor over the
+  /// clip's frames and R the frame-count-weighted mean of all clips' O (the mean anchor over
+  /// every frame, computed at Open). Clips whose frames sit at different places in their canvases
+  /// (cute-girl's 157x171 Idle against 416x454 for the rest) are drawn with their anchors moved
+  /// by this, so at rest every clip's typical anchor lands on the same point R (for ground anchors
+  /// the feet of every clip on one ground line), each clip keeping its own drawn motion around it.
+  /// Zero for a one-clip asset, a clip out of range or a closed asset. O(frames of the clip), no
+  /// allocation.
+  glm::vec2 ClipShift(int clip) const;
 
   /// The first move: the next frame from `from` toward `to` as baked; `to` when they are equal,
   /// `from` itself when `to` cannot be reached, -1 when an index is out of range. Otherwise always
@@ -254,6 +263,7 @@ class Asset {
   const void* anchors_ = nullptr;  // ctex::schema::Vec2[N]
   float continuity_weight_ = 0.0f;
   AnchorMode anchor_mode_ = AnchorMode::kCentroid;
+  double anchor_mean_x_ = 0.0, anchor_mean_y_ = 0.0;  // R of ClipShift
   const std::uint16_t* target_rank_ = nullptr;
   const std::uint32_t* row_starts_ = nullptr;
   const std::uint8_t* rows_ = nullptr;

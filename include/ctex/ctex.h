@@ -93,6 +93,10 @@ typedef struct ctex_clip_info {
 /* CTEX_INVALID_ARGUMENT for an index out of range (the output is then untouched). */
 ctex_status ctex_asset_frame(const ctex_asset* asset, int32_t frame, ctex_frame_info* out);
 ctex_status ctex_asset_clip(const ctex_asset* asset, int32_t clip, ctex_clip_info* out);
+/* Clip `clip`'s alignment (Asset::ClipShift, source pixels): the mean anchor over all frames
+ * minus the clip's mean anchor; 0 for a one-clip asset. A resequenced frame lands at its anchor +
+ * this + its offset. CTEX_INVALID_ARGUMENT for a clip out of range or a null output. */
+ctex_status ctex_asset_clip_shift(const ctex_asset* asset, int32_t clip, float* x, float* y);
 /* The name of source file `index`, NUL-terminated, owned by the asset; null when out of range. */
 const char* ctex_asset_source_file(const ctex_asset* asset, int32_t index);
 
@@ -148,8 +152,9 @@ typedef struct ctex_sequence_frame {
 /* Entries ctex_resequence may need for a path of `path_length` frames. */
 size_t ctex_resequence_capacity(size_t path_length, const ctex_resequence_options* options);
 /* Post-processes `path` into `out`; `*count` frames. Draw frame k's source image scaled by
- * `scale` about its centroid c and moved by the offset: pixel x lands at c + offset +
- * scale * (x - c). CTEX_BUFFER_TOO_SMALL: `*count` is the size needed. `options` may be null
+ * `scale` about its anchor a (the centroid unless baked with another pivot) and moved by its
+ * clip's alignment and the offset: pixel x lands at a + ctex_asset_clip_shift + offset +
+ * scale * (x - a). CTEX_BUFFER_TOO_SMALL: `*count` is the size needed. `options` may be null
  * (defaults). */
 ctex_status ctex_resequence(const ctex_asset* asset, const int32_t* path, size_t path_length,
                             const ctex_resequence_options* options, ctex_sequence_frame* out,
@@ -216,17 +221,19 @@ typedef struct ctex_player_options {
 } ctex_player_options;
 
 /* What to draw, relative to the game object, in source pixels (y down): source pixel x of the
- * frame's image (source_file, subimage) lands at anchor + offset + scale * (x - anchor).
- * Crossfade hint: while blend_weight > 0 also draw blend_from_frame by the same formula with its
- * blend_from_* fields and mix the two: each pixel is (1 - blend_weight) x the frame +
- * blend_weight x the from-frame (premultiplied), or draw the frame, then the from-frame over it
- * with alpha blend_weight. blend_weight = 1 - t / mix_time, t the animation time since the
- * costly jump (include/ctex/player.h, SpriteState, has the whole rule). */
+ * frame's image (source_file, subimage) lands at position + scale * (x - anchor), where position
+ * = anchor + the clip's alignment (Asset::ClipShift: every clip's mean anchor at rest on one
+ * point) + offset. Crossfade hint: while blend_weight > 0 also draw blend_from_frame by the same
+ * formula with its blend_from_* fields (blend_from_position, blend_from_anchor) and mix the two:
+ * each pixel is (1 - blend_weight) x the frame + blend_weight x the from-frame (premultiplied), or
+ * draw the frame, then the from-frame over it with alpha blend_weight. blend_weight = 1 - t /
+ * mix_time, t the animation time since the costly jump (include/ctex/player.h, SpriteState, has the
+ * whole rule). */
 typedef struct ctex_sprite_state {
   int32_t frame; /* -1 before the first play */
   int32_t clip, source_file, subimage;
   float anchor_x, anchor_y;         /* the frame's anchor, source pixels of its image */
-  float offset_x, offset_y;         /* source pixels */
+  float offset_x, offset_y;         /* the correction decaying to 0, source pixels */
   float scale;                      /* about the anchor: the clip's draw scale x the correction */
   float root_delta_x, root_delta_y; /* EXTRACT: the object's motion this update */
   int32_t travelling;               /* 1 while following a planned path */
@@ -237,6 +244,9 @@ typedef struct ctex_sprite_state {
   float blend_from_offset_x, blend_from_offset_y;
   float blend_from_scale;
   float blend_weight; /* (0, 1] while a hint is on, else 0 */
+  /* Where the anchor lands relative to the object: anchor + clip alignment + offset. */
+  float position_x, position_y;
+  float blend_from_position_x, blend_from_position_y; /* the same for blend_from_frame */
 } ctex_sprite_state;
 
 void ctex_player_options_default(ctex_player_options* options);

@@ -24,11 +24,12 @@ enum class ArrivalMode : std::uint8_t {
 
 /// Where the anchor's drawn motion goes.
 enum class RootMotion : std::uint8_t {
-  kInPlace,  ///< into SpriteState::offset: the sprite moves, the game object does not
+  kInPlace,  ///< stays in the sprite (SpriteState::position follows the frames' aligned
+             ///< anchors): the sprite moves, the game object does not
   kExtract,  ///< out as SpriteState::root_delta per Update, for the game object: the drawn
-             ///< translation (anchor to anchor along a clip) and, at a jump, the velocity-matched
-             ///< step (the anchor's velocity). The sprite's anchor stays where it was at the
-             ///< switch, relative to the object, so nothing needs to decay.
+             ///< translation (aligned anchor to aligned anchor, Asset::ClipShift) and, at a jump,
+             ///< the velocity-matched step (the anchor's velocity). SpriteState::position stays
+             ///< where it was at the switch, relative to the object, so nothing needs to decay.
 };
 
 enum class PlayerEventType : std::uint8_t {
@@ -63,8 +64,9 @@ struct PlayerOptions {
   RootMotion root_motion = RootMotion::kInPlace;
   float speed = 1.0f;  ///< multiplies each clip's fps; finite, >= 0 (0 pauses)
   /// Half-life of the velocity-matching correction, seconds of animation time (finite, >= 0).
-  /// At a jump a -> b the offset takes the paper's correction anchor(a) + v(a) - anchor(b) (v:
-  /// AnchorVelocity; JumpCorrection, without its vertical part for ground anchors), so the drawn
+  /// At a jump a -> b the offset takes the paper's correction (anchor(a) + S(a)) + v(a) -
+  /// (anchor(b) + S(b)) (S: Asset::ClipShift of the frame's clip; v: AnchorVelocity;
+  /// JumpCorrection, without its vertical part for ground anchors), so the drawn
   /// motion goes on, then decays back to the clip's own drawn position (offset 0) as a critically
   /// damped spring: with x the offset and u its rate, x(t) = (x0 + (u0 + L x0) t) e^(-L t), L
   /// = 1.6783 / half_life, which halves a fresh correction (u0 = 0) in one half-life and starts it
@@ -102,17 +104,22 @@ struct PlayerOptions {
 
 /// What to draw after an Update, relative to the game object, in source pixels (y down):
 ///
-///     source pixel x of the frame's image lands at  anchor + offset + scale * (x - anchor)
+///     source pixel x of the frame's image lands at  position + scale * (x - anchor)
 ///
 /// with the frame's source image (source_file, subimage). `anchor` is the frame's
-/// FrameRecord::anchor, the point held in place (Asset::Anchor() says which point). With no jump
-/// behind it the sprite is drawn where its clip draws it (offset 0, scale = the clip's
-/// draw_scale); after a jump the offset carries the velocity-matched correction and decays back
-/// to 0 (PlayerOptions::offset_half_life), and the scale carries the correction c
-/// (scale = draw_scale * c, c within 2 % per Update of the last one, back to 1 at rest).
+/// FrameRecord::anchor, the point held in place (Asset::Anchor() says which), and `position` =
+/// anchor + Asset::ClipShift(clip) + offset is where that point lands relative to the object.
+/// The clip shift aligns the clips: at rest every clip's mean anchor lands on the same point R
+/// (for ground anchors one ground line for every clip), each clip keeping its own drawn motion
+/// around it, whatever place its frames have in their canvases. With no jump behind it the sprite
+/// is drawn where its aligned clip draws it (offset 0, scale = the clip's draw_scale); after a
+/// jump the offset carries the velocity-matched correction and decays back to 0
+/// (PlayerOptions::offset_half_life), and the scale carries the correction c (scale =
+/// draw_scale * c, c within 2 % per Update of the last one, back to 1 at rest).
 ///
 /// Crossfade hint: while blend_weight > 0, also draw blend_from_frame by the same formula with
-/// its own blend_from_* fields, and mix the two as a cross-dissolve: each pixel is
+/// its own blend_from_* fields (blend_from_position + blend_from_scale * (x -
+/// blend_from_anchor)), and mix the two as a cross-dissolve: each pixel is
 /// (1 - blend_weight) x the frame + blend_weight x the from-frame (premultiplied colours; an
 /// engine with alpha only may instead draw the frame, then the from-frame over it with alpha
 /// blend_weight). The hint starts at a jump whose cost is not good (quality kInspect or kAbrupt,
@@ -127,7 +134,12 @@ struct SpriteState {
   int source_file = -1;
   int subimage = 0;
   glm::vec2 anchor{0.0f};  ///< the frame's FrameRecord::anchor, source pixels of its image
+  /// kInPlace: the transient velocity-matching correction, decaying to 0
+  /// (PlayerOptions::offset_half_life). kExtract: what keeps `position` pinned to the object
+  /// (minus the drawn motion handed out as root_delta since the switch).
   glm::vec2 offset{0.0f};
+  /// Where the anchor lands relative to the object: anchor + Asset::ClipShift(clip) + offset.
+  glm::vec2 position{0.0f};
   float scale = 1.0f;  ///< > 0, about the anchor: the clip's draw_scale times the correction
   /// kExtract: the object's motion during this Update (sum over the frames advanced), source
   /// pixels; zero in kInPlace.
@@ -142,6 +154,8 @@ struct SpriteState {
   int blend_from_subimage = 0;
   glm::vec2 blend_from_anchor{0.0f};
   glm::vec2 blend_from_offset{0.0f};
+  /// blend_from_anchor + ClipShift(the from-frame's clip) + blend_from_offset.
+  glm::vec2 blend_from_position{0.0f};
   float blend_from_scale = 1.0f;
   float blend_weight = 0.0f;  ///< in (0, 1] while a hint is on, else 0
 };
@@ -247,6 +261,7 @@ class Player {
   void RefreshState();
   void Evolve(double seconds);
   float CorrectionOf(const SequenceFrame& s) const;
+  glm::vec2 ShiftOf(int clip) const;
   void StepScale();
 
   Asset asset_;
@@ -260,6 +275,7 @@ class Player {
   std::unique_ptr<Target[]> targets_;
   std::unique_ptr<Target[]> targets_scratch_;
   std::unique_ptr<PlayerEvent[]> events_;
+  std::unique_ptr<glm::vec2[]> clip_shift_;  // Asset::ClipShift per clip
   int path_capacity_ = 0;
   int plan_capacity_ = 0;
   int plan_count_ = 0;

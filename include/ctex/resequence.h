@@ -18,12 +18,19 @@ namespace ctex {
 glm::vec2 AnchorVelocity(const Asset& asset, int frame);
 
 /// Velocity matching's correction for a jump a -> b, source pixels: where b's anchor must be
-/// drawn relative to its own place so that it continues a's motion,
-/// Frame(a).anchor + AnchorVelocity(a) - Frame(b).anchor. With ground anchors
-/// (AnchorMode::kGround) its vertical part is 0: the feet stay on the row b is drawn on, since a
-/// vertical correction carried into b's own motion would put them above or below every row the
-/// source draws. 0 for a frame out of range.
+/// drawn relative to its own aligned place so that it continues a's motion. Anchors are taken
+/// with their clip's alignment (Asset::ClipShift, so clips drawn at different places in their
+/// canvases meet where they are drawn, not where their canvases put them):
+/// (Frame(a).anchor + ClipShift(clip of a)) + AnchorVelocity(a) - (Frame(b).anchor +
+/// ClipShift(clip of b)). With ground anchors (AnchorMode::kGround) its vertical part is 0: the
+/// feet stay on the row b's clip is drawn on around the common ground line, since a vertical
+/// correction carried into b's own motion would put them above or below every row the source
+/// draws. 0 for a frame out of range. O(frames of the two clips) (ClipShift); the overload below
+/// takes the shifts instead.
 glm::vec2 JumpCorrection(const Asset& asset, int a, int b);
+/// JumpCorrection with the clips' shifts given (`shift_a` = ClipShift of a's clip, `shift_b` of
+/// b's): the same value when they are those, O(1).
+glm::vec2 JumpCorrection(const Asset& asset, int a, int b, glm::vec2 shift_a, glm::vec2 shift_b);
 
 /// The post-processing of paper 3.5.1, each step switchable. Placement is by each frame's anchor
 /// (FrameRecord::anchor, the point held in place: the centroid in the paper, the ground point for
@@ -38,8 +45,8 @@ struct ResequenceOptions {
   /// unregistered images; where the sequence jumps (a frame that is not Asset::NextFrame of its
   /// predecessor: a looping clip's wrap from its last frame to its first is the drawn motion
   /// going on, not a jump) the new subsequence's first frame is placed with its anchor at the
-  /// previous frame's anchor advanced by that frame's AnchorVelocity (JumpCorrection; ground
-  /// anchors keep their drawn row), and the rest of the
+  /// previous frame's anchor advanced by that frame's AnchorVelocity (JumpCorrection, anchors
+  /// aligned by Asset::ClipShift; ground anchors keep their clip's drawn row), and the rest of the
   /// subsequence keeps its own relative motion from there. The correction accumulates over the
   /// sequence, as in the paper; the Player turns it into a transient that decays
   /// (PlayerOptions::offset_half_life). Off: every frame gets `start_offset`.
@@ -61,8 +68,8 @@ struct ResequenceOptions {
 };
 
 /// One output frame. Draw it as the frame's source image scaled by `scale` about the frame's
-/// anchor a (FrameRecord::anchor) and then moved by `offset`: source pixel x lands at
-/// a + offset + scale * (x - a).
+/// anchor a (FrameRecord::anchor) and then moved by its clip's alignment and `offset`: source
+/// pixel x lands at a + ClipShift(clip) + offset + scale * (x - a) (Asset::ClipShift).
 struct SequenceFrame {
   int frame = 0;        ///< frame index in the asset
   int path_index = 0;   ///< index in the input path; for an inserted frame, that of the path frame
@@ -86,7 +93,8 @@ struct SequenceFrame {
 int ResequenceCapacity(int path_length, const ResequenceOptions& options);
 
 /// Post-processes `path` (frames of the asset, e.g. from FindPath) into `out` and writes the
-/// number of output frames into `*count`. O(output length), allocates nothing.
+/// number of output frames into `*count`. O(output length + the frames of the clips a jump
+/// between clips enters, for their ClipShift), allocates nothing.
 /// Errors: kNotReady (asset closed); kInvalidArgument (empty path, a frame out of range, null
 /// `count`, an option out of range); kBufferTooSmall (`*count` holds the required length, `out`
 /// is unspecified). On other errors `*count` is 0.

@@ -172,17 +172,17 @@ void Viewer::DrawStage(Box box) {
       }
       view_scale_ = 0.5f * std::min(avail.x / largest_w, avail.y / largest_h);
       const glm::vec2 view{avail.x / view_scale_, avail.y / view_scale_};
-      camera_ = f.anchor + s.offset - view * 0.5f;
+      camera_ = s.position - view * 0.5f;
       camera_set_ = true;
     }
     auto to_screen = [&](glm::vec2 p) {
       return ImVec2(origin.x + (p.x - object_.x - camera_.x) * view_scale_,
                     origin.y + (p.y - object_.y - camera_.y) * view_scale_);
     };
-    // Source pixel x lands at anchor + offset + scale * (x - anchor), relative to the game
-    // object (player.h).
+    // Source pixel x lands at position + scale * (x - anchor), relative to the game object
+    // (player.h; position carries the clip's alignment and the decaying offset).
     const glm::vec2 anchor = f.anchor;
-    auto place = [&](glm::vec2 x) { return object_ + anchor + s.offset + s.scale * (x - anchor); };
+    auto place = [&](glm::vec2 x) { return object_ + s.position + s.scale * (x - anchor); };
     const glm::vec2 p0 = place(glm::vec2(0.0f));
     const glm::vec2 p1 = place(glm::vec2(float(f.source_width), float(f.source_height)));
     draw->PushClipRect(origin, {origin.x + avail.x, origin.y + avail.y}, true);
@@ -192,8 +192,7 @@ void Viewer::DrawStage(Box box) {
     if (s.blend_weight > 0.0f && s.blend_from_frame >= 0) {
       const bake::FrameInfo& from = a.frames[std::size_t(s.blend_from_frame)];
       auto place_from = [&](glm::vec2 x) {
-        return object_ + s.blend_from_anchor + s.blend_from_offset +
-               s.blend_from_scale * (x - s.blend_from_anchor);
+        return object_ + s.blend_from_position + s.blend_from_scale * (x - s.blend_from_anchor);
       };
       const glm::vec2 q1 =
           place_from(glm::vec2(float(from.source_width), float(from.source_height)));

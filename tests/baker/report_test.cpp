@@ -314,8 +314,8 @@ TEST_F(ReportTest, RenderPathGifShowsTheSpriteWhereThePlayerPutsIt) {
       ++blended;
       continue;
     }
-    // The centroid lands where the player's formula puts it: anchor + offset + scale (c - anchor).
-    const glm::vec2 want = s.anchor + s.offset + s.scale * (f.centroid - s.anchor);
+    // The centroid lands where the player's formula puts it: position + scale (c - anchor).
+    const glm::vec2 want = s.position + s.scale * (f.centroid - s.anchor);
     EXPECT_NEAR(sx / count, want.x - ox, 2.0)
         << "frame " << k << " (asset frame " << s.frame << ")";
     EXPECT_NEAR(sy / count, want.y - oy, 2.0)
@@ -324,7 +324,8 @@ TEST_F(ReportTest, RenderPathGifShowsTheSpriteWhereThePlayerPutsIt) {
   }
   EXPECT_TRUE(some_offset) << "a path across clips should move frames by velocity matching";
   EXPECT_GT(checked, int(sequence.size()) / 2);
-  // After arrival the offset has decayed: the last state is drawn where its clip draws it.
+  // After arrival the offset has decayed: the last state is drawn where its (aligned) clip
+  // draws it.
   EXPECT_LT(std::hypot(sequence.back().offset.x, sequence.back().offset.y), 1.0f);
   RecordProperty("crossfaded_frames", blended);
 

@@ -209,14 +209,47 @@ static void TestPlayer(ctex_asset* asset) {
   {
     ctex_frame_info f12;
     CHECK(ctex_asset_frame(asset, 12, &f12) == CTEX_OK);
+    /* Clip alignment: the shifts weighted by the clips' frame counts cancel (R is the mean). */
+    float shift0_x = 0.0f, shift0_y = 0.0f, shift1_x = 0.0f, shift1_y = 0.0f;
+    CHECK(ctex_asset_clip_shift(asset, 0, &shift0_x, &shift0_y) == CTEX_OK);
+    CHECK(ctex_asset_clip_shift(asset, 1, &shift1_x, &shift1_y) == CTEX_OK);
+    CHECK(ctex_asset_clip_shift(asset, ctex_asset_clip_count(asset), &shift0_x, NULL) ==
+          CTEX_INVALID_ARGUMENT);
+    {
+      double sum_x = 0.0, sum_y = 0.0, spread = 0.0;
+      for (int32_t c = 0; c < ctex_asset_clip_count(asset); ++c) {
+        ctex_clip_info info;
+        float x = 0.0f, y = 0.0f;
+        CHECK(ctex_asset_clip(asset, c, &info) == CTEX_OK);
+        CHECK(ctex_asset_clip_shift(asset, c, &x, &y) == CTEX_OK);
+        sum_x += (double)info.frame_count * x;
+        sum_y += (double)info.frame_count * y;
+        spread += fabs(x) + fabs(y);
+      }
+      CHECK(fabs(sum_x) < 1e-3 && fabs(sum_y) < 1e-3);
+      CHECK(spread > 0.0); /* random clips: not already aligned */
+    }
     int hinted = 0;
     float last_weight = 2.0f;
     for (int tick = 0; tick < 60; ++tick) {
       CHECK(ctex_player_update(player, 1.0f / 60.0f, &state) == CTEX_OK);
       CHECK(state.scale > 0.0f);
+      /* position = anchor + the clip's alignment + offset (11: clip 0's last, 12: clip 1's
+       * first frame). */
+      CHECK(state.clip == 0 || state.clip == 1);
+      {
+        const float sx = state.clip == 0 ? shift0_x : shift1_x;
+        const float sy = state.clip == 0 ? shift0_y : shift1_y;
+        CHECK(fabsf(state.position_x - (state.anchor_x + sx + state.offset_x)) < 1e-3f);
+        CHECK(fabsf(state.position_y - (state.anchor_y + sy + state.offset_y)) < 1e-3f);
+      }
       if (state.blend_weight > 0.0f) {
         ++hinted;
         CHECK(state.frame == 12 && state.blend_from_frame == 11);
+        CHECK(fabsf(state.blend_from_position_x -
+                    (state.blend_from_anchor_x + shift0_x + state.blend_from_offset_x)) < 1e-3f);
+        CHECK(fabsf(state.blend_from_position_y -
+                    (state.blend_from_anchor_y + shift0_y + state.blend_from_offset_y)) < 1e-3f);
         CHECK(state.blend_weight <= 1.0f && state.blend_weight < last_weight);
         CHECK(state.blend_from_scale > 0.0f);
         last_weight = state.blend_weight;

@@ -44,6 +44,21 @@ bake::AssetContents TwoClips(float join_cost = 0.5f) {
   return c;
 }
 
+// The mean anchor of clip `clip` (O), and of every frame (R), computed here from the frames.
+glm::vec2 ClipOrigin(const Asset& asset, int clip) {
+  const ClipRecord c = asset.Clip(clip);
+  glm::dvec2 sum(0.0);
+  for (int f = c.first_frame; f < c.first_frame + c.frame_count; ++f) {
+    sum += glm::dvec2(asset.Frame(f).anchor);
+  }
+  return glm::vec2(sum / double(c.frame_count));
+}
+glm::vec2 Reference(const Asset& asset) {
+  glm::dvec2 sum(0.0);
+  for (int f = 0; f < asset.FrameCount(); ++f) sum += glm::dvec2(asset.Frame(f).anchor);
+  return glm::vec2(sum / double(asset.FrameCount()));
+}
+
 class Placement : public ::testing::Test {
  protected:
   void Load(const bake::AssetContents& contents) {
@@ -54,6 +69,33 @@ class Placement : public ::testing::Test {
   Asset asset_;
 };
 
+TEST_F(Placement, ClipShiftPutsEveryClipsMeanAnchorOnOnePoint) {
+  Load(TwoClips());
+  // O(0) = (105, 100), O(1) = (180, 72.5), R = their mean (6 frames each) = (142.5, 86.25).
+  const glm::vec2 r = Reference(asset_);
+  EXPECT_NEAR(r.x, 142.5f, 1e-4f);
+  EXPECT_NEAR(r.y, 86.25f, 1e-4f);
+  for (int c = 0; c < 2; ++c) {
+    const glm::vec2 want = r - ClipOrigin(asset_, c);
+    EXPECT_NEAR(asset_.ClipShift(c).x, want.x, 1e-4f) << c;
+    EXPECT_NEAR(asset_.ClipShift(c).y, want.y, 1e-4f) << c;
+  }
+  EXPECT_NE(asset_.ClipShift(0), glm::vec2(0.0f));
+  EXPECT_EQ(asset_.ClipShift(-1), glm::vec2(0.0f));
+  EXPECT_EQ(asset_.ClipShift(2), glm::vec2(0.0f));
+  // Unequal clips: R weights each clip's origin by its frames.
+  bake::AssetContents c = test::MakeContents({2, 6}, {{0, 1, 1.0f, 0.5f}, {1, 2, 1.0f, 0.5f}});
+  for (auto& f : c.frames) f.anchor = f.clip == 0 ? glm::vec2(0, 0) : glm::vec2(8, 16);
+  Load(c);
+  EXPECT_NEAR(asset_.ClipShift(0).x, 6.0f, 1e-4f);  // R = (6, 12)
+  EXPECT_NEAR(asset_.ClipShift(0).y, 12.0f, 1e-4f);
+  EXPECT_NEAR(asset_.ClipShift(1).x, -2.0f, 1e-4f);
+  EXPECT_NEAR(asset_.ClipShift(1).y, -4.0f, 1e-4f);
+  // One clip: nothing to align.
+  Load(test::MakeContents({6}, {{0, 1, 1.0f, 0.5f}}));
+  EXPECT_EQ(asset_.ClipShift(0), glm::vec2(0.0f));
+}
+
 TEST_F(Placement, TheJumpContinuesTheMotionThenTheOffsetDecays) {
   Load(TwoClips());
   PlayerOptions o;
@@ -61,15 +103,21 @@ TEST_F(Placement, TheJumpContinuesTheMotionThenTheOffsetDecays) {
   Player p;
   ASSERT_TRUE(p.Init(asset_, o).IsOk());
   ASSERT_TRUE(p.Play(5).IsOk());
+  EXPECT_EQ(p.State().position, glm::vec2(110, 100) + asset_.ClipShift(0));  // at rest: aligned
   ASSERT_TRUE(p.GoTo(6).IsOk());
-  // The step lands at the end of the tick: the offset is the paper's correction, frame 5's
-  // anchor (110, 100) plus its velocity (2, 0) minus frame 6's anchor (180, 70).
+  // The step lands at the end of the tick: the offset is the paper's correction on the aligned
+  // anchors, frame 5's (110, 100) + S(0) plus its velocity (2, 0) minus frame 6's (180, 70) +
+  // S(1), so the anchor lands where 5's was going.
   SpriteState s;
   ASSERT_TRUE(p.Update(1.0001f / 24.0f, &s).IsOk());
   ASSERT_EQ(s.frame, 6);
   EXPECT_EQ(s.anchor, glm::vec2(180, 70));
-  EXPECT_NEAR(s.offset.x, 112.0f - 180.0f, 1e-3f);
-  EXPECT_NEAR(s.offset.y, 30.0f, 1e-3f);
+  const glm::vec2 want =
+      glm::vec2(112, 100) + asset_.ClipShift(0) - (glm::vec2(180, 70) + asset_.ClipShift(1));
+  EXPECT_NEAR(s.offset.x, want.x, 1e-3f);
+  EXPECT_NEAR(s.offset.y, want.y, 1e-3f);
+  EXPECT_NEAR(s.position.x, 112.0f + asset_.ClipShift(0).x, 1e-3f);
+  EXPECT_NEAR(s.position.y, 100.0f + asset_.ClipShift(0).y, 1e-3f);
   // One half-life later it is half of that, and it shrinks monotonically (critically damped from
   // rest: no overshoot).
   const glm::vec2 kicked = s.offset;
@@ -83,6 +131,8 @@ TEST_F(Placement, TheJumpContinuesTheMotionThenTheOffsetDecays) {
   EXPECT_NEAR(s.offset.y, kicked.y * 0.5f, 1e-2f);
   for (int i = 0; i < 24; ++i) ASSERT_TRUE(p.Update(1.0f / 60.0f, &s).IsOk());
   EXPECT_LT(Length(s.offset), 0.01f * Length(kicked));  // 0.5 s after the jump
+  // ...and the sprite is back where its aligned clip draws it.
+  EXPECT_LT(Length(s.position - (s.anchor + asset_.ClipShift(s.clip))), 0.01f * Length(kicked));
   // The tick length does not matter: the decay is exact in time.
   Player q;
   ASSERT_TRUE(q.Init(asset_, o).IsOk());
@@ -112,6 +162,11 @@ TEST_F(Placement, HalfLifeZeroIsThePaper) {
     EXPECT_NEAR(s.offset.x, plan[k].offset.x, 1e-4f) << k;
     EXPECT_NEAR(s.offset.y, plan[k].offset.y, 1e-4f) << k;
     EXPECT_FLOAT_EQ(s.scale, plan[k].scale) << k;
+    // Drawn as SequenceFrame says: anchor + ClipShift + offset.
+    const glm::vec2 at = asset_.Frame(plan[k].frame).anchor +
+                         asset_.ClipShift(asset_.Frame(plan[k].frame).clip) + plan[k].offset;
+    EXPECT_NEAR(s.position.x, at.x, 1e-4f) << k;
+    EXPECT_NEAR(s.position.y, at.y, 1e-4f) << k;
   }
   ASSERT_TRUE(p.Update(10.0f, &s).IsOk());
   EXPECT_NEAR(s.offset.x, plan.back().offset.x, 1e-4f);
@@ -181,9 +236,10 @@ TEST_F(Placement, ExtractHandsTheDrawnMotionToTheObject) {
   for (int i = 0; i < 60; ++i) {
     ASSERT_TRUE(p.Update(1.0f / 24.0f * 1.001f, &s).IsOk());
     object += s.root_delta;
-    // The anchor stays pinned to the object where it was at Play.
-    EXPECT_NEAR(s.anchor.x + s.offset.x, 104.0f, 1e-3f);
-    EXPECT_NEAR(s.anchor.y + s.offset.y, 100.0f, 1e-3f);
+    // The anchor stays pinned to the object where it was (aligned) at Play.
+    EXPECT_NEAR(s.position.x, 104.0f + asset_.ClipShift(0).x, 1e-3f);
+    EXPECT_NEAR(s.position.y, 100.0f + asset_.ClipShift(0).y, 1e-3f);
+    EXPECT_NEAR(s.position.x, s.anchor.x + asset_.ClipShift(s.clip).x + s.offset.x, 1e-3f);
     stage.push_back(object);
   }
   // The object moved as the clips draw: right 2 px a frame through clip 0, the jump continuing
@@ -280,6 +336,7 @@ TEST_F(Placement, CrossfadeHintsForCostlySteps) {
   // it overlaps the new frame, whose anchor continues 5's motion.
   const SpriteState& at = states[std::size_t(first)];
   EXPECT_EQ(at.blend_from_offset, glm::vec2(0.0f));
+  EXPECT_EQ(at.blend_from_position, asset_.Frame(5).anchor + asset_.ClipShift(0));
   EXPECT_FLOAT_EQ(at.blend_from_scale, at.scale);
   // None for good steps, none when off.
   Load(TwoClips(0.5f));
@@ -405,12 +462,15 @@ Drift DriveRandomGoTos(const Asset& asset, ArrivalMode arrival, int actions, std
   const int n = asset.FrameCount();
   EXPECT_TRUE(p.Play(int(rng() % std::uint32_t(n))).IsOk());
   const bool ground = asset.Anchor() == AnchorMode::kGround;
-  float ground_lo = 1e30f, ground_hi = -1e30f;  // the visited clips' own ground rows
+  // The visited clips' own ground rows about the common line R.y: R.y + (anchor.y - O.y).
+  const float reference_y = Reference(asset).y;
+  float ground_lo = 1e30f, ground_hi = -1e30f;
   auto visit = [&](int clip) {
     const ClipRecord c = asset.Clip(clip);
+    const float origin_y = ClipOrigin(asset, clip).y;
     for (int f = c.first_frame; f < c.first_frame + c.frame_count; ++f) {
-      ground_lo = std::min(ground_lo, asset.Frame(f).anchor.y);
-      ground_hi = std::max(ground_hi, asset.Frame(f).anchor.y);
+      ground_lo = std::min(ground_lo, reference_y + asset.Frame(f).anchor.y - origin_y);
+      ground_hi = std::max(ground_hi, reference_y + asset.Frame(f).anchor.y - origin_y);
     }
   };
   visit(p.State().clip);
@@ -425,7 +485,7 @@ Drift DriveRandomGoTos(const Asset& asset, ArrivalMode arrival, int actions, std
     correction = c;
     visit(s.clip);
     if (ground && s.travelling) {
-      const float row = s.anchor.y + s.offset.y;
+      const float row = s.position.y;
       d.max_ground_px = std::max({d.max_ground_px, ground_lo - row, row - ground_hi});
     }
     return s;
@@ -550,6 +610,75 @@ TEST_P(RealSetPlacement, RandomGoTosStayOnStage) {
   const Drift loop = DriveRandomGoTos(asset, ArrivalMode::kLoopClip, 2000, 29, union_box);
   EXPECT_LE(loop.max_boxes, bound);
   EXPECT_LE(loop.max_scale_step, 0.02f + 1e-4f);
+}
+
+// cute-girl's Idle canvases are 157x171 against 416x454 for the other clips, so the character
+// sits at another place in them: without clip alignment it popped ~270 px down leaving Idle
+// (feet on the new canvas's row) and slid ~120 px sideways as the x offset decayed.
+TEST(CuteGirlPlacement, IdleRunWalkKeepsOneGroundLine) {
+  std::string skip;
+  const std::string path = BakeOnce({"cute-girl", "sprites/cute-girl/frames", ""}, &skip);
+  if (!skip.empty()) GTEST_SKIP() << skip;
+  ASSERT_FALSE(path.empty());
+  AssetFile file;
+  const Status opened = file.Open(path.c_str());
+  ASSERT_TRUE(opened.IsOk()) << opened.Message();
+  const Asset& asset = file.Get();
+  ASSERT_EQ(asset.Anchor(), AnchorMode::kGround);
+  auto clip_named = [&](const char* name) {
+    for (int c = 0; c < asset.ClipCount(); ++c) {
+      if (asset.Clip(c).name == name) return c;
+    }
+    return -1;
+  };
+  const int clips[3] = {clip_named("Idle"), clip_named("Run"), clip_named("Walk")};
+  const int at[3] = {3, 10, 5};
+  for (int c : clips) ASSERT_GE(c, 0);
+  // R, the clips' own rows about R.y (R.y + anchor.y - O.y), the character's box width.
+  const glm::vec2 r = Reference(asset);
+  float lo = 1e30f, hi = -1e30f, box_w = 0.0f;
+  for (int c : clips) {
+    const ClipRecord clip = asset.Clip(c);
+    const float origin_y = ClipOrigin(asset, c).y;
+    for (int f = clip.first_frame; f < clip.first_frame + clip.frame_count; ++f) {
+      const FrameRecord fr = asset.Frame(f);
+      lo = std::min(lo, r.y + fr.anchor.y - origin_y);
+      hi = std::max(hi, r.y + fr.anchor.y - origin_y);
+      box_w = std::max(box_w, float(fr.bounds.x1 - fr.bounds.x0) * clip.draw_scale);
+    }
+  }
+  Player p;
+  ASSERT_TRUE(p.Init(asset, {}).IsOk());
+  ASSERT_TRUE(p.Play(asset.Clip(clips[0]).first_frame + at[0]).IsOk());
+  ASSERT_TRUE(p.Queue(asset.Clip(clips[1]).first_frame + at[1]).IsOk());
+  ASSERT_TRUE(p.Queue(asset.Clip(clips[2]).first_frame + at[2]).IsOk());
+  SpriteState s;
+  float worst_row = 0.0f, worst_rest_x = 0.0f;
+  bool left_idle = false;
+  auto check = [&](bool at_rest) {
+    worst_row = std::max({worst_row, lo - s.position.y, s.position.y - hi});
+    if (at_rest) worst_rest_x = std::max(worst_rest_x, std::fabs(s.position.x - r.x));
+    left_idle = left_idle || s.clip != clips[0];
+  };
+  ASSERT_TRUE(p.Update(0.0f, &s).IsOk());
+  check(true);
+  for (int t = 0; t < 600 && s.travelling; ++t) {
+    ASSERT_TRUE(p.Update(kTick, &s).IsOk());
+    check(false);
+  }
+  ASSERT_FALSE(s.travelling);
+  EXPECT_EQ(s.clip, clips[2]);
+  for (int t = 0; t < 30; ++t) {  // half a second at rest
+    ASSERT_TRUE(p.Update(kTick, &s).IsOk());
+    check(t >= 29);
+  }
+  EXPECT_TRUE(left_idle);
+  std::printf(
+      "cute-girl Idle -> Run -> Walk: ground row %.2f px beyond the clips' own rows "
+      "about R.y %.1f; at rest x %.1f px from R.x (box width %.0f)\n",
+      worst_row, r.y, worst_rest_x, box_w);
+  EXPECT_LE(worst_row, 2.0f);
+  EXPECT_LE(worst_rest_x, box_w);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sets, RealSetPlacement, ::testing::ValuesIn(RealSets()),

@@ -451,7 +451,7 @@ TEST_F(PlayerTest, RootMotionInPlaceAndExtractAgreeOnScreen) {
   ASSERT_TRUE(b.Init(asset_, extract).IsOk());
   ASSERT_TRUE(a.Play(3).IsOk());
   ASSERT_TRUE(b.Play(3).IsOk());
-  const glm::vec2 anchor = asset_.Frame(3).anchor;
+  const glm::vec2 anchor = asset_.Frame(3).anchor + asset_.ClipShift(asset_.Frame(3).clip);
   glm::vec2 object(0.0f);
   std::mt19937 rng(4);
   bool moved = false;
@@ -470,10 +470,12 @@ TEST_F(PlayerTest, RootMotionInPlaceAndExtractAgreeOnScreen) {
     // Same place on screen: object + sprite offset.
     EXPECT_NEAR(object.x + sb.offset.x, sa.offset.x, 1e-3f);
     EXPECT_NEAR(object.y + sb.offset.y, sa.offset.y, 1e-3f);
-    // Extracted: the anchor stays pinned where it started, relative to the object.
+    // Extracted: the (aligned) anchor stays pinned where it started, relative to the object.
     EXPECT_EQ(sb.anchor, asset_.Frame(sb.frame).anchor);
-    EXPECT_NEAR(sb.offset.x + sb.anchor.x, anchor.x, 1e-3f);
-    EXPECT_NEAR(sb.offset.y + sb.anchor.y, anchor.y, 1e-3f);
+    EXPECT_NEAR(sb.position.x, anchor.x, 1e-3f);
+    EXPECT_NEAR(sb.position.y, anchor.y, 1e-3f);
+    EXPECT_NEAR(object.x + sb.position.x, sa.position.x, 1e-3f);
+    EXPECT_NEAR(object.y + sb.position.y, sa.position.y, 1e-3f);
     EXPECT_EQ(sa.scale, sb.scale);
     moved = moved || sb.root_delta != glm::vec2(0.0f);
   }

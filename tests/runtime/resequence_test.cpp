@@ -79,6 +79,12 @@ TEST(Resequence, FillStaysInsideAClip) {
   EXPECT_FALSE(seq[3].starts_subsequence);
 }
 
+// Where a resequenced frame's anchor lands on stage (SequenceFrame): anchor + ClipShift + offset.
+glm::vec2 Stage(const Asset& asset, const SequenceFrame& f) {
+  const FrameRecord r = asset.Frame(f.frame);
+  return r.anchor + asset.ClipShift(r.clip) + f.offset;
+}
+
 // Hand-made measures: three clips whose centroids and volumes are easy to follow.
 class Measured : public ::testing::Test {
  protected:
@@ -111,16 +117,23 @@ TEST_F(Measured, CentroidVelocityMatching) {
   const auto seq = Reseq(asset_, {0, 1, 2, 3, 4, 5});
   ASSERT_EQ(seq.size(), 6u);
   // Subsequence [0 1 2] keeps its own motion (offset 0). Frame 3 starts a new one: placed at
-  // frame 2's position (120, 50) advanced by frame 2's velocity (10, 0) = (130, 50); its centroid
-  // is (300, 80), so its offset is (-170, -30), kept by 4 and 5 (which move down 4 px a frame).
+  // frame 2's position (120, 50) advanced by frame 2's velocity (10, 0) = (130, 50), in the
+  // aligned stage (anchors moved by their clip's ClipShift: clip 0's mean anchor (110, 50) and
+  // clip 1's (300, 84) both land on their mean (205, 67)); 4 and 5 keep that offset and move
+  // down 4 px a frame.
+  const glm::vec2 s0 = asset_.ClipShift(0), s1 = asset_.ClipShift(1);
+  EXPECT_EQ(s0, glm::vec2(95, 17));
+  EXPECT_EQ(s1, glm::vec2(-95, -17));
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(seq[std::size_t(k)].offset, glm::vec2(0, 0)) << k;
   }
   for (int k = 3; k < 6; ++k) {
-    EXPECT_EQ(seq[std::size_t(k)].offset, glm::vec2(-170, -30)) << k;
+    EXPECT_EQ(seq[std::size_t(k)].offset, glm::vec2(130, 50) + s0 - (glm::vec2(300, 80) + s1)) << k;
   }
-  // On stage: x = 100 110 120 | 130 130 130, y = 50 50 50 | 50 54 58.
-  EXPECT_EQ(seq[5].offset + glm::vec2(300, 88), glm::vec2(130, 58));
+  // On stage, relative to clip 0's alignment: x = 100 110 120 | 130 130 130, y = 50 50 50 |
+  // 50 54 58.
+  const glm::vec2 stage[] = {{100, 50}, {110, 50}, {120, 50}, {130, 50}, {130, 54}, {130, 58}};
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_EQ(Stage(asset_, seq[k]) - s0, stage[k]) << k;
 }
 
 TEST_F(Measured, VelocityMatchingAcrossSeveralJumps) {
@@ -131,8 +144,7 @@ TEST_F(Measured, VelocityMatchingAcrossSeveralJumps) {
   // = (120, 54); 2 at (120, 58).
   const glm::vec2 stage[] = {{110, 50}, {120, 50}, {120, 54}, {120, 58}};
   for (std::size_t k = 0; k < 4; ++k) {
-    const glm::vec2 c = asset_.Frame(seq[k].frame).centroid;
-    EXPECT_EQ(seq[k].offset + c, stage[k]) << k;
+    EXPECT_EQ(Stage(asset_, seq[k]) - asset_.ClipShift(0), stage[k]) << k;
     EXPECT_TRUE(seq[k].starts_subsequence) << k;
   }
 }
@@ -156,9 +168,14 @@ TEST_F(Measured, PlacementIsByTheAnchorNotTheCentroid) {
   Asset asset;
   ASSERT_TRUE(asset.Open(bytes.span()).IsOk());
   const auto seq = Reseq(asset, {0, 1, 2, 3, 4, 5});
-  // Frame 3's anchor (300, 110) lands at frame 2's anchor (120, 70) plus its velocity (10, 0).
-  EXPECT_EQ(seq[3].offset, glm::vec2(130 - 300, 70 - 110));
+  // Frame 3's anchor (300, 110) lands at frame 2's anchor (120, 70) plus its velocity (10, 0),
+  // anchors aligned by ClipShift (clip 0's mean anchor (110, 70), clip 1's (302, 114)).
+  EXPECT_EQ(asset.ClipShift(0), glm::vec2(96, 22));
+  EXPECT_EQ(Stage(asset, seq[3]), Stage(asset, seq[2]) + glm::vec2(10, 0));
+  EXPECT_EQ(seq[3].offset,
+            glm::vec2(130, 70) + asset.ClipShift(0) - (glm::vec2(300, 110) + asset.ClipShift(1)));
   EXPECT_EQ(seq[5].offset, seq[3].offset);
+  EXPECT_EQ(JumpCorrection(asset, 2, 3), seq[3].offset);
 }
 
 TEST(Resequence, LoopWrapIsNotAJump) {
@@ -211,7 +228,8 @@ TEST_F(Measured, StartOffsetAndMatchingOff) {
   o.start_offset = {5, -7};
   auto seq = Reseq(asset_, {0, 1, 2, 3, 4}, o);
   EXPECT_EQ(seq[0].offset, glm::vec2(5, -7));
-  EXPECT_EQ(seq[3].offset, glm::vec2(5 - 170, -7 - 30));
+  // Frame 3 continues frame 2 (aligned): 2's place plus its velocity (10, 0).
+  EXPECT_EQ(Stage(asset_, seq[3]), Stage(asset_, seq[2]) + glm::vec2(10, 0));
   o.match_velocity = false;
   seq = Reseq(asset_, {0, 1, 2, 3, 4}, o);
   for (const auto& s : seq) EXPECT_EQ(s.offset, glm::vec2(5, -7));

@@ -33,7 +33,7 @@ std::vector<SpriteState> PlayPath(const ctex::Asset& asset, const std::vector<in
                                   int max_ticks = 4096);
 
 /// The animation drawn as a game draws it (player.h): for state k, source pixel x of its frame's
-/// image lands at anchor + offset + scale * (x - anchor), composited by coverage over the
+/// image lands at position + scale * (x - anchor), composited by coverage over the
 /// background; while states[k].blend_weight > 0 the crossfade's from-frame is drawn by its own
 /// blend_from_* fields and the two are cross-dissolved (premultiplied, weight blend_weight for
 /// the from-frame). One canvas holds every placed frame (`*origin` receives the canvas position
