@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: MIT
-// The runtime on a real asset: ctex-bake synth + bake of the built-in cartoon set (format 3, the
+// The runtime on a real asset: ctex-bake synth + bake of the built-in cartoon set (format 4, the
 // default path slack), opened by memory-mapping with full verification, every pair's path checked
 // against the asset's graph and against the shortest paths it may depart from only by the slack.
 #include <gtest/gtest.h>
+
+#include <queue>
+
+#include <limits>
 
 #include <cstdlib>
 #include <filesystem>
@@ -67,10 +71,41 @@ TEST_F(BakedAsset, WalksStayWithinTheSlack) {
   const bake::AssetContents c = bake::ReadAsset(path_);
   EXPECT_EQ(c.format_version, kFormatVersion);
   EXPECT_EQ(c.first_moves.step_slack, asset.StepSlack());
-  const std::vector<double> dist = test::ShortestDistances(c);
-  bake::AssetContents exact = c;
-  test::SetRawFirstMoves(exact, test::ExactFirstMoves(c));
+  // The tables minimise the directed step weights (Graph.path_cost): exact distances to every
+  // target and the exact next frame, by Dijkstra from each target over the reversed edges.
   const int n = asset.FrameCount();
+  std::vector<double> dist(std::size_t(n) * std::size_t(n));
+  std::vector<int> exact_next(std::size_t(n) * std::size_t(n));
+  for (int t = 0; t < n; ++t) {
+    std::vector<double> d(std::size_t(n), std::numeric_limits<double>::infinity());
+    std::vector<int> next(std::size_t(n), -1);
+    std::vector<char> done(std::size_t(n), 0);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    d[std::size_t(t)] = 0;
+    queue.push({0.0, t});
+    while (!queue.empty()) {
+      const auto [du, u] = queue.top();
+      queue.pop();
+      if (done[std::size_t(u)]) continue;
+      done[std::size_t(u)] = 1;
+      for (std::uint32_t e = c.offsets[std::size_t(u)]; e < c.offsets[std::size_t(u) + 1]; ++e) {
+        const int v = int(c.neighbours[e]);  // the step v -> u, stored in v's row
+        const long back = bake::FindEdge(c, v, u);
+        ASSERT_GE(back, 0);
+        const double nd = du + double(c.path_cost[std::size_t(back)]);
+        if (nd < d[std::size_t(v)]) {
+          d[std::size_t(v)] = nd;
+          next[std::size_t(v)] = u;
+          queue.push({nd, v});
+        }
+      }
+    }
+    for (int s = 0; s < n; ++s) {
+      dist[std::size_t(s) * std::size_t(n) + std::size_t(t)] = d[std::size_t(s)];
+      exact_next[std::size_t(s) * std::size_t(n) + std::size_t(t)] = next[std::size_t(s)];
+    }
+  }
   std::vector<int> path(std::size_t(asset.MaxPathFrames()));
   for (int from = 0; from < n; ++from) {
     for (int to = 0; to < n; ++to) {
@@ -78,12 +113,15 @@ TEST_F(BakedAsset, WalksStayWithinTheSlack) {
       ASSERT_TRUE(FindPath(asset, from, to, path, &count).IsOk()) << from << " -> " << to;
       int exact_frames = 1;
       for (int at = from; at != to && exact_frames <= n; ++exact_frames) {
-        at = exact.FirstMove(at, to);
+        at = exact_next[std::size_t(at) * std::size_t(n) + std::size_t(to)];
       }
+      // Slack lets a walk trade cost for fewer steps, never more.
       EXPECT_LE(count, exact_frames) << from << " -> " << to;
       double cost = 0;
       for (int k = 1; k < count; ++k) {
-        cost += test::EdgeWeight(c, path[std::size_t(k - 1)], path[std::size_t(k)]);
+        const long e = bake::FindEdge(c, path[std::size_t(k - 1)], path[std::size_t(k)]);
+        ASSERT_GE(e, 0) << "a step is not an edge";
+        cost += double(c.path_cost[std::size_t(e)]);
       }
       const double shortest = dist[std::size_t(from) * std::size_t(n) + std::size_t(to)];
       EXPECT_LE(cost, shortest + (count - 1) * double(asset.StepSlack()) + 1e-4)
