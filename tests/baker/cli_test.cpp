@@ -17,6 +17,7 @@
 #include "ctex/bake/image.h"
 #include "ctex/bake/npy.h"
 #include "gltf_test_model.h"
+#include "run_bake.h"
 #include "test_images.h"
 
 namespace ctex::bake {
@@ -24,24 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult Bake(const std::string& arguments) {
-  const std::string command = std::string(CTEX_BAKE_EXE) + " " + arguments + " 2>&1";
-  CommandResult run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    run.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
+using test::CommandResult;
 
 // The integer after `"key": ` in a JSON text, or -1.
 long JsonInteger(const std::string& json, const std::string& key) {
@@ -74,15 +58,15 @@ bool HasPartialFiles(const std::string& dir) {
 
 TEST(Cli, SynthThenDistancesWritesEverything) {
   const std::string dir = test::ScratchDir("cli_synth");
-  CommandResult run =
-      Bake("synth " + Quote(dir + "/frames") + " --frames 48 --size 96x96 --seed 3 --quiet");
+  CommandResult run = test::RunBake("synth " + Quote(dir + "/frames") +
+                                    " --frames 48 --size 96x96 --seed 3 --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(fs::exists(dir + "/frames/truth.csv"));
   EXPECT_TRUE(fs::exists(dir + "/frames/walk_1.png"));
   for (const char* metric : {"hausdorff", "l2", "corr"}) {
     const std::string out = dir + "/" + metric + ".npy";
-    run = Bake("distances " + Quote(dir + "/frames") + " --metric " + metric + " -o " + Quote(out) +
-               " --working-size 64 --quiet");
+    run = test::RunBake("distances " + Quote(dir + "/frames") + " --metric " + metric + " -o " +
+                        Quote(out) + " --working-size 64 --quiet");
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const Eigen::MatrixXf d = ReadNpy(out);
     EXPECT_EQ(d.rows(), 48);
@@ -95,7 +79,8 @@ TEST(Cli, SynthThenDistancesWritesEverything) {
   EXPECT_FALSE(HasPartialFiles(dir));
   // Same options, same frames: byte-identical output.
   const std::string first = ReadAll(dir + "/frames/wave_3.png");
-  run = Bake("synth " + Quote(dir + "/frames") + " --frames 48 --size 96x96 --seed 3 --quiet");
+  run = test::RunBake("synth " + Quote(dir + "/frames") +
+                      " --frames 48 --size 96x96 --seed 3 --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(ReadAll(dir + "/frames/wave_3.png"), first);
 }
@@ -109,7 +94,8 @@ TEST(Cli, BadInputGetsOneClearLineAndKeepsTheEarlierOutput) {
                test::Disc(40, 40, 14 + 2 * n, 20, 8, true));
   }
   const std::string out = Quote(dir + "/D.npy");
-  CommandResult run = Bake("distances " + Quote(dir + "/good") + " -o " + out + " --quiet");
+  CommandResult run =
+      test::RunBake("distances " + Quote(dir + "/good") + " -o " + out + " --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::string before = ReadAll(dir + "/D.npy");
   ASSERT_FALSE(before.empty());
@@ -147,7 +133,7 @@ TEST(Cli, BadInputGetsOneClearLineAndKeepsTheEarlierOutput) {
       {"frobnicate", "frobnicate", 2},
   };
   for (const Case& c : cases) {
-    run = Bake(c.arguments + " --quiet");
+    run = test::RunBake(c.arguments + " --quiet");
     EXPECT_EQ(run.exit_code, c.exit_code) << c.arguments << "\n" << run.output;
     EXPECT_EQ(CountLines(run.output), 1) << c.arguments << "\n" << run.output;
     EXPECT_NE(run.output.find(c.must_name), std::string::npos) << c.arguments << "\n" << run.output;
@@ -158,27 +144,28 @@ TEST(Cli, BadInputGetsOneClearLineAndKeepsTheEarlierOutput) {
 
 TEST(Cli, BakeInfoAndPath) {
   const std::string dir = test::ScratchDir("cli_bake");
-  CommandResult run = Bake("synth " + Quote(dir + "/frames") + " --frames 96 --size 96x96 --quiet");
+  CommandResult run =
+      test::RunBake("synth " + Quote(dir + "/frames") + " --frames 96 --size 96x96 --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::string asset = dir + "/sprite.ctex";
-  run =
-      Bake("bake " + Quote(dir + "/frames") + " -o " + Quote(asset) + " --working-size 64 --quiet");
+  run = test::RunBake("bake " + Quote(dir + "/frames") + " -o " + Quote(asset) +
+                      " --working-size 64 --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(run.output, "");  // --quiet: nothing but errors
   const std::string bytes = ReadAll(asset);
   // Rebaking the same inputs gives the same bytes.
-  run = Bake("bake " + Quote(dir + "/frames") + " -o " + Quote(asset) +
-             " --working-size 64 --quiet --threads 1");
+  run = test::RunBake("bake " + Quote(dir + "/frames") + " -o " + Quote(asset) +
+                      " --working-size 64 --quiet --threads 1");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(ReadAll(asset) == bytes);
 
-  run = Bake("info " + Quote(asset));
+  run = test::RunBake("info " + Quote(asset));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   for (const char* expected : {"96 in 4 clips", "hausdorff", "residual variance", "thresholds",
                                "first_move", "<- chosen"}) {
     EXPECT_NE(run.output.find(expected), std::string::npos) << expected << "\n" << run.output;
   }
-  run = Bake("info " + Quote(asset) + " --json");
+  run = test::RunBake("info " + Quote(asset) + " --json");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   for (const char* key :
        {"\"frames\": 96", "\"first_move_bytes\"", "\"first_move_raw_bytes\": 18432",
@@ -193,7 +180,7 @@ TEST(Cli, BakeInfoAndPath) {
   // Per frame: its record, anchor and coordinates, and per edge (about 30 a frame) five fields.
   EXPECT_LT(JsonInteger(run.output, "file_bytes"), 18432 + JsonInteger(run.output, "frames") * 320);
 
-  run = Bake("path " + Quote(asset) + " walk:0 wave:3 5");
+  run = test::RunBake("path " + Quote(asset) + " walk:0 wave:3 5");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("walk:0"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("transitions:"), std::string::npos) << run.output;
@@ -201,36 +188,37 @@ TEST(Cli, BakeInfoAndPath) {
                          run.output.find("inspect") != std::string::npos ||
                          run.output.find("abrupt") != std::string::npos;
   EXPECT_TRUE(qualities) << run.output;
-  run = Bake("path " + Quote(asset) + " 0 40 --json");
+  run = test::RunBake("path " + Quote(asset) + " 0 40 --json");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("\"transitions\": ["), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("\"continuity\": "), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("\"frames\": [0,"), run.output.find("\"frames\": [0"));
 
   // Bad keyframes and bad assets.
-  run = Bake("path " + Quote(asset) + " walk:999 0");
+  run = test::RunBake("path " + Quote(asset) + " walk:999 0");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("walk:999"), std::string::npos) << run.output;
-  run = Bake("path " + Quote(asset) + " dance:1 0");
+  run = test::RunBake("path " + Quote(asset) + " dance:1 0");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("no clip named dance"), std::string::npos) << run.output;
   std::ofstream(dir + "/broken.ctex", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  run = Bake("info " + Quote(dir + "/broken.ctex"));
+  run = test::RunBake("info " + Quote(dir + "/broken.ctex"));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.output.find("broken.ctex"), std::string::npos) << run.output;
   std::ofstream(dir + "/text.ctex") << "hello, this text file is long enough to hold an asset";
-  run = Bake("info " + Quote(dir + "/text.ctex"));
+  run = test::RunBake("info " + Quote(dir + "/text.ctex"));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.output.find("not a .ctex asset"), std::string::npos) << run.output;
   std::ofstream(dir + "/tiny.ctex") << "hello";
-  run = Bake("info " + Quote(dir + "/tiny.ctex"));
+  run = test::RunBake("info " + Quote(dir + "/tiny.ctex"));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.output.find("too small"), std::string::npos) << run.output;
 }
 
 TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
   const std::string dir = test::ScratchDir("cli_bake_bad");
-  CommandResult run = Bake("synth " + Quote(dir + "/frames") + " --frames 64 --size 64x64 --quiet");
+  CommandResult run =
+      test::RunBake("synth " + Quote(dir + "/frames") + " --frames 64 --size 64x64 --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   fs::create_directories(dir + "/fewer");
   for (int n = 1; n <= 10; ++n) {
@@ -238,17 +226,18 @@ TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
              dir + "/fewer/walk_" + std::to_string(n) + ".png");
   }
   const std::string frames = Quote(dir + "/frames");
-  run = Bake("distances " + frames + " -o " + Quote(dir + "/D.npy") + " --quiet");
+  run = test::RunBake("distances " + frames + " -o " + Quote(dir + "/D.npy") + " --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  run = Bake("distances " + Quote(dir + "/fewer") + " -o " + Quote(dir + "/F.npy") + " --quiet");
+  run = test::RunBake("distances " + Quote(dir + "/fewer") + " -o " + Quote(dir + "/F.npy") +
+                      " --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::string asset = dir + "/sprite.ctex";
   // Reusing the matrix works and gives the same asset as computing it.
-  run = Bake("bake " + frames + " --distances " + Quote(dir + "/D.npy") + " -o " + Quote(asset) +
-             " --quiet");
+  run = test::RunBake("bake " + frames + " --distances " + Quote(dir + "/D.npy") + " -o " +
+                      Quote(asset) + " --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::string reused = ReadAll(asset);
-  run = Bake("bake " + frames + " -o " + Quote(dir + "/direct.ctex") + " --quiet");
+  run = test::RunBake("bake " + frames + " -o " + Quote(dir + "/direct.ctex") + " --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(ReadAll(dir + "/direct.ctex") == reused);
 
@@ -287,7 +276,7 @@ TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
       {"--path-order zigzag", "--path-order", 2},
   };
   for (const Case& c : cases) {
-    run = Bake("bake " + frames + " " + c.arguments + " -o " + Quote(asset) + " --quiet");
+    run = test::RunBake("bake " + frames + " " + c.arguments + " -o " + Quote(asset) + " --quiet");
     EXPECT_EQ(run.exit_code, c.exit_code) << c.arguments << "\n" << run.output;
     EXPECT_EQ(CountLines(run.output), 1) << c.arguments << "\n" << run.output;
     EXPECT_NE(run.output.find(c.must_name), std::string::npos) << c.arguments << "\n" << run.output;
@@ -295,7 +284,7 @@ TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
   }
   EXPECT_FALSE(HasPartialFiles(dir));
   // A k the set cannot meet is capped, with a note, rather than refused.
-  run = Bake("bake " + frames + " --k 500 -o " + Quote(asset));
+  run = test::RunBake("bake " + frames + " --k 500 -o " + Quote(asset));
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("note: graph: k 500 capped to"), std::string::npos) << run.output;
 }
@@ -310,7 +299,7 @@ TEST(Cli, InfoAndPathRefuseOlderFormatsNamingUpgrade) {
     ASSERT_TRUE(fs::exists(golden)) << golden;
     for (const std::string& command : {"info " + Quote(golden) + " --json", "info " + Quote(golden),
                                        "path " + Quote(golden) + " walk:0 wave:3 --json"}) {
-      const CommandResult run = Bake(command);
+      const CommandResult run = test::RunBake(command);
       EXPECT_EQ(run.exit_code, 1) << command << "\n" << run.output;
       EXPECT_EQ(CountLines(run.output), 1) << command << "\n" << run.output;
       EXPECT_NE(run.output.find(name), std::string::npos) << command << "\n" << run.output;
@@ -331,7 +320,7 @@ TEST(Cli, UpgradeRewritesOlderFormatsWithTheSamePaths) {
     const std::string old_path = (golden_dir / name).string();
     ASSERT_TRUE(fs::exists(old_path)) << old_path;
     const std::string new_path = dir + "/" + name;
-    CommandResult run = Bake("upgrade " + Quote(old_path) + " -o " + Quote(new_path));
+    CommandResult run = test::RunBake("upgrade " + Quote(old_path) + " -o " + Quote(new_path));
     ASSERT_EQ(run.exit_code, 0) << run.output;
     EXPECT_NE(run.output.find("-> "), std::string::npos) << run.output;
     // The old file through the upgrade's own reader: the tools no longer read it.
@@ -347,16 +336,18 @@ TEST(Cli, UpgradeRewritesOlderFormatsWithTheSamePaths) {
     EXPECT_EQ(after.max_path_frames, before.max_path_frames);
     EXPECT_EQ(after.neighbours, before.neighbours);
     EXPECT_EQ(after.first_moves.step_slack, before.first_moves.step_slack);
-    run = Bake("info " + Quote(new_path) + " --json");
+    run = test::RunBake("info " + Quote(new_path) + " --json");
     ASSERT_EQ(run.exit_code, 0) << run.output;
     EXPECT_LT(JsonInteger(run.output, "first_move_bytes"),
               JsonInteger(run.output, "first_move_raw_bytes"));
   }
   // Bad use: no -o, a missing input (one line naming it), and a failed upgrade leaves the output.
-  EXPECT_EQ(Bake("upgrade " + Quote((golden_dir / "sprite_v1.ctex").string())).exit_code, 2);
+  EXPECT_EQ(test::RunBake("upgrade " + Quote((golden_dir / "sprite_v1.ctex").string())).exit_code,
+            2);
   const std::string kept = dir + "/sprite_v1.ctex";
   const auto size = fs::file_size(kept);
-  CommandResult run = Bake("upgrade " + Quote(dir + "/missing.ctex") + " -o " + Quote(kept));
+  CommandResult run =
+      test::RunBake("upgrade " + Quote(dir + "/missing.ctex") + " -o " + Quote(kept));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_EQ(CountLines(run.output), 1) << run.output;
   EXPECT_NE(run.output.find("missing.ctex"), std::string::npos) << run.output;
@@ -366,22 +357,23 @@ TEST(Cli, UpgradeRewritesOlderFormatsWithTheSamePaths) {
 TEST(Cli, RenderAndBakeAModel) {
   const std::string dir = test::ScratchDir("cli_render");
   std::ofstream(dir + "/bend.glb", std::ios::binary) << testing::TwoBoneModel();
-  CommandResult run = Bake("render " + Quote(dir + "/bend.glb") + " -o " + Quote(dir + "/frames") +
-                           " --size 64 --fps 12 --quiet");
+  CommandResult run = test::RunBake("render " + Quote(dir + "/bend.glb") + " -o " +
+                                    Quote(dir + "/frames") + " --size 64 --fps 12 --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const auto clips = DiscoverClips({dir + "/frames"});
   ASSERT_EQ(clips.size(), 2u);  // Bend and Wiggle
   EXPECT_EQ(clips[0].name, "Bend");
   // bake takes the model directly: rendered into a temporary folder that does not outlive it.
-  run = Bake("bake " + Quote(dir + "/bend.glb") + " -o " + Quote(dir + "/bend.ctex") +
-             " --size 64 --fps 12 --quiet");
+  run = test::RunBake("bake " + Quote(dir + "/bend.glb") + " -o " + Quote(dir + "/bend.ctex") +
+                      " --size 64 --fps 12 --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  run = Bake("info " + Quote(dir + "/bend.ctex"));
+  run = test::RunBake("info " + Quote(dir + "/bend.ctex"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("Bend"), std::string::npos) << run.output;
   // A broken model: one line naming the file.
   std::ofstream(dir + "/broken.glb", std::ios::binary) << testing::TwoBoneModel().substr(0, 100);
-  run = Bake("render " + Quote(dir + "/broken.glb") + " -o " + Quote(dir + "/out") + " --quiet");
+  run = test::RunBake("render " + Quote(dir + "/broken.glb") + " -o " + Quote(dir + "/out") +
+                      " --quiet");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_EQ(CountLines(run.output), 1) << run.output;
   EXPECT_NE(run.output.find("broken.glb"), std::string::npos) << run.output;
@@ -391,7 +383,8 @@ TEST(Cli, RealCuteGirlDistancesWhenPresent) {
   const std::string frames = std::string(CTEX_SHARED_DATA) + "/sprites/cute-girl/frames";
   if (!fs::exists(frames)) GTEST_SKIP() << "shared data absent: " << frames;
   const std::string dir = test::ScratchDir("cli_cute_girl");
-  const CommandResult run = Bake("distances " + Quote(frames) + " -o " + Quote(dir + "/D.npy"));
+  const CommandResult run =
+      test::RunBake("distances " + Quote(frames) + " -o " + Quote(dir + "/D.npy"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("116 frames in 5 clips"), std::string::npos) << run.output;
   const Eigen::MatrixXf d = ReadNpy(dir + "/D.npy");

@@ -20,6 +20,7 @@
 #include "ctex/bake/error.h"
 #include "ctex/bake/path_tables.h"
 #include "ctex/path.h"
+#include "run_bake.h"
 #include "test_synth.h"
 
 namespace ctex::bake {
@@ -468,41 +469,24 @@ TEST(Continuity, CuteGirlCyclesLoopAndOneShotsDoNot) {
   EXPECT_EQ(backward, 0) << steps << " steps";
 }
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;
-};
-
-CommandResult RunCli(const std::string& arguments) {
-  const std::string command = std::string(CTEX_BAKE_EXE) + " " + arguments + " 2>&1";
-  CommandResult run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    run.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
+using test::CommandResult;
 
 TEST(Continuity, CliLoopOptions) {
   const fs::path dir = fs::path(CTEX_TEST_TMP) / "continuity_cli";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string frames = (dir / "frames").string();
-  ASSERT_EQ(RunCli("synth '" + frames + "' --frames 64 --size 64x64 --quiet").exit_code, 0);
+  ASSERT_EQ(test::RunBake("synth '" + frames + "' --frames 64 --size 64x64 --quiet").exit_code, 0);
   const std::string out = (dir / "a.ctex").string();
   const CommandResult unknown =
-      RunCli("bake '" + frames + "' -o '" + out + "' --no-loop nosuchclip");
+      test::RunBake("bake '" + frames + "' -o '" + out + "' --no-loop nosuchclip");
   EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
   EXPECT_NE(unknown.output.find("--no-loop nosuchclip"), std::string::npos) << unknown.output;
   EXPECT_FALSE(fs::exists(out));
-  const CommandResult bad = RunCli("bake '" + frames + "' -o '" + out + "' --continuity -1");
+  const CommandResult bad = test::RunBake("bake '" + frames + "' -o '" + out + "' --continuity -1");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   // The note names the loops found; --loop adds one, --no-loop takes one away.
-  const CommandResult plain = RunCli("bake '" + frames + "' -o '" + out + "'");
+  const CommandResult plain = test::RunBake("bake '" + frames + "' -o '" + out + "'");
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
   EXPECT_NE(plain.output.find("loops: "), std::string::npos) << plain.output;
   const AssetContents detected = ReadAsset(out);
@@ -510,7 +494,7 @@ TEST(Continuity, CliLoopOptions) {
   for (const ClipInfo& clip : detected.clips) {
     flags += std::string(clip.loops ? " --no-loop " : " --loop ") + clip.name;
   }
-  const CommandResult flipped = RunCli("bake '" + frames + "' -o '" + out + "'" + flags);
+  const CommandResult flipped = test::RunBake("bake '" + frames + "' -o '" + out + "'" + flags);
   ASSERT_EQ(flipped.exit_code, 0) << flipped.output;
   const AssetContents f = ReadAsset(out);
   ASSERT_EQ(f.clips.size(), detected.clips.size());

@@ -18,6 +18,7 @@
 #include "ctex/bake/error.h"
 #include "ctex/bake/frameset.h"
 #include "ctex/bake/image.h"
+#include "run_bake.h"
 #include "test_images.h"
 #include "test_synth.h"
 
@@ -350,24 +351,7 @@ TEST(PlacementBake, AnchorsAndDrawScalesReachTheAsset) {
   EXPECT_EQ(pivot.frames[20].anchor, glm::vec2(32.0f, 90.0f));  // as drawn: the point as given
 }
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult RunBake(const std::string& arguments) {
-  const std::string command = std::string(CTEX_BAKE_EXE) + " " + arguments + " 2>&1";
-  CommandResult run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    run.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
+using test::CommandResult;
 
 TEST(PlacementCli, PivotAndClipScaleOptions) {
   const std::string dir = test::ScratchDir("placement_cli");
@@ -382,28 +366,28 @@ TEST(PlacementCli, PivotAndClipScaleOptions) {
   const std::string frames = "'" + dir + "/frames'", out = "'" + dir + "/out.ctex'";
   const std::string bake = "bake " + frames + " -o " + out + " --working-size 48 ";
 
-  CommandResult run = RunBake(bake + "--pivot 1,x");
+  CommandResult run = test::RunBake(bake + "--pivot 1,x");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("--pivot expects centroid, ground or X,Y"), std::string::npos)
       << run.output;
-  run = RunBake(bake + "--clip-scale Small=0");
+  run = test::RunBake(bake + "--clip-scale Small=0");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("--clip-scale Small=0: the factor for clip Small"), std::string::npos)
       << run.output;
-  run = RunBake(bake + "--clip-scale Small=-2");
+  run = test::RunBake(bake + "--clip-scale Small=-2");
   EXPECT_EQ(run.exit_code, 2);
-  run = RunBake(bake + "--clip-scale sometimes");
+  run = test::RunBake(bake + "--clip-scale sometimes");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("auto, off or CLIP=F"), std::string::npos) << run.output;
-  run = RunBake(bake + "--clip-scale auto --clip-scale off");
+  run = test::RunBake(bake + "--clip-scale auto --clip-scale off");
   EXPECT_EQ(run.exit_code, 2);
-  run = RunBake(bake + "--clip-scale Nope=2");
+  run = test::RunBake(bake + "--clip-scale Nope=2");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.output.find("no clip named Nope (clips: Small, Walk)"), std::string::npos)
       << run.output;
   EXPECT_FALSE(fs::exists(dir + "/out.ctex"));
 
-  run = RunBake(bake + "--pivot 20.5,88 --clip-scale Small=2");
+  run = test::RunBake(bake + "--pivot 20.5,88 --clip-scale Small=2");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   AssetContents asset = ReadAsset(dir + "/out.ctex");
   EXPECT_EQ(asset.anchor, AnchorMode::kPivot);
@@ -411,13 +395,13 @@ TEST(PlacementCli, PivotAndClipScaleOptions) {
   ASSERT_EQ(asset.clips[0].name, "Small");
   EXPECT_EQ(asset.clips[0].draw_scale, 2.0f);
   EXPECT_EQ(asset.frames[0].anchor, glm::vec2(10.25f, 44.0f));
-  run = RunBake("info " + out);
+  run = test::RunBake("info " + out);
   EXPECT_NE(run.output.find("draw scale  Small x2"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("anchor      pivot 20.5,88"), std::string::npos) << run.output;
 
-  run = RunBake(bake + "--quiet");
+  run = test::RunBake(bake + "--quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  run = RunBake("info --json " + out);
+  run = test::RunBake("info --json " + out);
   EXPECT_NE(run.output.find("\"anchor\": \"ground\""), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("\"clip_scale_auto\": true"), std::string::npos) << run.output;
   asset = ReadAsset(dir + "/out.ctex");
