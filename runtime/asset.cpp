@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -57,6 +58,94 @@ Status ReadFormatVersion(const std::uint8_t* data, std::size_t size, std::uint32
 template <typename T>
 bool SizeIs(const flatbuffers::Vector<T>* v, std::size_t n) {
   return v != nullptr && v->size() == n;
+}
+
+static_assert(sizeof(FrameEventRecord) == sizeof(fbs::FrameEvent) &&
+                  offsetof(FrameEventRecord, name) == 4,
+              "FrameEventRecord must have the layout of the schema's FrameEvent");
+
+// A page name is a plain file name: no folder, not "." or "..", no NUL.
+bool IsPlainFileName(std::string_view name) {
+  if (name.empty() || name == "." || name == "..") return false;
+  for (char c : name) {
+    if (c == '/' || c == '\\' || c == '\0') return false;
+  }
+  return true;
+}
+
+// Pages of sane sizes with plain names; every sprite a non-empty rect inside its page, and inside
+// its frame's canvas once placed at its trim offset.
+Status VerifyAtlas(const fbs::Atlas* atlas, const flatbuffers::Vector<const fbs::Sprite*>* sprites,
+                   const flatbuffers::Vector<const fbs::FrameRecord*>* frames, std::size_t n) {
+  constexpr std::uint32_t kMaxPageSide = 1u << 16;
+  const auto* pages = atlas->pages();
+  if (pages->size() == 0 || pages->size() > n) {
+    return Corrupt("atlas.pages: none, or more pages than frames");
+  }
+  for (const fbs::AtlasPage* page : *pages) {
+    if (!IsPlainFileName(page->name()->string_view())) {
+      return Corrupt("atlas.pages: a page name is empty or not a plain file name");
+    }
+    if (page->width() < 1 || page->height() < 1 || page->width() > kMaxPageSide ||
+        page->height() > kMaxPageSide) {
+      return Corrupt("atlas.pages: a page size is outside [1, 65536]");
+    }
+  }
+  if (atlas->padding() > 1024 || atlas->extrude() > 1024) {
+    return Corrupt("atlas: padding or extrude above 1024");
+  }
+  if (sprites->size() != n) return Corrupt("sprites: not one per frame");
+  for (std::size_t i = 0; i < n; ++i) {
+    const fbs::Sprite* sprite = sprites->Get(flatbuffers::uoffset_t(i));
+    if (sprite->page() >= pages->size()) return Corrupt("sprites: page out of range");
+    const fbs::AtlasPage* page = pages->Get(sprite->page());
+    const std::uint64_t x1 = std::uint64_t(sprite->x()) + sprite->width();
+    const std::uint64_t y1 = std::uint64_t(sprite->y()) + sprite->height();
+    if (sprite->width() < 1 || sprite->height() < 1 || x1 > page->width() || y1 > page->height()) {
+      return Corrupt("sprites: a rect is empty or outside its page");
+    }
+    const fbs::FrameRecord* f = frames->Get(flatbuffers::uoffset_t(i));
+    const std::int64_t tx1 = std::int64_t(sprite->trim_x()) + sprite->width();
+    const std::int64_t ty1 = std::int64_t(sprite->trim_y()) + sprite->height();
+    if (sprite->trim_x() < 0 || sprite->trim_y() < 0 || tx1 > std::int64_t(f->source_width()) ||
+        ty1 > std::int64_t(f->source_height())) {
+      return Corrupt("sprites: a trimmed rect is outside its frame's source canvas");
+    }
+  }
+  return Status();
+}
+
+Status VerifyEvents(const flatbuffers::Vector<flatbuffers::Offset<flatbuffers::String>>* names,
+                    const flatbuffers::Vector<const fbs::FrameEvent*>* events, std::size_t n) {
+  const std::size_t name_count = names ? names->size() : 0;
+  if (names) {
+    // Unique: sorted copies would allocate; names are few (authored), so compare pairwise up to
+    // a bound that keeps Open linear in practice.
+    if (name_count > 4096) return Corrupt("event_names: more than 4096 names");
+    for (std::size_t i = 0; i < name_count; ++i) {
+      const std::string_view a = names->Get(flatbuffers::uoffset_t(i))->string_view();
+      if (a.empty()) return Corrupt("event_names: an empty name");
+      for (std::size_t j = 0; j < i; ++j) {
+        if (names->Get(flatbuffers::uoffset_t(j))->string_view() == a) {
+          return Corrupt("event_names: a name given twice");
+        }
+      }
+    }
+  }
+  if (!events) return Status();
+  if (events->size() > 0 && name_count == 0) return Corrupt("frame_events: events without names");
+  for (std::size_t i = 0; i < events->size(); ++i) {
+    const fbs::FrameEvent* e = events->Get(flatbuffers::uoffset_t(i));
+    if (e->frame() >= n) return Corrupt("frame_events: frame out of range");
+    if (e->name() >= name_count) return Corrupt("frame_events: name out of range");
+    if (i > 0) {
+      const fbs::FrameEvent* p = events->Get(flatbuffers::uoffset_t(i - 1));
+      if (p->frame() > e->frame() || (p->frame() == e->frame() && p->name() >= e->name())) {
+        return Corrupt("frame_events: not sorted by frame then name, or an event given twice");
+      }
+    }
+  }
+  return Status();
 }
 
 // All first moves: every walk ends at its target within max_path_frames. Each move is already a
@@ -234,17 +323,17 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   }
   std::uint32_t version = 0;
   if (Status s = ReadFormatVersion(data, size, &version); !s.IsOk()) return s;
-  static_assert(kFormatVersion == 4, "the messages below name the version");
+  static_assert(kFormatVersion == 5, "the messages below name the version");
   if (version > kFormatVersion) {
     return Status(StatusCode::kNewerFormat,
-                  "asset format is newer than this runtime reads (version 4); update the runtime");
+                  "asset format is newer than this runtime reads (version 5); update the runtime");
   }
   if (version == 0) return Corrupt("format_version is 0 or missing");
   // Older formats are not read here (one layout to verify and look up); the baker still reads
   // them, so the message names the command that rewrites them.
   if (version < kFormatVersion) {
     return Status(StatusCode::kOlderFormat,
-                  "asset format is older than this runtime reads (version 4); rewrite it with "
+                  "asset format is older than this runtime reads (version 5); rewrite it with "
                   "`ctex-bake upgrade old.ctex -o new.ctex`");
   }
   {
@@ -304,6 +393,20 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
     anchor_sum_x += anchor->x();
     anchor_sum_y += anchor->y();
   }
+
+  // Format 5: atlas pages and one sprite per frame, absent together.
+  const fbs::Atlas* atlas = root->atlas();
+  const auto* sprites = root->sprites();
+  if ((atlas == nullptr) != (sprites == nullptr)) {
+    return Corrupt("atlas and sprites: one is present without the other");
+  }
+  if (atlas) {
+    if (Status s = VerifyAtlas(atlas, sprites, frames, n); !s.IsOk()) return s;
+  }
+  // Format 5: authored events, names unique and non-empty, events sorted and in range.
+  const auto* event_names = root->event_names();
+  const auto* frame_events = root->frame_events();
+  if (Status s = VerifyEvents(event_names, frame_events, n); !s.IsOk()) return s;
 
   // Graph, CSR both directions.
   const fbs::Graph* graph = root->graph();
@@ -389,6 +492,20 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   view.continuity_ = graph->continuity()->data();
   view.path_costs_ = graph->path_cost()->data();
   view.anchors_ = anchors->Data();
+  if (atlas) {
+    view.sprites_ = sprites->Data();
+    view.atlas_info_.page_count = int(atlas->pages()->size());
+    view.atlas_info_.padding = int(atlas->padding());
+    view.atlas_info_.extrude = int(atlas->extrude());
+    view.atlas_info_.premultiplied = atlas->premultiplied();
+    view.atlas_info_.power_of_two = atlas->power_of_two();
+    view.atlas_info_.max_page_size = int(atlas->max_page_size());
+  }
+  view.event_name_count_ = event_names ? int(event_names->size()) : 0;
+  if (frame_events && frame_events->size() > 0) {
+    view.frame_events_ = reinterpret_cast<const FrameEventRecord*>(frame_events->Data());
+    view.frame_event_count_ = int(frame_events->size());
+  }
   view.continuity_weight_ = params->continuity_weight();
   view.anchor_mode_ = static_cast<AnchorMode>(params->anchor());
   view.anchor_mean_x_ = anchor_sum_x / double(n);
@@ -498,6 +615,103 @@ FrameRecord Asset::Frame(int frame) const {
 std::string_view Asset::SourceFile(int index) const {
   if (index < 0 || index >= source_file_count_) return {};
   return Root(root_)->source_files()->Get(flatbuffers::uoffset_t(index))->string_view();
+}
+
+int Asset::FindClip(std::string_view name) const {
+  for (int c = 0; c < clip_count_; ++c) {
+    if (Root(root_)->clips()->Get(flatbuffers::uoffset_t(c))->name()->string_view() == name) {
+      return c;
+    }
+  }
+  return -1;
+}
+
+namespace {
+
+// A non-negative decimal integer that is the whole of `text` (at most 9 digits), or -1.
+long ParseIndex(std::string_view text) {
+  if (text.empty() || text.size() > 9) return -1;
+  long value = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return -1;
+    value = value * 10 + (c - '0');
+  }
+  return value;
+}
+
+}  // namespace
+
+int Asset::FindFrame(std::string_view name) const {
+  if (!IsOpen()) return -1;
+  const std::size_t colon = name.rfind(':');
+  if (colon == std::string_view::npos) {
+    const long index = ParseIndex(name);
+    return index >= 0 && index < frame_count_ ? int(index) : -1;
+  }
+  const int clip = FindClip(name.substr(0, colon));
+  if (clip < 0) return -1;
+  const long index = ParseIndex(name.substr(colon + 1));
+  const ClipRecord record = Clip(clip);
+  return index >= 0 && index < record.frame_count ? record.first_frame + int(index) : -1;
+}
+
+AtlasPageRecord Asset::AtlasPage(int page) const {
+  if (page < 0 || page >= atlas_info_.page_count) return {};
+  const fbs::AtlasPage* p = Root(root_)->atlas()->pages()->Get(flatbuffers::uoffset_t(page));
+  AtlasPageRecord r;
+  r.name = p->name()->string_view();
+  r.width = int(p->width());
+  r.height = int(p->height());
+  if (p->png() && p->png()->size() > 0) {
+    r.png = {reinterpret_cast<const std::byte*>(p->png()->data()), p->png()->size()};
+  }
+  return r;
+}
+
+SpriteRect Asset::Sprite(int frame) const {
+  if (!sprites_ || frame < 0 || frame >= frame_count_) return {};
+  const fbs::Sprite& s = static_cast<const fbs::Sprite*>(sprites_)[frame];
+  const fbs::AtlasPage* page = Root(root_)->atlas()->pages()->Get(s.page());
+  const fbs::FrameRecord& f = static_cast<const fbs::FrameRecord*>(frames_)[frame];
+  const fbs::Vec2& anchor = static_cast<const fbs::Vec2*>(anchors_)[frame];
+  SpriteRect r;
+  r.page = int(s.page());
+  r.x = int(s.x());
+  r.y = int(s.y());
+  r.width = int(s.width());
+  r.height = int(s.height());
+  r.trim_x = s.trim_x();
+  r.trim_y = s.trim_y();
+  r.source_width = int(f.source_width());
+  r.source_height = int(f.source_height());
+  const float page_width = float(page->width()), page_height = float(page->height());
+  r.uv0 = {float(r.x) / page_width, float(r.y) / page_height};
+  r.uv1 = {float(r.x + r.width) / page_width, float(r.y + r.height) / page_height};
+  r.origin = {anchor.x() - float(r.trim_x), anchor.y() - float(r.trim_y)};
+  return r;
+}
+
+std::string_view Asset::EventName(int index) const {
+  if (index < 0 || index >= event_name_count_) return {};
+  return Root(root_)->event_names()->Get(flatbuffers::uoffset_t(index))->string_view();
+}
+
+int Asset::FindEvent(std::string_view name) const {
+  for (int i = 0; i < event_name_count_; ++i) {
+    if (EventName(i) == name) return i;
+  }
+  return -1;
+}
+
+std::span<const FrameEventRecord> Asset::FrameEvents(int frame) const {
+  if (frame < 0 || frame >= frame_count_ || frame_event_count_ == 0) return {};
+  const FrameEventRecord* begin = frame_events_;
+  const FrameEventRecord* end = frame_events_ + frame_event_count_;
+  const auto by_frame = [](const FrameEventRecord& e, std::uint32_t f) { return e.frame < f; };
+  const FrameEventRecord* first = std::lower_bound(begin, end, std::uint32_t(frame), by_frame);
+  const FrameEventRecord* last = first;
+  while (last != end && last->frame == std::uint32_t(frame)) ++last;
+  return {first, std::size_t(last - first)};
 }
 
 int Asset::EdgeIndex(int from, int to) const {

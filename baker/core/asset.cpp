@@ -84,6 +84,52 @@ void AssetContents::ValidateExceptPaths() const {
     Require(std::isfinite(frames[i].anchor.x) && std::isfinite(frames[i].anchor.y),
             "frames[" + std::to_string(i) + "].anchor is not finite");
   }
+  if (atlas) {
+    const AtlasContents& at = *atlas;
+    Require(!at.pages.empty() && at.pages.size() <= n,
+            "atlas.pages: " + std::to_string(at.pages.size()) + " pages, expected 1 to N");
+    for (std::size_t p = 0; p < at.pages.size(); ++p) {
+      const AtlasPageData& page = at.pages[p];
+      Require(!page.name.empty() && page.name != "." && page.name != ".." &&
+                  page.name.find_first_of(std::string("/\\\0", 3)) == std::string::npos,
+              "atlas.pages[" + std::to_string(p) + "].name '" + page.name +
+                  "' is not a plain file name");
+      Require(page.width >= 1 && page.height >= 1 && page.width <= 65536 && page.height <= 65536,
+              "atlas.pages[" + std::to_string(p) + "]: size outside [1, 65536]");
+      Require(!at.embedded || !page.png.empty(),
+              "atlas.pages[" + std::to_string(p) + "]: embedded but has no PNG bytes");
+    }
+    Require(at.padding >= 0 && at.padding <= 1024 && at.extrude >= 0 && at.extrude <= 1024,
+            "atlas: padding or extrude outside [0, 1024]");
+    Require(at.sprites.size() == n, "sprites: " + Sizes(at.sprites.size(), n));
+    for (std::size_t i = 0; i < n; ++i) {
+      const SpriteData& sp = at.sprites[i];
+      const std::string where = "sprites[" + std::to_string(i) + "]";
+      Require(sp.page >= 0 && std::size_t(sp.page) < at.pages.size(), where + ".page out of range");
+      const AtlasPageData& page = at.pages[std::size_t(sp.page)];
+      Require(sp.width >= 1 && sp.height >= 1 && sp.x >= 0 && sp.y >= 0 &&
+                  sp.x + sp.width <= page.width && sp.y + sp.height <= page.height,
+              where + ": rect empty or outside page " + std::to_string(sp.page));
+      Require(sp.trim_x >= 0 && sp.trim_y >= 0 && sp.trim_x + sp.width <= frames[i].source_width &&
+                  sp.trim_y + sp.height <= frames[i].source_height,
+              where + ": trimmed rect outside the frame's source canvas");
+    }
+  }
+  for (std::size_t i = 0; i < event_names.size(); ++i) {
+    Require(!event_names[i].empty(), "event_names[" + std::to_string(i) + "] is empty");
+    for (std::size_t j = 0; j < i; ++j) {
+      Require(event_names[j] != event_names[i], "event_names: '" + event_names[i] + "' twice");
+    }
+  }
+  for (std::size_t i = 0; i < frame_events.size(); ++i) {
+    const FrameEventData& e = frame_events[i];
+    Require(e.frame >= 0 && std::size_t(e.frame) < n && e.name >= 0 &&
+                std::size_t(e.name) < event_names.size(),
+            "frame_events[" + std::to_string(i) + "]: frame or name out of range");
+    Require(i == 0 || frame_events[i - 1].frame < e.frame ||
+                (frame_events[i - 1].frame == e.frame && frame_events[i - 1].name < e.name),
+            "frame_events: not sorted by frame then name, or an event twice");
+  }
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t e = offsets[i]; e < offsets[i + 1]; ++e) {
       Require(neighbours[e] < n, "graph.neighbours: index out of range");
@@ -169,10 +215,39 @@ std::string BuildAssetBytes(const AssetContents& a) {
                           b.CreateVector(rows.starts), b.CreateVector(rows.bytes));
   const auto thresholds = s::CreateThresholds(b, a.good_threshold, a.abrupt_threshold,
                                               b.CreateString(a.threshold_rule));
+  flatbuffers::Offset<s::Atlas> atlas = 0;
+  flatbuffers::Offset<flatbuffers::Vector<const s::Sprite*>> sprites = 0;
+  if (a.atlas) {
+    std::vector<flatbuffers::Offset<s::AtlasPage>> pages;
+    for (const AtlasPageData& page : a.atlas->pages) {
+      const auto png = a.atlas->embedded
+                           ? b.CreateVector(reinterpret_cast<const std::uint8_t*>(page.png.data()),
+                                            page.png.size())
+                           : b.CreateVector(static_cast<const std::uint8_t*>(nullptr), 0);
+      pages.push_back(s::CreateAtlasPage(b, b.CreateString(page.name), std::uint32_t(page.width),
+                                         std::uint32_t(page.height), png));
+    }
+    atlas = s::CreateAtlas(b, b.CreateVector(pages), std::uint32_t(a.atlas->padding),
+                           std::uint32_t(a.atlas->extrude), a.atlas->premultiplied,
+                           a.atlas->power_of_two, std::uint32_t(a.atlas->max_page_size));
+    std::vector<s::Sprite> rects;
+    for (const SpriteData& sp : a.atlas->sprites) {
+      rects.emplace_back(std::uint32_t(sp.page), std::uint32_t(sp.x), std::uint32_t(sp.y),
+                         std::uint32_t(sp.width), std::uint32_t(sp.height), sp.trim_x, sp.trim_y);
+    }
+    sprites = b.CreateVectorOfStructs(rects);
+  }
+  std::vector<flatbuffers::Offset<flatbuffers::String>> event_names;
+  for (const std::string& name : a.event_names) event_names.push_back(b.CreateString(name));
+  std::vector<s::FrameEvent> frame_events;
+  for (const FrameEventData& e : a.frame_events) {
+    frame_events.emplace_back(std::uint32_t(e.frame), std::uint32_t(e.name));
+  }
   const auto asset = s::CreateAsset(
       b, kFormatVersion, b.CreateString(std::string("ctex-bake ") + VersionString()), params,
       b.CreateVector(clips), b.CreateVectorOfStructs(records), b.CreateVector(file_names),
-      embedding, graph, paths, thresholds, b.CreateVectorOfStructs(anchors));
+      embedding, graph, paths, thresholds, b.CreateVectorOfStructs(anchors), atlas, sprites,
+      b.CreateVector(event_names), b.CreateVectorOfStructs(frame_events));
   s::FinishAssetBuffer(b, asset);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }
@@ -246,6 +321,32 @@ AssetContents ContentsOf(const ctex::Asset& asset) {
   a.threshold_rule = std::string(asset.ThresholdRule());
   a.continuity_weight = asset.ContinuityWeight();
   a.anchor = asset.Anchor();
+  const ctex::AtlasInfo atlas = asset.Atlas();
+  if (atlas.page_count > 0) {
+    AtlasContents& at = a.atlas.emplace();
+    at.padding = atlas.padding;
+    at.extrude = atlas.extrude;
+    at.premultiplied = atlas.premultiplied;
+    at.power_of_two = atlas.power_of_two;
+    at.max_page_size = atlas.max_page_size;
+    for (int p = 0; p < atlas.page_count; ++p) {
+      const ctex::AtlasPageRecord page = asset.AtlasPage(p);
+      at.embedded = at.embedded || !page.png.empty();
+      at.pages.push_back(
+          {std::string(page.name), page.width, page.height,
+           std::string(reinterpret_cast<const char*>(page.png.data()), page.png.size())});
+    }
+    for (int i = 0; i < n; ++i) {
+      const ctex::SpriteRect r = asset.Sprite(i);
+      at.sprites.push_back({r.page, r.x, r.y, r.width, r.height, r.trim_x, r.trim_y});
+    }
+  }
+  for (int i = 0; i < asset.EventNameCount(); ++i) {
+    a.event_names.emplace_back(asset.EventName(i));
+  }
+  for (const ctex::FrameEventRecord& e : asset.AllFrameEvents()) {
+    a.frame_events.push_back({int(e.frame), int(e.name)});
+  }
   return a;
 }
 

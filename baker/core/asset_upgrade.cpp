@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// ReadAssetForUpgrade: the one reader of formats 1 to 3, which the runtime no longer opens, so
+// ReadAssetForUpgrade: the one reader of formats 1 to 4, which the runtime no longer opens, so
 // that `ctex-bake upgrade` can rewrite them in the current format.
 #include <flatbuffers/flatbuffers.h>
 
@@ -24,15 +24,20 @@ namespace {
 namespace s = ctex::schema;
 using internal::ToVector;
 
-// Everything of a format 1 or 2 asset but its path tables. `root` passed the FlatBuffers
-// verifier, which proves offsets and sizes but no index: the one index read here is checked.
+// Everything of a format 1 to 4 asset but its path tables. `root` passed the FlatBuffers
+// verifier, which proves offsets and sizes but no index: the indices read here are checked.
 void ReadLegacyFields(const s::Asset& root, const std::string& name, AssetContents* a) {
   internal::ReadFieldsTheRuntimeDoesNotExpose(root, a);
+  const bool format4 = a->format_version == 4;
   for (const s::Clip* clip : *root.clips()) {
     // Loop flags and draw scales are format 4's: an older clip neither loops nor is rescaled.
     a->clips.push_back({clip->name()->str(), clip->origin() ? clip->origin()->str() : "",
-                        int(clip->first_frame()), int(clip->frame_count()), clip->fps(), false,
-                        1.0f});
+                        int(clip->first_frame()), int(clip->frame_count()), clip->fps(),
+                        format4 && clip->loops(), format4 ? clip->draw_scale() : 1.0f});
+  }
+  const auto* anchors = root.anchors();
+  if (format4 && (!anchors || anchors->size() != root.frames()->size())) {
+    throw Error(name + ": corrupt .ctex asset (anchors: missing or not one per frame)");
   }
   const auto* files = root.source_files();
   for (const s::FrameRecord* r : *root.frames()) {
@@ -52,7 +57,12 @@ void ReadLegacyFields(const s::Asset& root, const std::string& name, AssetConten
     f.pixel_volume = r->pixel_volume();
     f.bounds.x0 = r->bounds().x0(), f.bounds.y0 = r->bounds().y0();
     f.bounds.x1 = r->bounds().x1(), f.bounds.y1 = r->bounds().y1();
-    f.anchor = f.centroid;  // older formats held the centroid in place (the paper)
+    // Formats 1 to 3 held the centroid in place (the paper).
+    f.anchor = f.centroid;
+    if (format4) {
+      const s::Vec2* anchor = anchors->Get(flatbuffers::uoffset_t(a->frames.size()));
+      f.anchor = {anchor->x(), anchor->y()};
+    }
     a->frames.push_back(std::move(f));
   }
   const s::Embedding* e = root.embedding();
@@ -67,6 +77,12 @@ void ReadLegacyFields(const s::Asset& root, const std::string& name, AssetConten
   a->good_threshold = root.thresholds()->good();
   a->abrupt_threshold = root.thresholds()->abrupt();
   a->threshold_rule = root.thresholds()->rule() ? root.thresholds()->rule()->str() : "";
+  if (format4) {
+    a->anchor = static_cast<AnchorMode>(root.params()->anchor());
+    a->continuity_weight = root.params()->continuity_weight();
+    a->continuity = ToVector(g->continuity());
+    a->path_cost = ToVector(g->path_cost());
+  }
 }
 
 // Format 4's directed graph fields for an older asset, whose tables minimise the embedding
@@ -95,7 +111,7 @@ void FillDirectedFields(AssetContents* a) {
   }
 }
 
-// The first moves of a format 1, 2 or 3 asset as a FirstMoveTable; throws Error (unprefixed).
+// The first moves of a format 1 to 4 asset as a FirstMoveTable; throws Error (unprefixed).
 void ReadLegacyPaths(const s::PathTables& paths, std::uint32_t version, AssetContents* a) {
   if (version == 1) {
     // Format 1 stored the raw N x N table; compress it as a bake would, over a checked graph.
@@ -108,7 +124,7 @@ void ReadLegacyPaths(const s::PathTables& paths, std::uint32_t version, AssetCon
   a->first_moves.target_rank = ToVector(paths.target_rank());
   a->first_moves.edge_bits = paths.edge_bits();
   a->first_moves.step_slack = paths.step_slack();
-  if (version == 3) {
+  if (version == 3 || version == 4) {
     if (!paths.row_starts() || !paths.rows()) throw Error("paths.rows: missing");
     UnpackRows(ToVector(paths.row_starts()), paths.rows()->data(), paths.rows()->size(),
                &a->first_moves);
@@ -119,7 +135,7 @@ void ReadLegacyPaths(const s::PathTables& paths, std::uint32_t version, AssetCon
   UnpackRuns(paths.runs()->data(), paths.runs()->size(), paths.run_bytes(), &a->first_moves);
 }
 
-// Formats 1 to 3: the FlatBuffers verifier, the fields, then Validate (the runtime's semantic
+// Formats 1 to 4: the FlatBuffers verifier, the fields, then Validate (the runtime's semantic
 // checks do not run on these, so Validate is what keeps a bad table out of the rewritten file).
 AssetContents ParseLegacyAsset(const std::string& bytes, const std::string& name) {
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
@@ -129,10 +145,10 @@ AssetContents ParseLegacyAsset(const std::string& bytes, const std::string& name
   }
   const s::Asset* root = s::GetAsset(data);
   AssetContents a;
-  a.format_version = root->format_version();  // 1 to 3: the runtime said older, and not 0
+  a.format_version = root->format_version();  // 1 to 4: the runtime said older, and not 0
   ReadLegacyFields(*root, name, &a);
   try {
-    FillDirectedFields(&a);
+    if (a.format_version < 4) FillDirectedFields(&a);
     ReadLegacyPaths(*root->paths(), a.format_version, &a);
     a.Validate();
   } catch (const Error& error) {

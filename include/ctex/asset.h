@@ -17,10 +17,12 @@ namespace ctex {
 /// The .ctex format version: the only one this runtime reads and the one ctex-bake writes
 /// (schemas/ctex.fbs, docs/FORMAT.md). Format 4 adds directed path costs (continuity), clip loop
 /// flags and draw scales, and per-frame anchors to format 3's Elias-Fano coded first-move rows
-/// (ctex/first_move_rows.h). Assets of a newer version are refused with StatusCode::kNewerFormat,
-/// of an older one (1: raw N x N first moves, 2: fixed-width runs, 3: no continuity) with
+/// (ctex/first_move_rows.h); format 5 adds the atlas pages and sprites a game draws, authored
+/// frame events, and source files relative to the asset. Assets of a newer version are refused
+/// with StatusCode::kNewerFormat, of an older one (1: raw N x N first moves, 2: fixed-width runs,
+/// 3: no continuity, 4: no atlas or events) with
 /// StatusCode::kOlderFormat: `ctex-bake upgrade` rewrites those.
-inline constexpr std::uint32_t kFormatVersion = 4;
+inline constexpr std::uint32_t kFormatVersion = 5;
 
 /// Which point of each frame the runtime holds in place across jumps (FrameRecord::anchor).
 enum class AnchorMode : std::uint8_t {
@@ -114,6 +116,54 @@ struct FrameRecord {
   glm::vec2 anchor{0.0f};
 };
 
+/// Where a frame is drawn from: a rect of one atlas page (Asset::Sprite). To draw the frame of a
+/// SpriteState `s` (ctex/player.h) as one quad, in the object's source-pixel space (y down):
+///
+///     top-left     = s.position - s.scale * origin
+///     size         = s.scale * (width, height)
+///     texture      = page `page`, from uv0 (top-left) to uv1 (bottom-right)
+///
+/// which is the Player's formula (source pixel x lands at position + scale * (x - anchor)) for
+/// the rect's pixels, since the rect holds source pixels [trim_x, trim_x + width) x [trim_y,
+/// trim_y + height) and origin = anchor - (trim_x, trim_y). docs/ENGINES.md has the picture.
+struct SpriteRect {
+  int page = -1;     ///< index of the atlas page; -1 when the asset has no atlas (or out of range)
+  int x = 0, y = 0;  ///< the rect's top-left corner, page pixels
+  int width = 0, height = 0;   ///< the rect's size, pixels (>= 1 when page >= 0)
+  int trim_x = 0, trim_y = 0;  ///< where the rect's top-left corner is in the source canvas
+  int source_width = 0, source_height = 0;  ///< the untrimmed source canvas
+  glm::vec2 uv0{0.0f};  ///< (x, y) / page size: the rect's top-left corner in texture units
+  glm::vec2 uv1{0.0f};  ///< (x + width, y + height) / page size: its bottom-right corner
+  /// The frame's anchor (FrameRecord::anchor) relative to the rect's top-left corner, pixels:
+  /// the point of the quad that lands on SpriteState::position.
+  glm::vec2 origin{0.0f};
+};
+
+/// One atlas page: an RGBA PNG, beside the asset (`name`, relative to the asset's folder) or
+/// embedded in it (`png`, the file's bytes inside the asset's).
+struct AtlasPageRecord {
+  std::string_view name;  ///< file name, no folders; never empty
+  int width = 0, height = 0;
+  std::span<const std::byte> png;  ///< the embedded PNG file; empty when the page is beside
+};
+
+/// How the atlas pages were packed (docs/FORMAT.md, "Atlas").
+struct AtlasInfo {
+  int page_count = 0;          ///< 0 when the asset has no atlas
+  int padding = 0;             ///< transparent pixels around each rect (beyond the extrusion)
+  int extrude = 0;             ///< pixels each rect's edge is repeated outward, against bleeding
+  bool premultiplied = false;  ///< page colours are premultiplied by alpha
+  bool power_of_two = false;   ///< page sides are powers of two
+  int max_page_size = 0;       ///< the largest page side the bake allowed
+};
+
+/// An authored event on a frame (`ctex-bake bake --event Run:3=footstep`): delivered by the
+/// Player once each time the frame is shown. Layout of the asset's FrameEvent.
+struct FrameEventRecord {
+  std::uint32_t frame = 0;  ///< the frame it is on
+  std::uint32_t name = 0;   ///< index of its name (Asset::EventName)
+};
+
 /// A read-only, verified view of .ctex bytes. It never copies: the bytes stay owned by the caller
 /// (loaded or memory-mapped by the engine) and must outlive the Asset and everything built on it
 /// (paths, players). Cheap to copy (a handful of pointers). Every const member may be called from
@@ -156,8 +206,37 @@ class Asset {
   ClipRecord Clip(int clip) const;
   /// Frame `frame` in [0, FrameCount()); a default FrameRecord when out of range.
   FrameRecord Frame(int frame) const;
-  /// Source file name `index` in [0, SourceFileCount()); empty when out of range.
+  /// Source file name `index` in [0, SourceFileCount()); empty when out of range. Relative to
+  /// the asset's folder ('/'-separated); a rendered model's frames name the model file.
   std::string_view SourceFile(int index) const;
+
+  /// The index of the clip named `name` (exact, case-sensitive), -1 when there is none. O(clips).
+  int FindClip(std::string_view name) const;
+  /// The frame `name` names: "clip:index" (index 0-based within the clip; the last ':' splits, so
+  /// a clip name may hold one) or a global frame index in decimal ("42"). -1 when it names none:
+  /// no such clip, an index out of range, or not of either form. Allocates nothing.
+  int FindFrame(std::string_view name) const;
+
+  /// The atlas pages: their count and how they were packed (page_count 0: no atlas).
+  AtlasInfo Atlas() const { return atlas_info_; }
+  /// Atlas page `page` in [0, Atlas().page_count); a default record when out of range.
+  AtlasPageRecord AtlasPage(int page) const;
+  /// Where `frame` is drawn from (see SpriteRect); page -1 when the asset has no atlas or the
+  /// frame is out of range. O(1), no allocation.
+  SpriteRect Sprite(int frame) const;
+
+  /// Authored event names, unique and non-empty: EventName(i) for i in [0, EventNameCount()).
+  int EventNameCount() const { return event_name_count_; }
+  std::string_view EventName(int index) const;
+  /// The index of the event named `name`, -1 when there is none. O(names).
+  int FindEvent(std::string_view name) const;
+  /// The authored events on `frame` (sorted by name index; empty for none or out of range).
+  /// O(log events), no allocation.
+  std::span<const FrameEventRecord> FrameEvents(int frame) const;
+  /// Every authored event, sorted by frame then name.
+  std::span<const FrameEventRecord> AllFrameEvents() const {
+    return {frame_events_, std::size_t(frame_event_count_)};
+  }
 
   /// Frames on the longest shortest path, both ends included, in [1, N]: a FindPath buffer of this
   /// many entries always suffices.
@@ -261,6 +340,11 @@ class Asset {
   const float* continuity_ = nullptr;
   const float* path_costs_ = nullptr;
   const void* anchors_ = nullptr;  // ctex::schema::Vec2[N]
+  const void* sprites_ = nullptr;  // ctex::schema::Sprite[N], null without an atlas
+  const FrameEventRecord* frame_events_ = nullptr;
+  int frame_event_count_ = 0;
+  int event_name_count_ = 0;
+  AtlasInfo atlas_info_;
   float continuity_weight_ = 0.0f;
   AnchorMode anchor_mode_ = AnchorMode::kCentroid;
   double anchor_mean_x_ = 0.0, anchor_mean_y_ = 0.0;  // R of ClipShift

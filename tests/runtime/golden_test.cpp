@@ -2,12 +2,13 @@
 // The golden assets of tests/golden (README.md there): a format 1 asset written by the ctex-bake
 // before format 2, a format 2 asset of the same frames from the ctex-bake before format 3, a
 // format 3 asset of the same bake from the format 3 ctex-bake, and a format 4 asset of the same
-// bake (continuity weight 0: the paper's paths) from the first format 4 ctex-bake. The runtime
-// opens only the newest and refuses the older three with the command that rewrites them; the
-// baker's upgrade reader (ReadAssetForUpgrade) reads all four, and what it writes opens, describes
-// the same sprite and walks paths within each format's promise: format 1's exactly shortest,
-// formats 2 to 4 within the baked step slack and never longer in frames; format 3 holds the very
-// first moves of format 2 in fewer bytes, and format 4 the same ones again.
+// bake (continuity weight 0: the paper's paths) from the first format 4 ctex-bake, and a format 5
+// asset upgraded from it. The runtime opens only the newest and refuses the older four with the
+// command that rewrites them; the baker's upgrade reader (ReadAssetForUpgrade) reads all five, and
+// what it writes opens, describes the same sprite and walks paths within each format's promise:
+// format 1's exactly shortest, formats 2 to 5 within the baked step slack and never longer in
+// frames; format 3 holds the very first moves of format 2 in fewer bytes, and formats 4 and 5 the
+// same ones again.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -68,7 +69,7 @@ class GoldenTest : public ::testing::Test {
   }
   const bake::AssetContents& Contents(int format) const { return contents_[format - 1]; }
 
-  static constexpr int kFormats = 4;
+  static constexpr int kFormats = 5;
   static_assert(kFormats == int(kFormatVersion), "a new format adds its golden file");
   std::string golden_[kFormats];
   test::Bytes aligned_[kFormats];
@@ -78,7 +79,7 @@ class GoldenTest : public ::testing::Test {
 };
 
 TEST_F(GoldenTest, OlderFormatsAreRefusedWithTheUpgradeCommand) {
-  for (int format : {1, 2, 3}) {
+  for (int format : {1, 2, 3, 4}) {
     SCOPED_TRACE("format " + std::to_string(format));
     for (Verification v : kLevels) {
       Asset asset;
@@ -104,22 +105,23 @@ TEST_F(GoldenTest, OlderFormatsAreRefusedWithTheUpgradeCommand) {
 
 TEST_F(GoldenTest, NewestAndUpgradedOpenAtBothLevels) {
   for (Verification v : kLevels) {
-    Asset a3, u1, u2, u3, u4;
+    Asset a3, u1, u2, u3, u4, u5;
     const Status s3 = OpenGolden(&a3, v);
     ASSERT_TRUE(s3.IsOk()) << s3.Message();
     ASSERT_TRUE(OpenUpgraded(1, &u1, v).IsOk());
     ASSERT_TRUE(OpenUpgraded(2, &u2, v).IsOk());
     ASSERT_TRUE(OpenUpgraded(3, &u3, v).IsOk());
     ASSERT_TRUE(OpenUpgraded(4, &u4, v).IsOk());
+    ASSERT_TRUE(OpenUpgraded(5, &u5, v).IsOk());
     // As README.md says it was made: 48 synthetic frames in 4 clips, 688 runs, the paper's paths.
-    EXPECT_EQ(a3.FormatVersion(), 4u);
+    EXPECT_EQ(a3.FormatVersion(), 5u);
     EXPECT_EQ(a3.ContinuityWeight(), 0.0f);
     EXPECT_EQ(a3.FrameCount(), 48);
     EXPECT_EQ(a3.ClipCount(), 4);
     EXPECT_TRUE(a3.FirstMovesChecked());
     EXPECT_EQ(a3.FirstMoveRuns(), 688u);
     EXPECT_GT(a3.StepSlack(), 0.0f);  // baked with the default slack
-    for (const Asset* u : {&u1, &u2, &u3, &u4}) {
+    for (const Asset* u : {&u1, &u2, &u3, &u4, &u5}) {
       EXPECT_EQ(u->FormatVersion(), kFormatVersion);
       EXPECT_EQ(u->FrameCount(), 48);
       EXPECT_TRUE(u->FirstMovesChecked());
@@ -135,7 +137,8 @@ TEST_F(GoldenTest, NewestAndUpgradedOpenAtBothLevels) {
     EXPECT_EQ(u2.FirstMoveBytes(), a3.FirstMoveBytes());
     EXPECT_EQ(u3.FirstMoveBytes(), a3.FirstMoveBytes());
     EXPECT_EQ(u4.FirstMoveBytes(), a3.FirstMoveBytes());
-    RecordProperty("format_4_first_move_bytes", int(a3.FirstMoveBytes()));
+    EXPECT_EQ(u5.FirstMoveBytes(), a3.FirstMoveBytes());
+    RecordProperty("format_5_first_move_bytes", int(a3.FirstMoveBytes()));
     RecordProperty("upgraded_format_1_first_move_bytes", int(u1.FirstMoveBytes()));
   }
 }
@@ -182,8 +185,8 @@ void ExpectSameSprite(const Asset& a1, const Asset& a2) {
 TEST_F(GoldenTest, SameFramesClipsAndGraph) {
   Asset a3;
   ASSERT_TRUE(OpenGolden(&a3).IsOk());
-  for (int format : {1, 2, 3, 4}) {
-    SCOPED_TRACE("format " + std::to_string(format) + ", upgraded, against format 4");
+  for (int format : {1, 2, 3, 4, 5}) {
+    SCOPED_TRACE("format " + std::to_string(format) + ", upgraded, against format 5");
     Asset upgraded;
     ASSERT_TRUE(OpenUpgraded(format, &upgraded).IsOk());
     ExpectSameSprite(upgraded, a3);
@@ -192,12 +195,13 @@ TEST_F(GoldenTest, SameFramesClipsAndGraph) {
 
 TEST_F(GoldenTest, UpgradeReadsAllAlike) {
   const bake::AssetContents &c1 = Contents(1), &c2 = Contents(2), &c3 = Contents(3),
-                            &c4 = Contents(4);
+                            &c4 = Contents(4), &c5 = Contents(5);
   EXPECT_EQ(c1.format_version, 1u);
   EXPECT_EQ(c2.format_version, 2u);
   EXPECT_EQ(c3.format_version, 3u);
   EXPECT_EQ(c4.format_version, 4u);
-  for (const bake::AssetContents* c : {&c2, &c3, &c4}) {
+  EXPECT_EQ(c5.format_version, 5u);
+  for (const bake::AssetContents* c : {&c2, &c3, &c4, &c5}) {
     SCOPED_TRACE("format " + std::to_string(c->format_version));
     EXPECT_EQ(c1.offsets, c->offsets);
     EXPECT_EQ(c1.neighbours, c->neighbours);
@@ -215,11 +219,18 @@ TEST_F(GoldenTest, UpgradeReadsAllAlike) {
   EXPECT_EQ(c3.first_moves.step_slack, c2.first_moves.step_slack);
   EXPECT_EQ(c4.first_moves.runs, c3.first_moves.runs);
   EXPECT_EQ(c4.first_moves.target_rank, c3.first_moves.target_rank);
+  EXPECT_EQ(c5.first_moves.runs, c4.first_moves.runs);
+  // Format 4's directed fields read back as stored, not rebuilt as for formats 1 to 3.
+  EXPECT_EQ(c4.path_cost, c5.path_cost);
+  ASSERT_EQ(c4.continuity.size(), c5.continuity.size());
+  for (std::size_t e = 0; e < c4.continuity.size(); ++e) {
+    EXPECT_EQ(c4.continuity[e], c5.continuity[e]) << "edge " << e;
+  }
   EXPECT_EQ(c1.first_moves.step_slack, 0.0f);
   // The newest format reads as the tools read it (ParseAssetBytes, through the runtime).
-  const bake::AssetContents parsed = bake::ParseAssetBytes(golden_[3], "sprite_v4.ctex");
-  EXPECT_EQ(parsed.first_moves.runs, c4.first_moves.runs);
-  EXPECT_EQ(bake::BuildAssetBytes(parsed), upgraded_bytes_[3]);
+  const bake::AssetContents parsed = bake::ParseAssetBytes(golden_[4], "sprite_v5.ctex");
+  EXPECT_EQ(parsed.first_moves.runs, c5.first_moves.runs);
+  EXPECT_EQ(bake::BuildAssetBytes(parsed), upgraded_bytes_[4]);
   // Older formats knew no continuity: the upgrade takes it from the graph where the graph holds
   // it, which is then the bake's own value (format 4 computed it from the full matrix), and
   // leaves it unknown elsewhere; their tables minimise the embedding weights, as format 4's
@@ -249,15 +260,16 @@ TEST_F(GoldenTest, UpgradeReadsAllAlike) {
             p2->target_rank()->size() * 2u + p2->row_offsets()->size() * 4u + p2->runs()->size());
   Asset a3;
   ASSERT_TRUE(OpenGolden(&a3).IsOk());
-  EXPECT_EQ(c4.StoredFirstMoveBytes(), a3.FirstMoveBytes());
-  EXPECT_EQ(a3.StepSlack(), c4.first_moves.step_slack);
+  EXPECT_EQ(c5.StoredFirstMoveBytes(), a3.FirstMoveBytes());
+  EXPECT_EQ(a3.StepSlack(), c5.first_moves.step_slack);
   // The baker's reading of each table is the runtime's of what it writes, move for move (for
   // format 1 the baker compressed the raw table as it read it), and format 4's is the golden's.
-  Asset u1, u2, u3, u4;
+  Asset u1, u2, u3, u4, u5;
   ASSERT_TRUE(OpenUpgraded(1, &u1).IsOk());
   ASSERT_TRUE(OpenUpgraded(2, &u2).IsOk());
   ASSERT_TRUE(OpenUpgraded(3, &u3).IsOk());
   ASSERT_TRUE(OpenUpgraded(4, &u4).IsOk());
+  ASSERT_TRUE(OpenUpgraded(5, &u5).IsOk());
   const std::vector<std::uint16_t> raw(p1->first_move()->begin(), p1->first_move()->end());
   const int n = a3.FrameCount();
   for (int from = 0; from < n; ++from) {
@@ -268,7 +280,9 @@ TEST_F(GoldenTest, UpgradeReadsAllAlike) {
       ASSERT_EQ(u2.FirstMove(from, to), c2.FirstMove(from, to)) << from << " -> " << to;
       ASSERT_EQ(u3.FirstMove(from, to), c3.FirstMove(from, to)) << from << " -> " << to;
       ASSERT_EQ(u4.FirstMove(from, to), c4.FirstMove(from, to)) << from << " -> " << to;
-      ASSERT_EQ(a3.FirstMove(from, to), c4.FirstMove(from, to)) << from << " -> " << to;
+      ASSERT_EQ(u5.FirstMove(from, to), c5.FirstMove(from, to)) << from << " -> " << to;
+      ASSERT_EQ(a3.FirstMove(from, to), c5.FirstMove(from, to)) << from << " -> " << to;
+      ASSERT_EQ(c4.FirstMove(from, to), c5.FirstMove(from, to)) << from << " -> " << to;
       ASSERT_EQ(c3.FirstMove(from, to), c4.FirstMove(from, to)) << from << " -> " << to;
     }
   }
@@ -381,7 +395,7 @@ TEST_F(GoldenTest, NewestWalksStayWithinTheSlack) {
   Asset exact, asset;
   ASSERT_TRUE(OpenUpgraded(1, &exact, Verification::kFull).IsOk());
   ASSERT_TRUE(OpenGolden(&asset, Verification::kFull).IsOk());
-  const int off_shortest = ExpectWalksWithinTheSlack(asset, Contents(4), exact);
+  const int off_shortest = ExpectWalksWithinTheSlack(asset, Contents(5), exact);
   EXPECT_GT(off_shortest, 0);
   RecordProperty("walks_off_the_shortest_path", off_shortest);
 }

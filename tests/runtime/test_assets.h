@@ -440,7 +440,9 @@ inline void RecodeRows(PathFields& p, std::uint32_t low_bits, int edge_bits) {
 
 /// Serialises `a` with the generated API and no validation, for the assets BuildAssetBytes refuses
 /// to write (malformed contents or path fields, fewer than 3 frames): the path tables are `paths`
-/// as given, the format version is kFormatVersion. Empty optional vectors (and empty graph
+/// as given, the format version is kFormatVersion. a.atlas writes the atlas and sprites as given
+/// (an atlas with no pages but sprites writes the sprites alone); events are written when there
+/// are names or events. Empty optional vectors (and empty graph
 /// weights, costs and temporal flags, unless `keep_empty_graph`: a graph without edges has them
 /// empty) are omitted. Each frame names its own source file.
 inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields& paths,
@@ -484,10 +486,43 @@ inline std::string BuildUnchecked(const bake::AssetContents& a, const PathFields
       paths.rows.empty() ? 0 : b.CreateVector(paths.rows));
   const auto thresholds = s::CreateThresholds(b, a.good_threshold, a.abrupt_threshold,
                                               b.CreateString(a.threshold_rule));
+  // Format 5: the atlas (both tables or neither, as a.atlas says; `sprites_without_atlas`
+  // writes a's sprites alone), and the events when there are any.
+  flatbuffers::Offset<s::Atlas> atlas = 0;
+  flatbuffers::Offset<flatbuffers::Vector<const s::Sprite*>> sprites = 0;
+  if (a.atlas) {
+    std::vector<flatbuffers::Offset<s::AtlasPage>> pages;
+    for (const auto& page : a.atlas->pages) {
+      pages.push_back(s::CreateAtlasPage(
+          b, b.CreateString(page.name), std::uint32_t(page.width), std::uint32_t(page.height),
+          page.png.empty() ? 0
+                           : b.CreateVector(reinterpret_cast<const std::uint8_t*>(page.png.data()),
+                                            page.png.size())));
+    }
+    std::vector<s::Sprite> rects;
+    for (const auto& r : a.atlas->sprites) {
+      rects.emplace_back(std::uint32_t(r.page), std::uint32_t(r.x), std::uint32_t(r.y),
+                         std::uint32_t(r.width), std::uint32_t(r.height), r.trim_x, r.trim_y);
+    }
+    if (!a.atlas->pages.empty() || a.atlas->sprites.empty()) {
+      atlas = s::CreateAtlas(b, b.CreateVector(pages), std::uint32_t(a.atlas->padding),
+                             std::uint32_t(a.atlas->extrude), a.atlas->premultiplied,
+                             a.atlas->power_of_two, std::uint32_t(a.atlas->max_page_size));
+    }
+    sprites = b.CreateVectorOfStructs(rects);
+  }
+  std::vector<flatbuffers::Offset<flatbuffers::String>> event_names;
+  for (const auto& name : a.event_names) event_names.push_back(b.CreateString(name));
+  std::vector<s::FrameEvent> frame_events;
+  for (const auto& e : a.frame_events) {
+    frame_events.emplace_back(std::uint32_t(e.frame), std::uint32_t(e.name));
+  }
   const auto root =
       s::CreateAsset(b, kFormatVersion, b.CreateString("test"), params, b.CreateVector(clips),
                      b.CreateVectorOfStructs(records), b.CreateVector(files), embedding, graph,
-                     paths_table, thresholds, b.CreateVectorOfStructs(anchors));
+                     paths_table, thresholds, b.CreateVectorOfStructs(anchors), atlas, sprites,
+                     event_names.empty() ? 0 : b.CreateVector(event_names),
+                     frame_events.empty() ? 0 : b.CreateVectorOfStructs(frame_events));
   s::FinishAssetBuffer(b, root);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }

@@ -16,6 +16,42 @@
 
 namespace ctex::bake {
 
+/// Format 5: one atlas page (docs/FORMAT.md, "Atlas").
+struct AtlasPageData {
+  std::string name;  ///< plain file name, written beside the asset: "<stem>.<n>.png"
+  int width = 0, height = 0;
+  /// The page's PNG file. Always set by the packer; read back from an asset only when the page
+  /// was embedded (a page beside the asset is read from its file by whoever needs the pixels).
+  std::string png;
+};
+
+/// Format 5: where one frame is in the pages: rect [x, x + width) x [y, y + height) of `page`
+/// holds the frame's source pixels [trim_x, trim_x + width) x [trim_y, trim_y + height).
+struct SpriteData {
+  int page = 0;
+  int x = 0, y = 0, width = 0, height = 0;
+  int trim_x = 0, trim_y = 0;
+};
+
+/// Format 5: the atlas a bake packs (ctex/bake/atlas.h makes it).
+struct AtlasContents {
+  std::vector<AtlasPageData> pages;
+  std::vector<SpriteData> sprites;  ///< one per frame
+  int padding = 0;                  ///< transparent pixels around each rect, beyond the extrusion
+  int extrude = 0;                  ///< pixels each rect's edge is repeated outward
+  bool premultiplied = false;       ///< page colours premultiplied by alpha
+  bool power_of_two = false;        ///< page sides are powers of two
+  int max_page_size = 0;            ///< the largest page side allowed
+  /// The pages' PNG bytes go inside the asset (AtlasPage.png) instead of beside it.
+  bool embedded = false;
+};
+
+/// Format 5: an authored event on a frame.
+struct FrameEventData {
+  int frame = 0;
+  int name = 0;  ///< index into AssetContents::event_names
+};
+
 /// Everything a .ctex asset holds, as plain data (raw -> builder -> bytes). Sizes are tied to
 /// N = frames.size(); Validate() checks every one of them.
 struct AssetContents {
@@ -67,6 +103,14 @@ struct AssetContents {
   // Compressed first moves over the graph above; max_path_frames bounds every path.
   FirstMoveTable first_moves;
   std::uint32_t max_path_frames = 0;
+
+  /// Format 5: the atlas pages and sprites; unset for an asset without them (upgraded from format
+  /// 4 when its source images were not found).
+  std::optional<AtlasContents> atlas;
+  /// Format 5: authored frame events; names unique and non-empty, events sorted by frame then
+  /// name, each (frame, name) once.
+  std::vector<std::string> event_names;
+  std::vector<FrameEventData> frame_events;
 
   float good_threshold = 0.0f;
   float abrupt_threshold = 0.0f;
