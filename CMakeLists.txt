@@ -27,6 +27,8 @@ endif()
 
 find_package(FlatBuffers REQUIRED)
 find_package(glm REQUIRED)
+# Install directories (lib, include, bin, ...) for the targets' INSTALL_INTERFACE and cmake/.
+include(GNUInstallDirs)
 
 # Before any sub-directory, so every add_test (tests/, samples/) is registered.
 if(CTEX_BUILD_TESTS)
@@ -67,3 +69,7 @@ if(CTEX_BUILD_BENCHMARKS AND CTEX_BUILD_BAKER)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# cmake --install: headers, libctex.a and libctex.so, the baker, ctex-bake, the CMake package
+# (find_package(ctex)) and pkg-config files (cmake/ctexInstall.cmake).
+include(cmake/ctexInstall.cmake)

@@ -28,7 +28,8 @@ endfunction()
 file(GLOB CTEX_BAKE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_library(ctex_bake STATIC ${CTEX_BAKE_SOURCES})
 add_library(ctex::bake ALIAS ctex_bake)
-target_include_directories(ctex_bake PUBLIC ${PROJECT_SOURCE_DIR}/include)
+# Installed, the headers come with ctex::runtime's include directory (cmake/ctexInstall.cmake).
+target_include_directories(ctex_bake PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_compile_definitions(ctex_bake PUBLIC ${CTEX_EIGEN_ABI})
 target_link_libraries(ctex_bake
   PUBLIC ctex_runtime Eigen3::Eigen OpenMP::OpenMP_CXX

@@ -3,6 +3,13 @@
 
 namespace ctex {
 
-const char* VersionString() { return "0.1.0"; }
+// CTEX_VERSION_STRING comes from the build (PROJECT_VERSION in the top CMakeLists.txt).
+#ifndef CTEX_VERSION_STRING
+#error "CTEX_VERSION_STRING must be defined by the build"
+#endif
+
+const char* VersionString() {
+  return CTEX_VERSION_STRING;
+}
 
 }  // namespace ctex

@@ -48,3 +48,6 @@ endif()
 
 # The asset fuzz target and its corpus replay (docs/FUZZING.md).
 add_subdirectory(fuzz)
+
+# Packaging: header and export checks, the no-mmap MappedFile, the install (tests/package/).
+add_subdirectory(package)

@@ -6,6 +6,7 @@
 #include <span>
 
 #include "ctex/asset.h"
+#include "ctex/export.h"
 #include "ctex/status.h"
 
 namespace ctex {
@@ -22,30 +23,30 @@ namespace ctex {
 /// - kBufferTooSmall: `path` holds the first path.size() frames and `*count` the full length;
 /// - kCorrupt: see above.
 /// On the other errors `*count` is 0 (when `count` is not null) and `path` is unspecified.
-Status FindPath(const Asset& asset, int from, int to, std::span<int> path, int* count);
+CTEX_API Status FindPath(const Asset& asset, int from, int to, std::span<int> path, int* count);
 
 /// Entries a FindPathThrough buffer needs for `keyframe_count` keyframes, whatever they are:
 /// (keyframe_count - 1) * (MaxPathFrames() - 1) + 1; 0 when keyframe_count < 1 or the asset is
 /// closed.
-int MaxPathThroughFrames(const Asset& asset, int keyframe_count);
+CTEX_API int MaxPathThroughFrames(const Asset& asset, int keyframe_count);
 
 /// The path A -> K1 -> ... -> B through `keyframes` in order (at least one), legs joined without
 /// repeating the shared keyframe, as in the paper's results; a keyframe equal to the previous one
 /// adds nothing. `*leg_ends`, when not empty, receives for each keyframe its index in `path`
 /// (leg_ends[0] == 0); it must hold keyframes.size() entries. Errors as FindPath's (the first
 /// failing leg's); with kBufferTooSmall `*count` is the full length.
-Status FindPathThrough(const Asset& asset, std::span<const int> keyframes, std::span<int> path,
-                       int* count, std::span<int> leg_ends = {});
+CTEX_API Status FindPathThrough(const Asset& asset, std::span<const int> keyframes,
+                                std::span<int> path, int* count, std::span<int> leg_ends = {});
 
 /// Frames a step a -> b shows once Resequence has filled it (ResequenceOptions::fill_skipped with
 /// `fill_window`, include/ctex/resequence.h): k when b is a later frame of a's clip k <=
 /// fill_window frames ahead (the k - 1 skipped frames are inserted before b), 1 for any other step.
 /// The frames a path shows are 1 + the sum over its steps: what a player spends travelling it.
-int ShownStepFrames(const Asset& asset, int a, int b, int fill_window);
+CTEX_API int ShownStepFrames(const Asset& asset, int a, int b, int fill_window);
 
 /// The frames `path` shows after Resequence's fill (ShownStepFrames summed, plus its first
 /// frame); 0 for an empty path. O(path length).
-long long ShownFrames(const Asset& asset, std::span<const int> path, int fill_window);
+CTEX_API long long ShownFrames(const Asset& asset, std::span<const int> path, int fill_window);
 
 /// Paths that arrive in time: the cheapest path by the asset's directed step weights
 /// (Asset::NeighbourPathCosts, the cost the first-move tables minimise) among those that show at
@@ -76,7 +77,7 @@ long long ShownFrames(const Asset& asset, std::span<const int> path, int fill_wi
 /// frames of `from` and b of `to` with a + b about the fewest frames (two balls of half the
 /// radius instead of one of the whole: far fewer frames on a bake's kNN graph), at most
 /// O(N + E), plus O(S log S x degree) for the S states the A* settles. See docs/benchmarks.md.
-class BoundedPathSearch {
+class CTEX_API BoundedPathSearch {
  public:
   BoundedPathSearch();
   ~BoundedPathSearch();

@@ -7,6 +7,7 @@
 #include <span>
 
 #include "ctex/asset.h"
+#include "ctex/export.h"
 #include "ctex/status.h"
 
 namespace ctex {
@@ -15,7 +16,7 @@ namespace ctex {
 /// Frame(NextFrame(frame)).anchor - Frame(frame).anchor (a looping clip's last frame wraps to its
 /// first); at the end of a clip that does not loop, the step into it from the frame before; 0 for
 /// a one-frame clip or a frame out of range. Source pixels per frame.
-glm::vec2 AnchorVelocity(const Asset& asset, int frame);
+CTEX_API glm::vec2 AnchorVelocity(const Asset& asset, int frame);
 
 /// Velocity matching's correction for a jump a -> b, source pixels: where b's anchor must be
 /// drawn relative to its own aligned place so that it continues a's motion. Anchors are taken
@@ -27,10 +28,11 @@ glm::vec2 AnchorVelocity(const Asset& asset, int frame);
 /// correction carried into b's own motion would put them above or below every row the source
 /// draws. 0 for a frame out of range. O(frames of the two clips) (ClipShift); the overload below
 /// takes the shifts instead.
-glm::vec2 JumpCorrection(const Asset& asset, int a, int b);
+CTEX_API glm::vec2 JumpCorrection(const Asset& asset, int a, int b);
 /// JumpCorrection with the clips' shifts given (`shift_a` = ClipShift of a's clip, `shift_b` of
 /// b's): the same value when they are those, O(1).
-glm::vec2 JumpCorrection(const Asset& asset, int a, int b, glm::vec2 shift_a, glm::vec2 shift_b);
+CTEX_API glm::vec2 JumpCorrection(const Asset& asset, int a, int b, glm::vec2 shift_a,
+                                  glm::vec2 shift_b);
 
 /// The post-processing of paper 3.5.1, each step switchable. Placement is by each frame's anchor
 /// (FrameRecord::anchor, the point held in place: the centroid in the paper, the ground point for
@@ -90,7 +92,7 @@ struct SequenceFrame {
 /// Output entries Resequence needs for a path of `path_length` frames under `options`, whatever
 /// the frames: path_length + (path_length - 1) * (fill_window - 1) with filling, path_length
 /// without (0 for path_length < 1; saturates at 2^30).
-int ResequenceCapacity(int path_length, const ResequenceOptions& options);
+CTEX_API int ResequenceCapacity(int path_length, const ResequenceOptions& options);
 
 /// Post-processes `path` (frames of the asset, e.g. from FindPath) into `out` and writes the
 /// number of output frames into `*count`. O(output length + the frames of the clips a jump
@@ -98,7 +100,8 @@ int ResequenceCapacity(int path_length, const ResequenceOptions& options);
 /// Errors: kNotReady (asset closed); kInvalidArgument (empty path, a frame out of range, null
 /// `count`, an option out of range); kBufferTooSmall (`*count` holds the required length, `out`
 /// is unspecified). On other errors `*count` is 0.
-Status Resequence(const Asset& asset, std::span<const int> path, const ResequenceOptions& options,
-                  std::span<SequenceFrame> out, int* count);
+CTEX_API Status Resequence(const Asset& asset, std::span<const int> path,
+                           const ResequenceOptions& options, std::span<SequenceFrame> out,
+                           int* count);
 
 }  // namespace ctex

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 
+#include "ctex/export.h"
+
 namespace ctex {
 
 /// What went wrong, as a value. The runtime never throws; every fallible call returns a Status.
@@ -44,6 +46,6 @@ class Status {
 };
 
 /// A short name for `code`, e.g. "corrupt asset"; never null.
-const char* StatusCodeName(StatusCode code);
+CTEX_API const char* StatusCodeName(StatusCode code);
 
 }  // namespace ctex

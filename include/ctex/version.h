@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include "ctex/export.h"
+
 namespace ctex {
 
 /// The library version as "MAJOR.MINOR.PATCH"; a static string, never null.
-const char* VersionString();
+CTEX_API const char* VersionString();
 
 }  // namespace ctex
