@@ -120,8 +120,11 @@ class Source {
     if (b == next) return 0.0f;
     return next < 0 ? d_(a, b) : d_(next, b);
   }
+  // 1-8 frames back in the same clip; a looping clip's wrap (b = next(a)) is the drawn motion
+  // going on, not a step back, however short the clip.
   bool Backward(int a, int b) const {
-    return a - b >= 1 && a - b <= 8 && asset_.Frame(a).clip == asset_.Frame(b).clip;
+    return a - b >= 1 && a - b <= 8 && asset_.Frame(a).clip == asset_.Frame(b).clip &&
+           b != asset_.NextFrame(a);
   }
   float MedianStep() const { return median_step_; }
   float P95Step() const { return p95_step_; }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <new>
 #include <utility>
 
@@ -42,6 +43,39 @@ void Damp(double& x, double& u, double rate, double t) {
   const double e = std::exp(-rate * t);
   x = (x + j * t) * e;
   u = (u - rate * j * t) * e;
+}
+
+// SplitMix64 (Steele, Lea and Flood 2014): a tiny, seedable generator whose sequence is the
+// same on every platform, so a wander seed plays the same frames everywhere.
+std::uint64_t SplitMix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// Uniform in [0, 1) from the top 53 bits.
+double Uniform(std::uint64_t& state) {
+  return double(SplitMix64(state) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+constexpr int kMaxWanderOption = 1 << 20;
+constexpr int kMaxFutureSweeps = 256;
+constexpr std::int64_t kNeverShown = std::numeric_limits<std::int64_t>::min() / 4;
+
+Status ValidateWander(const WanderOptions& w) {
+  if (!std::isfinite(w.sigma_scale) || !(w.sigma_scale > 0.0f)) {
+    return Status(StatusCode::kInvalidArgument, "wander sigma_scale must be finite and > 0");
+  }
+  if (!std::isfinite(w.future_discount) || w.future_discount < 0.0f || w.future_discount >= 1.0f) {
+    return Status(StatusCode::kInvalidArgument, "wander future_discount outside [0, 1)");
+  }
+  if (w.no_repeat < 0 || w.no_repeat > kMaxWanderOption || w.min_jump < 1 ||
+      w.min_jump > kMaxWanderOption) {
+    return Status(StatusCode::kInvalidArgument,
+                  "wander no_repeat outside [0, 2^20] or min_jump outside [1, 2^20]");
+  }
+  return Status();
 }
 
 Status ValidateResequence(const ResequenceOptions& r) {
@@ -103,8 +137,28 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
   p.targets_scratch_ = Allocate<Target>(options.max_targets);
   p.events_ = Allocate<PlayerEvent>(options.event_capacity);
   p.clip_shift_ = Allocate<glm::vec2>(std::max(asset.ClipCount(), 1));
+  // Wander: a few arrays of N, and the candidates of one frame (its neighbours and its next).
+  const int n = asset.FrameCount();
+  int degree = 0;
+  for (int f = 0; f < n; ++f) degree = std::max(degree, int(asset.Neighbours(f).size()));
+  p.wander_degree_ = degree + 1;
+  p.wander_in_ = Allocate<std::uint8_t>(n);
+  p.wander_in_scratch_ = Allocate<std::uint8_t>(n);
+  p.wander_list_ = Allocate<int>(n);
+  p.wander_list_scratch_ = Allocate<int>(n);
+  p.wander_future_ = Allocate<float>(n);
+  p.wander_future_scratch_ = Allocate<float>(n);
+  p.wander_count_ = Allocate<int>(n);
+  p.wander_queue_ = Allocate<int>(n);
+  p.wander_shown_ = Allocate<std::int64_t>(n);
+  p.wander_next_ = Allocate<int>(p.wander_degree_);
+  p.wander_cost_ = Allocate<float>(p.wander_degree_);
+  p.wander_weight_ = Allocate<double>(p.wander_degree_);
   if (!p.path_ || !p.keyframes_ || !p.leg_ends_ || !p.plan_ || !p.plan_scratch_ || !p.targets_ ||
-      !p.targets_scratch_ || !p.events_ || !p.clip_shift_) {
+      !p.targets_scratch_ || !p.events_ || !p.clip_shift_ || !p.wander_in_ ||
+      !p.wander_in_scratch_ || !p.wander_list_ || !p.wander_list_scratch_ || !p.wander_future_ ||
+      !p.wander_future_scratch_ || !p.wander_count_ || !p.wander_queue_ || !p.wander_shown_ ||
+      !p.wander_next_ || !p.wander_cost_ || !p.wander_weight_) {
     return Status(StatusCode::kOutOfMemory, "out of memory sizing the player");
   }
   // Clip alignment, once: Asset::ClipShift is O(frames of the clip).
@@ -135,6 +189,10 @@ Status Player::Play(int frame) {
   plan_count_ = plan_pos_ = 0;
   target_count_ = next_target_ = 0;
   time_ = 0.0;
+  clip_arrival_ = -1;
+  arrived_request_ = 0;
+  end_reported_ = false;
+  wander_ = false;
   RefreshState();
   return Status();
 }
@@ -142,6 +200,7 @@ Status Player::Play(int frame) {
 Status Player::GoTo(int target, std::uint32_t* request) {
   if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
   if (Status s = Replan(target, next_request_, false, 0.0f); !s.IsOk()) return s;
+  wander_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -156,6 +215,7 @@ Status Player::GoTo(int target, float max_seconds, std::uint32_t* request) {
     return Status(StatusCode::kInvalidArgument, "max_seconds must be finite and > 0");
   }
   if (Status s = Replan(target, next_request_, false, max_seconds); !s.IsOk()) return s;
+  wander_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -164,13 +224,320 @@ Status Player::GoTo(int target, float max_seconds, std::uint32_t* request) {
 Status Player::Queue(int target, std::uint32_t* request) {
   if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
   if (Status s = Replan(target, next_request_, travelling_, 0.0f); !s.IsOk()) return s;
+  wander_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
 }
 
-Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending,
-                      float max_seconds) {
+Status Player::GoToClip(int clip, std::uint32_t* request) {
+  if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
+  if (clip < 0 || clip >= asset_.ClipCount()) {
+    return Status(StatusCode::kInvalidArgument, "clip out of range");
+  }
+  if (frame_ < 0) return Status(StatusCode::kNotReady, "no frame on screen; call Play first");
+  // Already in the clip: a plan of the frame on screen alone, so it plays on from here.
+  int entry = frame_;
+  if (asset_.Frame(frame_).clip != clip) {
+    const ClipRecord c = asset_.Clip(clip);
+    if (Status s = CheapestEntry(c.first_frame, c.frame_count, nullptr, &entry); !s.IsOk()) {
+      return s;
+    }
+  }
+  const int rule = int(asset_.Clip(clip).loops ? ArrivalMode::kLoopClip : ArrivalMode::kPlayOn);
+  if (Status s = Replan(entry, next_request_, false, 0.0f, rule); !s.IsOk()) return s;
+  wander_ = false;
+  if (request) *request = next_request_;
+  ++next_request_;
+  return Status();
+}
+
+Status Player::CheapestEntry(int first, int count, const int* list, int* entry) {
+  const std::span<int> path(path_.get(), std::size_t(path_capacity_));
+  double best = 0.0;
+  int best_frame = -1;
+  for (int k = 0; k < count; ++k) {
+    const int f = list ? list[k] : first + k;
+    int count = 0;
+    const Status s = FindPath(asset_, frame_, f, path, &count);
+    if (s.Code() == StatusCode::kUnreachable) continue;
+    if (!s.IsOk()) return s;
+    // The walk's cost by the directed step weights the tables minimise; stop once it is dearer.
+    double cost = 0.0;
+    for (int k = 1; k < count && (best_frame < 0 || cost < best); ++k) {
+      const int e = asset_.EdgeIndex(path[std::size_t(k - 1)], path[std::size_t(k)]);
+      if (e < 0) return Status(StatusCode::kCorrupt, "a path step is not an edge");
+      cost += double(asset_.NeighbourPathCosts(path[std::size_t(k - 1)])[std::size_t(e)]);
+    }
+    if (best_frame < 0 || cost < best) {  // strictly: ties keep the earlier (lower) frame
+      best = cost;
+      best_frame = f;
+    }
+  }
+  if (best_frame < 0) return Status(StatusCode::kUnreachable, "no frame of the clip is reachable");
+  *entry = best_frame;
+  return Status();
+}
+
+Status Player::Wander(int clip, const WanderOptions& options, std::uint32_t* request) {
+  if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
+  if (clip < 0 || clip >= asset_.ClipCount()) {
+    return Status(StatusCode::kInvalidArgument, "clip out of range");
+  }
+  if (Status s = ValidateWander(options); !s.IsOk()) return s;
+  if (frame_ < 0) return Status(StatusCode::kNotReady, "no frame on screen; call Play first");
+  const ClipRecord c = asset_.Clip(clip);
+  std::fill_n(wander_in_scratch_.get(), asset_.FrameCount(), std::uint8_t(0));
+  for (int k = 0; k < c.frame_count; ++k) {
+    wander_in_scratch_[std::size_t(c.first_frame + k)] = 1;
+    wander_list_scratch_[std::size_t(k)] = c.first_frame + k;
+  }
+  return StartWander(c.frame_count, options, request);
+}
+
+Status Player::Wander(std::span<const int> frames, const WanderOptions& options,
+                      std::uint32_t* request) {
+  if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
+  if (frames.empty()) return Status(StatusCode::kInvalidArgument, "no frames to wander in");
+  for (const int f : frames) {
+    if (f < 0 || f >= asset_.FrameCount()) {
+      return Status(StatusCode::kInvalidArgument, "a wander frame is out of range");
+    }
+  }
+  if (Status s = ValidateWander(options); !s.IsOk()) return s;
+  if (frame_ < 0) return Status(StatusCode::kNotReady, "no frame on screen; call Play first");
+  const int n = asset_.FrameCount();
+  std::fill_n(wander_in_scratch_.get(), n, std::uint8_t(0));
+  for (const int f : frames) wander_in_scratch_[std::size_t(f)] = 1;
+  int size = 0;  // ascending, so the entry's ties go to the lower frame
+  for (int f = 0; f < n; ++f) {
+    if (wander_in_scratch_[std::size_t(f)]) wander_list_scratch_[std::size_t(size++)] = f;
+  }
+  return StartWander(size, options, request);
+}
+
+bool Player::TrivialJump(int from, int to, int min_jump) const {
+  const FrameRecord a = asset_.Frame(from), b = asset_.Frame(to);
+  if (a.clip != b.clip) return false;
+  const ClipRecord c = asset_.Clip(a.clip);
+  // Distance from the frame drawn next (one past the clip's end when it does not loop).
+  const int next = a.index_in_clip + 1;
+  int d = 0;
+  if (c.loops) {
+    const int len = c.frame_count;
+    d = ((b.index_in_clip - next) % len + len) % len;
+    d = std::min(d, len - d);
+  } else {
+    d = std::abs(b.index_in_clip - next);
+  }
+  return d < min_jump;
+}
+
+// Calls f(j, cost) for every candidate step of `frame` into frames with in[j] >= level: the frame
+// drawn next (cost 0), then each neighbour that is not a trivial jump, with its continuity error
+// (the transition cost where that is unknown).
+template <typename F>
+void Player::ForEachCandidate(int frame, const std::uint8_t* in, std::uint8_t level, int min_jump,
+                              F&& f) const {
+  const int next = asset_.NextFrame(frame);
+  if (next >= 0 && in[next] >= level) f(next, 0.0f);
+  const std::span<const std::uint32_t> neighbours = asset_.Neighbours(frame);
+  const std::span<const float> continuity = asset_.NeighbourContinuity(frame);
+  const std::span<const float> costs = asset_.NeighbourCosts(frame);
+  for (std::size_t e = 0; e < neighbours.size(); ++e) {
+    const int j = int(neighbours[e]);
+    if (j == next || in[j] < level || TrivialJump(frame, j, min_jump)) continue;
+    const float c = e < continuity.size() && !std::isnan(continuity[e]) ? continuity[e] : costs[e];
+    f(j, std::isfinite(c) && c > 0.0f ? c : 0.0f);
+  }
+}
+
+float Player::ComputeWander(int set_size, const WanderOptions& options) {
+  std::uint8_t* in = wander_in_scratch_.get();
+  const int* list = wander_list_scratch_.get();
+  int* count = wander_count_.get();
+  int* queue = wander_queue_.get();
+  float* future = wander_future_scratch_.get();
+  const int min_jump = options.min_jump;
+  // Live frames: those with an endless walk inside the set. Prune frames without a candidate,
+  // then their predecessors that have none left, each once (O(candidate steps)). The graph is
+  // symmetric, so a frame's predecessors are its neighbours and the frame drawn before it.
+  int dead = 0;
+  for (int k = 0; k < set_size; ++k) {
+    const int i = list[k];
+    in[i] = 2;
+  }
+  for (int k = 0; k < set_size; ++k) {
+    const int i = list[k];
+    int c = 0;
+    ForEachCandidate(i, in, 1, min_jump, [&](int, float) { ++c; });
+    count[i] = c;
+    if (c == 0) {
+      in[i] = 1;
+      queue[dead++] = i;
+    }
+  }
+  auto lose = [&](int p) {  // p lost a live candidate
+    if (in[p] == 2 && --count[p] == 0) {
+      in[p] = 1;
+      queue[dead++] = p;
+    }
+  };
+  for (int q = 0; q < dead; ++q) {
+    const int f = queue[q];
+    const FrameRecord r = asset_.Frame(f);
+    const ClipRecord c = asset_.Clip(r.clip);
+    int before = -1;  // the frame whose next is f
+    if (r.index_in_clip > 0) {
+      before = f - 1;
+    } else if (c.loops && c.frame_count > 1) {
+      before = c.first_frame + c.frame_count - 1;
+    }
+    if (before >= 0 && asset_.NextFrame(before) == f) lose(before);
+    for (const std::uint32_t p : asset_.Neighbours(f)) {
+      if (asset_.NextFrame(int(p)) != f && !TrivialJump(int(p), f, min_jump)) lose(int(p));
+    }
+  }
+  if (dead == set_size) return -1.0f;
+
+  // sigma from the mean nonzero candidate cost between live frames.
+  double sum = 0.0;
+  long nonzero = 0;
+  for (int k = 0; k < set_size; ++k) {
+    const int i = list[k];
+    future[i] = 0.0f;
+    if (in[i] != 2) continue;
+    ForEachCandidate(i, in, 2, min_jump, [&](int, float c) {
+      if (c > 0.0f) {
+        sum += double(c);
+        ++nonzero;
+      }
+    });
+  }
+  const double mean = nonzero ? sum / double(nonzero) : 1.0;
+  // Future cost by value iteration from 0 (Gauss-Seidel, backward: a clip's end reaches its
+  // start in one sweep); a contraction by future_discount, stopped when settled or after
+  // kMaxFutureSweeps sweeps.
+  const double alpha = options.future_discount;
+  if (alpha > 0.0) {
+    const double tolerance = 1e-6 * mean;
+    for (int sweep = 0; sweep < kMaxFutureSweeps; ++sweep) {
+      double change = 0.0;
+      for (int k = set_size - 1; k >= 0; --k) {
+        const int i = list[k];
+        if (in[i] != 2) continue;
+        double best = std::numeric_limits<double>::infinity();
+        ForEachCandidate(i, in, 2, min_jump, [&](int j, float c) {
+          best = std::min(best, double(c) + alpha * double(future[j]));
+        });
+        change = std::max(change, std::fabs(best - double(future[i])));
+        future[i] = float(best);
+      }
+      if (change <= tolerance) break;
+    }
+  }
+  return float(double(options.sigma_scale) * mean);
+}
+
+Status Player::StartWander(int set_size, const WanderOptions& options, std::uint32_t* request) {
+  const float sigma = ComputeWander(set_size, options);
+  if (!(sigma > 0.0f)) {
+    return Status(StatusCode::kUnreachable, "no frame of the set has an endless walk inside it");
+  }
+  const std::uint8_t* in = wander_in_scratch_.get();
+  int entry = frame_;
+  if (in[frame_] != 2) {
+    // The live frames, listed after the set in the queue buffer (its pruning is done).
+    int* live = wander_queue_.get();
+    int count = 0;
+    for (int k = 0; k < set_size; ++k) {
+      const int f = wander_list_scratch_[std::size_t(k)];
+      if (in[f] == 2) live[count++] = f;
+    }
+    if (Status s = CheapestEntry(0, count, live, &entry); !s.IsOk()) return s;
+  }
+  if (Status s = Replan(entry, next_request_, false, 0.0f); !s.IsOk()) return s;
+  std::swap(wander_in_, wander_in_scratch_);
+  std::swap(wander_list_, wander_list_scratch_);
+  std::swap(wander_future_, wander_future_scratch_);
+  wander_size_ = set_size;
+  wander_sigma_ = sigma;
+  wander_options_ = options;
+  wander_rng_ = options.seed;
+  wander_step_ = 0;
+  std::fill_n(wander_shown_.get(), asset_.FrameCount(), kNeverShown);
+  wander_shown_[std::size_t(frame_)] = 0;
+  wander_ = true;
+  if (request) *request = next_request_;
+  ++next_request_;
+  return Status();
+}
+
+int Player::WanderStep() {
+  const std::uint8_t* in = wander_in_.get();
+  if (in[frame_] != 2) return -1;  // not live (cannot happen: the walk only enters live frames)
+  const int next = asset_.NextFrame(frame_);
+  const float* future = wander_future_.get();
+  const double alpha = wander_options_.future_discount;
+  int n = 0;
+  ForEachCandidate(frame_, in, 2, wander_options_.min_jump, [&](int j, float c) {
+    if (n < wander_degree_) {
+      wander_next_[std::size_t(n)] = j;
+      wander_cost_[std::size_t(n)] = float(double(c) + alpha * double(future[j]));
+      ++n;
+    }
+  });
+  if (n == 0) return -1;
+  // No jump onto a frame shown within the last no_repeat steps, unless nothing else is left.
+  const std::int64_t recent = std::min(wander_options_.no_repeat, wander_size_ / 2);
+  auto allowed = [&](int k) {
+    const int j = wander_next_[std::size_t(k)];
+    return j == next || wander_step_ - wander_shown_[std::size_t(j)] > recent;
+  };
+  bool any = false;
+  for (int k = 0; k < n && !any; ++k) any = allowed(k);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    if (!any || allowed(k)) lowest = std::min(lowest, double(wander_cost_[std::size_t(k)]));
+  }
+  double total = 0.0;
+  for (int k = 0; k < n; ++k) {
+    double w = 0.0;
+    if (!any || allowed(k)) {
+      w = std::exp(-(double(wander_cost_[std::size_t(k)]) - lowest) / double(wander_sigma_));
+    }
+    wander_weight_[std::size_t(k)] = w;
+    total += w;
+  }
+  double u = Uniform(wander_rng_) * total;
+  int pick = -1;
+  for (int k = 0; k < n; ++k) {
+    if (wander_weight_[std::size_t(k)] <= 0.0) continue;
+    pick = k;
+    u -= wander_weight_[std::size_t(k)];
+    if (u < 0.0) break;
+  }
+  return pick < 0 ? -1 : wander_next_[std::size_t(pick)];
+}
+
+int Player::PlanFramesLeft() const {
+  return travelling_ ? std::max(plan_count_ - 1 - plan_pos_, 0) : 0;
+}
+
+double Player::SecondsToArrival() const {
+  const int left = PlanFramesLeft();
+  if (left == 0) return 0.0;
+  if (!(options_.speed > 0.0f)) return std::numeric_limits<double>::infinity();
+  // The frame on screen's remaining time, then every planned frame shown before the last.
+  double t = std::max(frame_duration_ - time_, 0.0);
+  for (int k = plan_pos_ + 1; k < plan_count_ - 1; ++k) {
+    t += 1.0 / double(asset_.Clip(asset_.Frame(plan_[k].frame).clip).fps);
+  }
+  return t / double(options_.speed);
+}
+
+Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending, float max_seconds,
+                      int arrival) {
   if (frame_ < 0) return Status(StatusCode::kNotReady, "no frame on screen; call Play first");
   if (extra_target < 0 || extra_target >= asset_.FrameCount()) {
     return Status(StatusCode::kInvalidArgument, "target frame out of range");
@@ -231,7 +598,9 @@ Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending
     while (leg < keys && !f.filled && f.path_index == leg_ends_[leg]) {
       Target& t = targets_scratch_[leg - 1];
       t.frame = keyframes_[leg];
-      t.request = leg - 1 < kept ? targets_[next_target_ + leg - 1].request : request;
+      const bool old = leg - 1 < kept;
+      t.request = old ? targets_[next_target_ + leg - 1].request : request;
+      t.arrival = old ? targets_[next_target_ + leg - 1].arrival : arrival;
       t.plan_index = k;
       ++leg;
     }
@@ -261,6 +630,7 @@ Status Player::Update(float seconds, SpriteState* state) {
   in_update_ = true;
   delta_x_ = delta_y_ = 0.0;
   EmitArrivals();
+  EmitClipEnd();
   if (frame_ >= 0) {
     const double dt = double(seconds) * double(options_.speed);
     time_ += dt;
@@ -286,6 +656,7 @@ Status Player::Update(float seconds, SpriteState* state) {
       time_ -= duration;
       ++advanced;
       EmitArrivals();
+      EmitClipEnd();
     }
     Evolve(dt - done);
     if (dt > 0.0) StepScale();
@@ -341,6 +712,9 @@ bool Player::Advance() {
   float cost = 0.0f;
   TransitionQuality quality = TransitionQuality::kGood;
   bool jump = false;
+  bool wrapped = false;  // the clip starts over: kClipLooped, never kTransition
+  const ClipRecord clip = asset_.Clip(before.clip);
+  const bool at_last = before.index_in_clip == clip.frame_count - 1;
   if (travelling_ && plan_pos_ + 1 < plan_count_) {
     const SequenceFrame& s = plan_[++plan_pos_];
     next = s.frame;
@@ -348,14 +722,24 @@ bool Player::Advance() {
     cost = s.cost;
     quality = s.quality;
     jump = s.starts_subsequence;
+    // A looping clip's drawn wrap on the plan (a planned jump to the first frame stays a jump).
+    wrapped = !jump && at_last && next == clip.first_frame;
+  } else if (wander_) {
+    next = WanderStep();
+    if (next < 0) return false;
+    jump = next != asset_.NextFrame(frame_);
+    wrapped = !jump && at_last;
+    cost = next == frame_ ? 0.0f : asset_.TransitionCost(frame_, next);
+    quality = Classify(cost, options_.resequence.thresholds.value_or(asset_.DefaultThresholds()));
   } else {
-    if (options_.arrival == ArrivalMode::kHold) return false;
-    const ClipRecord clip = asset_.Clip(before.clip);
-    if (frame_ + 1 < clip.first_frame + clip.frame_count) {
+    const ArrivalMode rule = ArrivalRule();
+    if (rule == ArrivalMode::kHold) return false;
+    if (!at_last) {
       next = frame_ + 1;
-    } else if (options_.arrival == ArrivalMode::kLoopClip) {
+    } else if (rule == ArrivalMode::kLoopClip) {
       next = clip.first_frame;
       jump = asset_.NextFrame(frame_) != next;  // a looping clip's wrap is its drawn motion
+      wrapped = true;
     } else {
       return false;  // play-on at the clip's end: hold
     }
@@ -396,28 +780,63 @@ bool Player::Advance() {
     off_x_ += kick_x;
     off_y_ += kick_y;
   }
-  Show(next, cost, quality, jump, previous);
+  Show(next, cost, quality, jump, wrapped, previous);
   return true;
 }
 
-void Player::Show(int frame, float cost, TransitionQuality quality, bool jump, int previous) {
+void Player::Show(int frame, float cost, TransitionQuality quality, bool jump, bool wrapped,
+                  int previous) {
   frame_ = frame;
+  end_reported_ = false;
+  if (wander_) wander_shown_[std::size_t(frame)] = ++wander_step_;
   RefreshState();
   PlayerEvent e;
   e.frame = frame;
   e.previous_frame = previous;
   e.cost = cost;
   e.quality = quality;
+  e.clip = asset_.Frame(frame).clip;
   e.type = PlayerEventType::kFrameChanged;
+  last_step_ = e;
   Emit(e);
-  if (jump) {
-    e.type = PlayerEventType::kTransition;
+  if (wrapped || jump) {
+    e.type = wrapped ? PlayerEventType::kClipLooped : PlayerEventType::kTransition;
     Emit(e);
   }
   if (quality == TransitionQuality::kAbrupt) {
     e.type = PlayerEventType::kAbruptTransition;
     Emit(e);
   }
+  EmitFrameEvents(e);
+}
+
+void Player::EmitFrameEvents(PlayerEvent e) {
+  e.type = PlayerEventType::kFrameEvent;
+  for (const FrameEventRecord& r : asset_.FrameEvents(e.frame)) {
+    e.event = int(r.name);
+    e.event_name = asset_.EventName(int(r.name));
+    Emit(e);
+  }
+}
+
+void Player::EmitClipEnd() {
+  if (end_reported_ || travelling_ || play_pending_ || frame_ < 0 || wander_) return;
+  if (ArrivalRule() != ArrivalMode::kPlayOn) return;
+  const FrameRecord f = asset_.Frame(frame_);
+  if (f.index_in_clip != asset_.Clip(f.clip).frame_count - 1) return;
+  end_reported_ = true;
+  PlayerEvent e = last_step_;
+  if (e.frame != frame_) {  // not shown by a step (cannot happen; kept safe)
+    e = PlayerEvent();
+    e.frame = frame_;
+    e.clip = f.clip;
+  }
+  e.type = PlayerEventType::kClipEnded;
+  e.target = -1;
+  e.request = arrived_request_;
+  e.event = -1;
+  e.event_name = {};
+  Emit(e);
 }
 
 void Player::EmitArrivals() {
@@ -428,7 +847,10 @@ void Player::EmitArrivals() {
     e.type = PlayerEventType::kFrameChanged;
     e.frame = frame_;
     e.previous_frame = play_previous_;
+    e.clip = asset_.Frame(frame_).clip;
+    last_step_ = e;
     Emit(e);
+    EmitFrameEvents(e);
   }
   while (travelling_ && next_target_ < target_count_ &&
          targets_[next_target_].plan_index <= plan_pos_) {
@@ -442,6 +864,13 @@ void Player::EmitArrivals() {
     e.quality = s.quality;
     e.target = t.frame;
     e.request = t.request;
+    e.clip = asset_.Frame(frame_).clip;
+    if (next_target_ == target_count_) {
+      // The last target: its rule after arrival applies from here, and its clip end is news.
+      clip_arrival_ = t.arrival;
+      arrived_request_ = t.request;
+      end_reported_ = false;
+    }
     if (next_target_ == target_count_ && plan_pos_ + 1 >= plan_count_) travelling_ = false;
     Emit(e);  // last: the callback may re-plan
   }

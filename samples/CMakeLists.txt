@@ -29,3 +29,5 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
   add_subdirectory(viewer)
 endif()
+# The LÖVE 11 sample: Lua over libctex.so (LuaJIT's FFI); played in Xvfb under ctest.
+add_subdirectory(love)

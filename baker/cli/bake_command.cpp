@@ -2,10 +2,12 @@
 // `ctex-bake bake`: the whole bake (ctex/bake/bake.h) from the command line.
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
+#include "atlas_options.h"
 #include "command.h"
+#include "ctex/bake/asset_files.h"
 #include "ctex/bake/bake.h"
-#include "ctex/bake/file_util.h"
 #include "ctex/bake/tools/render.h"
 #include "options.h"
 #include "render_command.h"
@@ -78,6 +80,14 @@ int RunBake(Args& args) {
   for (const std::string& clip : args.Strings("--no-loop")) {
     options.loop_overrides.push_back({clip, false});
   }
+  for (const std::string& event : args.Strings("--event")) {
+    try {
+      options.events.push_back(ParseEventSpec(event));
+    } catch (const Error& e) {
+      throw UsageError(std::string("bake: --") + e.what());
+    }
+  }
+  options.atlas = ParseAtlasOptions(args);
   const RenderOptions render = ParseRenderOptions(args, /*with_fps=*/false);
   BakeInputs inputs;
   if (auto v = args.String("--distances")) inputs.distances_file = *v;
@@ -88,6 +98,8 @@ int RunBake(Args& args) {
   ApplyThreadsOption(args);
   inputs.paths = args.Finish(1, -1, "bake INPUTS... -o sprite.ctex");
   if (!output) throw UsageError("bake: -o sprite.ctex is required");
+  options.atlas.page_stem = std::filesystem::path(*output).stem().string();
+  if (options.atlas.page_stem.empty()) options.atlas.page_stem = "atlas";
   if (options.good && options.abrupt && *options.good > *options.abrupt) {
     throw UsageError("bake: --good " + std::to_string(*options.good) + " exceeds --abrupt " +
                      std::to_string(*options.abrupt));
@@ -100,13 +112,19 @@ int RunBake(Args& args) {
   BakeResult result;
   try {
     result = Bake(inputs, options, &progress);
+  } catch (const FrameEventError& e) {
+    // An --event naming a frame the inputs do not have is a usage error; a sidecar's, the file's.
+    if (!e.spec.file.empty()) throw;
+    throw UsageError(std::string("bake: --") + e.what());
   } catch (const UnknownClipError& e) {
     // Only the loaded inputs know their clip names, so this usage error comes from the bake.
     throw UsageError(std::string("bake: ") + (e.loops ? "--loop " : "--no-loop ") + e.clip + ": " +
                      e.what());
   }
   StageTimer write_stage(&progress, "write asset", 0);
-  WriteFileAtomically(*output, result.bytes);
+  // The file records paths relative to its folder, never the baking machine's (asset_files.h).
+  StorePathsRelativeTo(result.contents, *output);
+  const WrittenAssetFiles written = WriteAssetFiles(*output, result.contents);
   write_stage.Finish();
   if (quiet) return 0;
   const AssetContents& asset = result.contents;
@@ -115,8 +133,23 @@ int RunBake(Args& args) {
               int(asset.frames.size()), MetricName(asset.metric), asset.k_used,
               asset.graph_options.temporal, asset.graph_options.temporal_factor, asset.dimension,
               output->c_str());
+  if (asset.atlas) {
+    std::printf("%s\n", DescribeAtlas(*asset.atlas).c_str());
+    if (!written.pages.empty()) {
+      std::printf("pages: %s .. %s\n", written.pages.front().c_str(), written.pages.back().c_str());
+    }
+  } else {
+    std::printf("atlas: none (--no-atlas)\n");
+  }
+  for (const std::string& stale : written.removed) {
+    std::printf("removed stale page %s\n", stale.c_str());
+  }
   std::printf("thresholds: good < %.4g, abrupt > %.4g (%s)\n", asset.good_threshold,
               asset.abrupt_threshold, asset.threshold_rule.c_str());
+  if (!asset.frame_events.empty()) {
+    std::printf("events: %zu authored (%zu names)\n", asset.frame_events.size(),
+                asset.event_names.size());
+  }
   progress.PrintTimings();
   return 0;
 }
@@ -129,13 +162,18 @@ const Command kBakeCommand = {
     "       [--dims auto|N] [--connect auto|grow|bridge] [--distances D.npy] [--good G]\n"
     "       [--abrupt A] [--path-slack S] [--path-order bake|dfs|dfs-nearest|bfs|spt|mst]\n"
     "       [--continuity W] [--continuity-edges N] [--loop CLIP] [--no-loop CLIP]\n"
-    "       [--no-isomap-curve] [load options] [render options for .glb inputs]\n"
+    "       [--event CLIP:INDEX=NAME]\n"
+    "       [--no-isomap-curve] [--atlas-max-size N] [--atlas-pot] [--premultiplied]\n"
+    "       [--atlas-padding N] [--atlas-extrude N] [--embed-atlas] [--no-atlas]\n"
+    "       [load options] [render options for .glb inputs]\n"
     "      ST-Isomap embedding, path tables and thresholds into a .ctex asset; an input may\n"
     "      be a folder, an image or multi-frame file, or a glTF model (toon-rendered first).\n"
     "      --continuity W weighs the continuity error in the paths (default 4; 0 = the\n"
     "      paper's paths), --continuity-edges N adds N jumps per frame toward the look-alikes\n"
     "      of its next frame (default 3), --loop / --no-loop CLIP (repeatable) override the\n"
-    "      detected loop flags (docs/PATHS.md)\n",
+    "      detected loop flags (docs/PATHS.md), --event Run:3=footstep (repeatable) authors\n"
+    "      an event on a frame, as an input folder's events.json does\n"
+    "      (docs/INPUTS.md)\n" CTEX_ATLAS_OPTIONS_USAGE,
     RunBake};
 
 }  // namespace ctex::bake::cli

@@ -7,6 +7,7 @@
 
 #include "command.h"
 #include "ctex/bake/asset.h"
+#include "ctex/bake/atlas.h"
 #include "text_format.h"
 
 namespace ctex::bake::cli {
@@ -89,6 +90,29 @@ int RunInfo(Args& args) {
     std::printf("  \"first_move_runs\": %zu,\n  \"path_slack\": %s,\n  \"step_slack\": %s,\n",
                 a.first_moves.runs.size(), JsonNumber(a.path_slack).c_str(),
                 JsonNumber(a.first_moves.step_slack).c_str());
+    if (a.atlas) {
+      const AtlasContents& at = *a.atlas;
+      std::printf("  \"atlas\": {\"pages\": [");
+      for (std::size_t p = 0; p < at.pages.size(); ++p) {
+        std::printf("%s{\"name\": %s, \"width\": %d, \"height\": %d, \"embedded_bytes\": %zu}",
+                    p ? ", " : "", JsonString(at.pages[p].name).c_str(), at.pages[p].width,
+                    at.pages[p].height, at.pages[p].png.size());
+      }
+      std::printf("], \"embedded\": %s, \"padding\": %d, \"extrude\": %d, ",
+                  at.embedded ? "true" : "false", at.padding, at.extrude);
+      std::printf("\"premultiplied\": %s, \"power_of_two\": %s, \"max_page_size\": %d, ",
+                  at.premultiplied ? "true" : "false", at.power_of_two ? "true" : "false",
+                  at.max_page_size);
+      std::printf("\"fill\": %s, \"shared_frames\": %d},\n", JsonNumber(AtlasFill(at)).c_str(),
+                  AtlasSharedFrames(at));
+    } else {
+      std::printf("  \"atlas\": null,\n");
+    }
+    std::printf("  \"event_names\": [");
+    for (std::size_t e = 0; e < a.event_names.size(); ++e) {
+      std::printf("%s%s", e ? ", " : "", JsonString(a.event_names[e]).c_str());
+    }
+    std::printf("],\n  \"frame_events\": %zu,\n", a.frame_events.size());
     std::printf("  \"table_bytes\": {");
     for (std::size_t t = 0; t < tables.size(); ++t) {
       std::printf("%s\"%s\": %zu", t ? ", " : "", tables[t].name, tables[t].bytes);
@@ -154,6 +178,20 @@ int RunInfo(Args& args) {
               FormatBytes(first_move_bytes).c_str(), FormatBytes(raw_first_move_bytes).c_str(),
               double(raw_first_move_bytes) / double(first_move_bytes), a.first_moves.runs.size(),
               double(a.first_moves.runs.size()) / double(n));
+  if (a.atlas) {
+    // DescribeAtlas without its "atlas: " label, then each page.
+    std::printf("atlas       %s\n", DescribeAtlas(*a.atlas).substr(7).c_str());
+    for (const AtlasPageData& page : a.atlas->pages) {
+      std::printf(
+          "  %-22s %dx%d%s\n", page.name.c_str(), page.width, page.height,
+          a.atlas->embedded ? (", " + FormatBytes(page.png.size()) + " embedded").c_str() : "");
+    }
+  } else {
+    std::printf(
+        "atlas       none (baked with --no-atlas, or upgraded without its source images)\n");
+  }
+  std::printf("events      %zu authored on frames, %zu names\n", a.frame_events.size(),
+              a.event_names.size());
   std::printf("tables:\n");
   for (const Table& t : tables) std::printf("  %-12s %s\n", t.name, FormatBytes(t.bytes).c_str());
   return 0;

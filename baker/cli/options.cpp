@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "ctex/bake/error.h"
+#include "ctex/bake/events.h"
 
 namespace ctex::bake::cli {
 
@@ -130,31 +131,12 @@ DistanceOptions ParseDistanceOptions(Args& args) {
 }
 
 int ParseFrameArgument(const std::string& command, const std::string& text,
-                       const AssetContents& asset) {
-  const std::size_t colon = text.rfind(':');
-  char* end = nullptr;
-  if (colon == std::string::npos) {
-    const long index = std::strtol(text.c_str(), &end, 10);
-    if (text.empty() || *end != '\0' || index < 0 || index >= long(asset.frames.size())) {
-      throw UsageError(command + ": frame '" + text + "' is not an index in [0, " +
-                       std::to_string(asset.frames.size() - 1) + "] or clip:index");
-    }
-    return int(index);
-  }
-  const std::string clip = text.substr(0, colon), rest = text.substr(colon + 1);
-  const long index = std::strtol(rest.c_str(), &end, 10);
-  for (const ClipInfo& c : asset.clips) {
-    if (c.name != clip) continue;
-    if (rest.empty() || *end != '\0' || index < 0 || index >= c.frame_count) {
-      throw UsageError(command + ": frame '" + text + "': clip " + clip + " has frames 0.." +
-                       std::to_string(c.frame_count - 1));
-    }
-    return c.first_frame + int(index);
-  }
-  std::string names;
-  for (const ClipInfo& c : asset.clips) names += (names.empty() ? "" : ", ") + c.name;
-  throw UsageError(command + ": frame '" + text + "': no clip named " + clip + " (clips: " + names +
-                   ")");
+                       const ctex::Asset& asset) {
+  // One parser of frame names: the runtime's, as a game resolves them; only the message is ours.
+  const int frame = asset.FindFrame(text);
+  if (frame < 0)
+    throw UsageError(command + ": frame '" + text + "': " + DescribeFrameName(asset, text));
+  return frame;
 }
 
 std::string FrameName(int frame, const AssetContents& asset) {

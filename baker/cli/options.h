@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cli_args.h"
+#include "ctex/asset.h"
 #include "ctex/bake/asset.h"
 #include "ctex/bake/distances.h"
 #include "ctex/bake/frameset.h"
@@ -29,10 +30,11 @@ DiscoverOptions ParseDiscoverOptions(Args& args);
 /// Reads --metric, --canny-sigma and --no-silhouette-edges. Throws UsageError naming the option.
 DistanceOptions ParseDistanceOptions(Args& args);
 
-/// A frame given on the command line as an index into the asset or as clip:index (0-based within
-/// the clip). Throws UsageError naming `command`, the text and what would be valid.
+/// A frame given on the command line as the runtime names it (Asset::FindFrame: an index into
+/// the asset, or clip:index, 0-based within the clip). Throws UsageError naming `command`, the
+/// text and what would be valid (DescribeFrameName: the clips, or the clip's index range).
 int ParseFrameArgument(const std::string& command, const std::string& text,
-                       const AssetContents& asset);
+                       const ctex::Asset& asset);
 
 /// The "clip:index" name of `frame` in `asset`.
 std::string FrameName(int frame, const AssetContents& asset);

@@ -19,15 +19,15 @@ int RunPath(Args& args) {
   const std::vector<std::string> positional =
       args.Finish(3, -1, "path sprite.ctex A B [C ...] [--json]");
   const AssetContents a = ReadAsset(positional[0]);  // tool-side checks and names
-  std::vector<int> keys;
-  for (std::size_t i = 1; i < positional.size(); ++i)
-    keys.push_back(ParseFrameArgument("path", positional[i], a));
   ctex::AssetFile file;
   if (ctex::Status status = file.Open(positional[0].c_str(), ctex::Verification::kFull);
       !status.IsOk()) {
     throw Error(positional[0] + ": " + status.Message());
   }
   const ctex::Asset& asset = file.Get();
+  std::vector<int> keys;
+  for (std::size_t i = 1; i < positional.size(); ++i)
+    keys.push_back(ParseFrameArgument("path", positional[i], asset));
   std::vector<int> path(std::size_t(ctex::MaxPathThroughFrames(asset, int(keys.size()))));
   int count = 0;
   if (ctex::Status status = ctex::FindPathThrough(asset, keys, path, &count); !status.IsOk()) {

@@ -70,10 +70,13 @@ int RunReport(Args& args) {
   if (options.skip_heat_map && !options.distances_npy.empty()) {
     throw UsageError("report: --no-heat-map and --distances exclude each other");
   }
-  const AssetContents a = ReadAsset(positional[0]);
+  ctex::AssetFile file;  // checked before any output, as a game opens it
+  if (ctex::Status status = file.Open(positional[0].c_str()); !status.IsOk()) {
+    throw Error(positional[0] + ": " + status.Message());
+  }
   if (path) {
     for (const std::string& key : SplitCommas(*path)) {
-      options.keyframes.push_back(ParseFrameArgument("report", key, a));
+      options.keyframes.push_back(ParseFrameArgument("report", key, file.Get()));
     }
     if (options.keyframes.size() < 2) {
       throw UsageError("report: --path needs at least two frames, as A,B[,C...]");
@@ -130,7 +133,7 @@ int RunRenderPath(Args& args) {
   const AssetContents& a = asset->contents;
   std::vector<int> keys;
   for (std::size_t i = 1; i < positional.size(); ++i) {
-    keys.push_back(ParseFrameArgument("render-path", positional[i], a));
+    keys.push_back(ParseFrameArgument("render-path", positional[i], asset->view()));
   }
   RequireWritableFolder(to_folder ? *output : fs::absolute(*output).parent_path().string());
   const std::vector<int> path = PathThrough(asset->view(), keys);

@@ -47,6 +47,17 @@ std::vector<std::string> CsvFields(const std::string& line) {
   return fields;
 }
 
+// Frame names for atlas errors: "clip:index (file)".
+std::vector<std::string> FrameNames(const FrameSet& frames) {
+  std::vector<std::string> names;
+  for (const FrameInfo& f : frames.frames) {
+    names.push_back("frame " + frames.clips[std::size_t(f.clip)].name + ":" +
+                    std::to_string(f.index_in_clip) +
+                    (f.source_file.empty() ? "" : " (" + f.source_file + ")"));
+  }
+  return names;
+}
+
 // A set whose frames are all one drawing has nothing to embed or to travel between (and its
 // geodesics would be all zero, which the eigensolver cannot decompose).
 void RequireDifferentDrawings(const FrameSet& frames) {
@@ -179,17 +190,29 @@ void BakeOptions::Validate(int frame_count) const {
                 std::to_string(*abrupt));
   }
   paths.Validate();
+  if (atlas.enabled) atlas.Validate();
 }
 
 BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSink* progress) {
   options.load.Validate();
   options.distance.canny.Validate();
+  if (options.atlas.enabled) options.atlas.Validate();
   if (inputs.paths.empty() && inputs.clips.empty()) {
     throw Error("inputs: no input folders, files or clips given");
   }
   // Fail fast on a bad matrix file, before the frames are loaded.
   Eigen::MatrixXf distances;
   if (!inputs.distances_file.empty()) distances = ReadNpy(inputs.distances_file);
+  // Authored events: the options', then each input folder's sidecar (read now, so a bad file
+  // fails before the frames load; resolved once the clips are known).
+  std::vector<FrameEventSpec> events = options.events;
+  for (const std::string& path : inputs.paths) {
+    std::error_code ec;
+    const std::filesystem::path sidecar = std::filesystem::path(path) / kEventsFileName;
+    if (std::filesystem::is_directory(path, ec) && std::filesystem::exists(sidecar, ec)) {
+      for (FrameEventSpec& e : ReadEventsFile(sidecar.string())) events.push_back(std::move(e));
+    }
+  }
 
   std::vector<ClipSource> clips;
   std::vector<std::string> left_out;
@@ -203,8 +226,16 @@ BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSi
   clips.insert(clips.end(), inputs.clips.begin(), inputs.clips.end());
   MakeClipNamesUnique(clips);
 
-  const FrameSet frames = LoadFrameSet(clips, options.load, progress);
+  LoadOptions load = options.load;
+  load.keep_trimmed = options.atlas.enabled;  // the atlas packs the frames' source pixels
+  FrameSet frames = LoadFrameSet(clips, load, progress);
   clips.clear();  // decoded model frames are large; the frame set holds what is needed
+  std::optional<AtlasContents> atlas;
+  if (options.atlas.enabled) {
+    StageTimer stage(progress, "atlas", 0);
+    atlas = PackAtlas(frames.trimmed, FrameNames(frames), options.atlas);
+    frames.trimmed = {};
+  }
   RequireDifferentDrawings(frames);
   BakeResult result;
   result.report.frames = DescribeFrameSet(frames, int(left_out.size()));
@@ -216,6 +247,8 @@ BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSi
     distances = ComputeDistances(frames, fitted.distance, progress);
   }
   result.contents = BakeFromDistances(frames, distances, fitted, progress, &result.report);
+  AddFrameEvents(events, &result.contents);
+  result.contents.atlas = std::move(atlas);
   StageTimer stage(progress, "asset bytes", 0);
   result.bytes = BuildAssetBytes(result.contents);
   return result;

@@ -826,6 +826,7 @@ struct Segmented {
   int bbox_x0 = 0, bbox_y0 = 0, bbox_x1 = 0, bbox_y1 = 0;         // binary mask, half-open
   int crop_x0 = 0, crop_y0 = 0, crop_width = 0, crop_height = 0;  // coverage > 0
   float* planes = nullptr;  // in a CropArena: ink, then coverage, each crop_width * crop_height
+  RgbaImage trimmed;        // the crop's RGBA, coverage as alpha (LoadOptions::keep_trimmed)
   const float* Ink() const { return planes; }
   const float* Cover() const { return planes + std::size_t(crop_width) * crop_height; }
 };
@@ -864,6 +865,30 @@ void Measure(const CoverAt& cover_at, int w, const Box& box, const LoadOptions& 
   out.crop_width = cx1 - cx0 + 1, out.crop_height = cy1 - cy0 + 1;
 }
 
+// The crop's source pixels as 8-bit RGBA with `cover` (the crop's coverage plane) as alpha: a
+// file's alpha and colours as stored; for a key-coloured frame each pixel un-mixed from the key,
+// p = a F + (1 - a) K, so the atlas holds the character without its background.
+template <class Pixels>
+void KeepTrimmed(const Pixels& px, int w, bool has_alpha, const std::array<float, 3>& key,
+                 const float* cover, Segmented& out) {
+  auto byte = [](float v) { return std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  out.trimmed = RgbaImage(out.crop_width, out.crop_height);
+  for (int y = 0; y < out.crop_height; ++y) {
+    const std::size_t src = std::size_t(y + out.crop_y0) * w + out.crop_x0;
+    const float* cover_row = cover + std::size_t(y) * out.crop_width;
+    std::uint8_t* dst = out.trimmed.At(0, y);
+    for (int x = 0; x < out.crop_width; ++x, dst += 4) {
+      const float a = cover_row[x];
+      if (has_alpha) {
+        for (int c = 0; c < 4; ++c) dst[c] = byte(px(src + x, c));
+      } else if (a > 0.0f) {
+        for (int c = 0; c < 3; ++c) dst[c] = byte((px(src + x, c) - (1.0f - a) * key[c]) / a);
+        dst[3] = byte(a);
+      }  // background stays (0, 0, 0, 0)
+    }
+  }
+}
+
 template <class Pixels>
 Segmented SegmentFrame(const Pixels& px, const Decoded& image, const LoadOptions& options,
                        const std::string& where, CropArena& arena) {
@@ -875,13 +900,13 @@ Segmented SegmentFrame(const Pixels& px, const Decoded& image, const LoadOptions
   const int w = image.width;
   const bool has_alpha = image.layout == Layout::kRgba || image.layout == Layout::kGreyAlpha;
   float key_luma = 1.0f;
+  std::array<float, 3> key{};
   if (has_alpha) {
     Measure([&](std::size_t p) { return px(p, 3); }, w, Box{0, 0, w - 1, image.height - 1}, options,
             true, where, out);
   } else {
     float agreement = 0;
-    const std::array<float, 3> key =
-        FindKeyColour(px, image.width, image.height, options.key_tolerance, &agreement);
+    key = FindKeyColour(px, image.width, image.height, options.key_tolerance, &agreement);
     if (agreement < 0.5f) {
       throw Error(where + ": no flat background colour at the image border (only " +
                   std::to_string(int(agreement * 100)) +
@@ -918,6 +943,7 @@ Segmented SegmentFrame(const Pixels& px, const Decoded& image, const LoadOptions
       }
     }
   }
+  if (options.keep_trimmed) KeepTrimmed(px, w, has_alpha, key, cover, out);
   return out;
 }
 
@@ -1272,6 +1298,7 @@ FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<Cli
   AskForHugePages(set.coverage.data(), set.coverage.capacity());
   set.coverage.resize(std::size_t(pixels) * n);
   set.frames.resize(n);
+  if (options.keep_trimmed) set.trimmed.resize(n);
   std::vector<std::uint64_t> hashes(n);
   {
     StageTimer stage(progress, "register", n);
@@ -1315,6 +1342,7 @@ FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<Cli
       info.pixel_volume = float(s.volume);
       info.bounds.x0 = s.bbox_x0, info.bounds.y0 = s.bbox_y0;
       info.bounds.x1 = s.bbox_x1, info.bounds.y1 = s.bbox_y1;
+      if (options.keep_trimmed) set.trimmed[i] = {s.crop_x0, s.crop_y0, std::move(s.trimmed)};
       stage.Add();
     });
   }

@@ -9,6 +9,7 @@
 #include <span>
 #include <string_view>
 
+#include "ctex/export.h"
 #include "ctex/first_move_rows.h"
 #include "ctex/status.h"
 
@@ -168,7 +169,7 @@ struct FrameEventRecord {
 /// (loaded or memory-mapped by the engine) and must outlive the Asset and everything built on it
 /// (paths, players). Cheap to copy (a handful of pointers). Every const member may be called from
 /// any number of threads at once.
-class Asset {
+class CTEX_API Asset {
  public:
   Asset() = default;
 
@@ -368,7 +369,7 @@ class Asset {
 };
 
 /// A read-only memory map of a whole file. Move-only; unmaps on destruction.
-class MappedFile {
+class CTEX_API MappedFile {
  public:
   MappedFile() = default;
   ~MappedFile();
@@ -378,7 +379,8 @@ class MappedFile {
   MappedFile& operator=(const MappedFile&) = delete;
 
   /// Maps `path` read-only (kIoError when it cannot be opened, stat'ed or mapped; an empty file
-  /// maps to empty bytes). Closes any previous mapping first. The mapping is page-aligned.
+  /// maps to empty bytes). Closes any previous mapping first. The bytes are page-aligned when
+  /// mapped, at least 16-byte aligned in the read fallback (CTEX_NO_MMAP, or no <sys/mman.h>).
   Status Open(const char* path);
   void Close();
   std::span<const std::byte> Bytes() const { return {data_, size_}; }
@@ -390,7 +392,7 @@ class MappedFile {
 
 /// A .ctex file opened by memory-mapping it: the MappedFile owning the bytes and the Asset viewing
 /// them. Move-only (moving keeps the mapping, so Assets copied out stay valid while it lives).
-class AssetFile {
+class CTEX_API AssetFile {
  public:
   /// Maps `path` and opens it as an asset; on failure both are closed and the status says why
   /// (kIoError for the file, otherwise Asset::Open's status).

@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string_view>
 
 #include "ctex/asset.h"
+#include "ctex/export.h"
 #include "ctex/path.h"
 #include "ctex/resequence.h"
 #include "ctex/status.h"
@@ -33,14 +35,38 @@ enum class RootMotion : std::uint8_t {
 };
 
 enum class PlayerEventType : std::uint8_t {
-  kFrameChanged,      ///< a new frame is on screen (one per frame advanced, also after Play)
-  kTransition,        ///< the new frame starts a subsequence: a jump, not the clip's next frame
+  kFrameChanged,  ///< a new frame is on screen (one per frame advanced, also after Play)
+  /// The new frame starts a subsequence of a planned path: a jump, not the clip's next frame.
+  /// Never reported for a clip's wrap (kClipLooped instead).
+  kTransition,
   kAbruptTransition,  ///< the step into the new frame is abrupt (cost above the threshold)
-  kArrived,           ///< a target of GoTo or Queue is on screen; once per request
+  kArrived,           ///< a target of GoTo, Queue or GoToClip is on screen; once per request
+  /// The clip started over: the step went from its last frame to its first without a planned
+  /// jump. That is the drawn wrap of a clip that loops (ClipRecord::loops; Asset::NextFrame wraps,
+  /// so no velocity correction, no crossfade), on a planned path or after arrival; and the wrap
+  /// ArrivalMode::kLoopClip forces on a clip that does not loop, which is placed as a jump
+  /// (velocity-matched, crossfade hint when costly) but reported as this, not as kTransition.
+  /// A planned jump that happens to land on a clip's first frame is a kTransition.
+  kClipLooped,
+  /// Play has stopped at the end of a clip played once: the frame on screen is its clip's last
+  /// frame, nothing is planned, and the rule after arrival is to play on and hold
+  /// (ArrivalMode::kPlayOn, or a GoToClip into a clip that does not loop), so it stays there.
+  /// Emitted once, in the step that shows that frame (after its kArrived when the step arrives
+  /// there; in the first Update after Play when Play cuts to it; in the next Update when
+  /// SetArrivalMode switches to kPlayOn while such a frame is held); again only after another
+  /// frame was shown, or another request arrived there. Not emitted while holding in
+  /// ArrivalMode::kHold, nor when the callback of an earlier event of the step plans a path.
+  kClipEnded,
+  /// An authored event (Asset::FrameEvents) on the frame just shown: one per event on the frame,
+  /// in name-index order, each time the frame is shown (a step into it, or Play's first Update):
+  /// on planned paths too, frames Resequence filled in included; never while a frame is held.
+  kFrameEvent,
 };
 
-/// One event. For one step the order is kFrameChanged, kTransition, kAbruptTransition, then
-/// kArrived for every target reached there.
+/// One event. Every event describes the frame on screen after its step (`frame`, `clip`). Within
+/// one step the order is kFrameChanged; then kTransition or kClipLooped; kAbruptTransition;
+/// kFrameEvent for each authored event on the frame; kArrived for every target reached there;
+/// last kClipEnded.
 struct PlayerEvent {
   PlayerEventType type = PlayerEventType::kFrameChanged;
   int frame = -1;           ///< the frame on screen after the step
@@ -49,8 +75,15 @@ struct PlayerEvent {
   /// the graph; 0 after Play) and its quality.
   float cost = 0.0f;
   TransitionQuality quality = TransitionQuality::kGood;
-  int target = -1;            ///< kArrived: the target frame; otherwise -1
-  std::uint32_t request = 0;  ///< kArrived: the id GoTo/Queue gave; otherwise 0
+  int target = -1;  ///< kArrived: the target frame; otherwise -1
+  /// kArrived: the id GoTo/Queue/GoToClip gave; kClipEnded: the id of the request whose arrival
+  /// led there (0 after Play); otherwise 0.
+  std::uint32_t request = 0;
+  int clip = -1;   ///< the clip of `frame` (for kClipLooped and kClipEnded: the clip that did so)
+  int event = -1;  ///< kFrameEvent: the event's name index (Asset::EventName); otherwise -1
+  /// kFrameEvent: the event's name (points into the asset's bytes, NUL-terminated there);
+  /// otherwise empty.
+  std::string_view event_name;
 };
 
 /// Called from inside Update for each event when set (events are then not queued for polling).
@@ -100,6 +133,39 @@ struct PlayerOptions {
   int max_frames_per_update = 64;
   PlayerCallback callback = nullptr;
   void* callback_user = nullptr;
+};
+
+/// How Player::Wander plays: endless variation by random jumps, as Video Textures (Schoedl et al.
+/// 2000) plays a clip without end. From the frame i on screen each step goes to a candidate j,
+/// either the frame drawn next (NextFrame(i), cost 0) or a graph neighbour of i (a jump, cost
+/// c(i, j) = the continuity error D(next(i), j), Asset::NeighbourContinuity, or the transition
+/// cost where that is NaN), both within the wander set, with probability proportional to
+///
+///     exp(-(c(i, j) + future_discount * F(j)) / sigma)
+///
+/// where F is the anticipated future cost (Video Textures 3.3, Q-learning: F(j) = min over j's
+/// candidates k of c(j, k) + future_discount * F(k)), computed once per Wander over the set, so
+/// the walk leaves a clip's end before it is stuck there, and frames from which no endless walk
+/// inside the set exists (dead ends) are never entered. sigma = sigma_scale x the mean nonzero
+/// candidate cost over the set.
+struct WanderOptions {
+  /// The random sequence (SplitMix64): the same seed on the same asset from the same frame plays
+  /// the same frames.
+  std::uint64_t seed = 1;
+  /// sigma as a multiple of the mean nonzero candidate cost (finite, > 0): small keeps to the
+  /// drawn frames and the cheapest jumps, large jumps often and anywhere.
+  float sigma_scale = 0.2f;
+  /// Weight of the future cost, [0, 1): 0 looks one step ahead only; dead ends are avoided
+  /// whatever it is.
+  float future_discount = 0.9f;
+  /// A jump never lands on a frame shown in the last `no_repeat` frames ([0, 1 << 20]; capped at
+  /// half the set's frames, so a short clip keeps some jumps), unless every other candidate is
+  /// one (then the rule is dropped for that step): no short stretch shown over and over.
+  int no_repeat = 8;
+  /// A jump within the clip on screen lands at least `min_jump` frames (cyclically in a clip that
+  /// loops) from the frame drawn next ([1, 1 << 20]): no holds, stutters or skipped frames that
+  /// read as a glitch rather than a variation.
+  int min_jump = 3;
 };
 
 /// What to draw after an Update, relative to the game object, in source pixels (y down):
@@ -165,7 +231,7 @@ struct SpriteState {
 /// so a GoTo during a running path retargets without a visible jump. All memory is allocated by
 /// Init; Play, GoTo, Queue, Update and PollEvents never allocate. Not thread-safe; one player per
 /// sprite. The asset's bytes must outlive the player.
-class Player {
+class CTEX_API Player {
  public:
   Player();
   ~Player();
@@ -202,6 +268,40 @@ class Player {
   /// all of them from the frame on screen. kBufferTooSmall when max_targets are pending; other
   /// errors as GoTo's.
   Status Queue(int target, std::uint32_t* request = nullptr);
+  /// Goes to clip `clip` as Godot's AnimationTree travel() goes to a state. When the frame on
+  /// screen is in the clip it keeps playing it from there (what is planned or queued is dropped;
+  /// kArrived comes at the next Update, at the frame on screen). Otherwise it plans a path, as
+  /// GoTo, to the clip's cheapest entry frame: the frame e of the clip whose table path from the
+  /// frame on screen (FindPath) costs least by the asset's directed path costs (the sum of
+  /// Asset::NeighbourPathCosts over its steps), ties to the lower index; frames it cannot reach
+  /// are skipped. On arrival it loops the clip when ClipRecord::loops (as kLoopClip), else plays
+  /// on to the clip's last frame and holds it (as kPlayOn, with kClipEnded there). That rule
+  /// holds for this request only, until the next Play, GoTo, Queue or GoToClip; the ArrivalMode
+  /// option (SetArrivalMode) stays what plain GoTo and Play use. `*request` (optional) receives
+  /// the id kArrived carries. kNotReady before Play; kInvalidArgument for a clip out of range;
+  /// kUnreachable when no frame of the clip can be reached; kCorrupt from a walk. On failure
+  /// nothing changes. O(frames of the clip x MaxPathFrames()) first moves; no allocation.
+  Status GoToClip(int clip, std::uint32_t* request = nullptr);
+
+  /// Plays without end inside clip `clip` (see WanderOptions for the rule of each step): from the
+  /// frame on screen when it is a live frame of the clip (one with an endless walk inside it),
+  /// otherwise after a GoTo-like path to the clip's cheapest live frame (as GoToClip picks its
+  /// entry). kArrived (with the id given in `*request`, optional) comes when the walk starts, at
+  /// the frame it starts from; then every step is the clip's next frame (kFrameChanged, or
+  /// kClipLooped at a drawn wrap) or a jump (kTransition, velocity-matched and crossfaded as any
+  /// jump), never kClipEnded. It goes on until the next Play, GoTo, Queue, GoToClip or Wander.
+  /// kNotReady before Play; kInvalidArgument for a clip out of range or an option out of range;
+  /// kUnreachable when no frame of the clip has an endless walk inside it or none can be reached;
+  /// on failure nothing changes. Work: O(candidate steps x sweeps) once here (the future cost, at
+  /// most 256 sweeps), O(degree) per step; no allocation.
+  Status Wander(int clip, const WanderOptions& options = {}, std::uint32_t* request = nullptr);
+  /// Wander inside the frames `frames` (any order, repeats ignored; copied, so the span need not
+  /// outlive the call). kInvalidArgument when empty or a frame is out of range; otherwise as
+  /// Wander(clip).
+  Status Wander(std::span<const int> frames, const WanderOptions& options = {},
+                std::uint32_t* request = nullptr);
+  /// Whether a Wander is on (planned to its start or walking).
+  bool Wandering() const { return wander_; }
 
   /// Advances `seconds` (finite, >= 0; otherwise kInvalidArgument and nothing happens) at the
   /// on-screen clip's fps times the speed, emits the events of every step, and writes what to
@@ -229,6 +329,8 @@ class Player {
   /// kInvalidArgument unless finite and >= 0.
   Status SetSpeed(float speed);
   float Speed() const { return options_.speed; }
+  /// The rule after arrival for GoTo, Queue and Play (a GoToClip's own rule stays until the next
+  /// request, see GoToClip).
   void SetArrivalMode(ArrivalMode mode) { options_.arrival = mode; }
   /// Switching keeps the sprite where it is on screen (from kExtract to kInPlace the offset then
   /// decays to the drawn position).
@@ -245,19 +347,47 @@ class Player {
   int PlanPosition() const { return plan_pos_; }
   /// Targets not yet arrived at.
   int PendingTargetCount() const { return travelling_ ? target_count_ - next_target_ : 0; }
+  /// Frames of the plan still to be shown after the frame on screen up to the last pending
+  /// target; 0 when not travelling.
+  int PlanFramesLeft() const;
+  /// Seconds of play (at the current speed and each planned frame's clip fps) until the last
+  /// pending target is on screen: what is left of the frame on screen plus the frames shown
+  /// before the target. 0 when not travelling (or the target is on screen); +infinity at speed 0
+  /// with frames left.
+  double SecondsToArrival() const;
 
  private:
   struct Target {
     int frame;
     std::uint32_t request;
     int plan_index;
+    int arrival;  // the rule after arrival (ArrivalMode) of a GoToClip; -1: the option's
   };
 
-  Status Replan(int extra_target, std::uint32_t request, bool keep_pending, float max_seconds);
+  Status Replan(int extra_target, std::uint32_t request, bool keep_pending, float max_seconds,
+                int arrival = -1);
+  // The frame of [first, first + count) (or of list[0, count) when `list` is not null) whose
+  // table path from the frame on screen costs least; kUnreachable when none is reachable.
+  Status CheapestEntry(int first, int count, const int* list, int* entry);
+  Status StartWander(int set_size, const WanderOptions& options, std::uint32_t* request);
+  // Live frames and the future cost of the scratch set (wander_*_scratch_); returns sigma, or a
+  // negative value when no frame of the set is live.
+  float ComputeWander(int set_size, const WanderOptions& options);
+  template <typename F>
+  void ForEachCandidate(int frame, const std::uint8_t* in, std::uint8_t level, int min_jump,
+                        F&& f) const;
+  int WanderStep();  // the next frame of the walk, -1 when none
+  bool TrivialJump(int from, int to, int min_jump) const;
+  ArrivalMode ArrivalRule() const {
+    return clip_arrival_ >= 0 ? ArrivalMode(clip_arrival_) : options_.arrival;
+  }
   bool Advance();
   void EmitArrivals();
+  void EmitClipEnd();
+  void EmitFrameEvents(PlayerEvent e);
   void Emit(const PlayerEvent& event);
-  void Show(int frame, float cost, TransitionQuality quality, bool jump, int previous);
+  void Show(int frame, float cost, TransitionQuality quality, bool jump, bool wrapped,
+            int previous);
   void RefreshState();
   void Evolve(double seconds);
   float CorrectionOf(const SequenceFrame& s) const;
@@ -291,6 +421,10 @@ class Player {
   bool in_update_ = false;
   bool play_pending_ = false;
   int play_previous_ = -1;
+  int clip_arrival_ = -1;              // the arrived GoToClip's rule (ArrivalMode); -1: none
+  std::uint32_t arrived_request_ = 0;  // the last request that arrived (0 after Play)
+  bool end_reported_ = false;          // kClipEnded sent for the frame on screen
+  PlayerEvent last_step_;              // the last step's kFrameChanged (for kClipEnded)
   int frame_ = -1;
   double time_ = 0.0;
   double frame_duration_ = 1.0;  // seconds the frame on screen stays at speed 1
@@ -304,6 +438,24 @@ class Player {
   double blend_x_ = 0.0, blend_y_ = 0.0, blend_u_ = 0.0, blend_v_ = 0.0;
   double blend_time_ = 0.0;
   SpriteState state_;
+  // Wander: buffers sized at Init (frames N, degree D = the largest neighbour count + 1).
+  // The set of the running Wander and of the one being computed (swapped in on success).
+  std::unique_ptr<std::uint8_t[]> wander_in_, wander_in_scratch_;   // N: 1 in the set, 2 live too
+  std::unique_ptr<int[]> wander_list_, wander_list_scratch_;        // N: the set's frames
+  std::unique_ptr<float[]> wander_future_, wander_future_scratch_;  // N: F
+  std::unique_ptr<int[]> wander_count_;           // N: live candidates per frame (pruning)
+  std::unique_ptr<int[]> wander_queue_;           // N: frames found dead (pruning)
+  std::unique_ptr<std::int64_t[]> wander_shown_;  // N: the step each frame was last shown at
+  std::unique_ptr<int[]> wander_next_;            // D: candidates of the frame on screen
+  std::unique_ptr<float[]> wander_cost_;          // D: their costs
+  std::unique_ptr<double[]> wander_weight_;       // D: their weights
+  int wander_degree_ = 0;
+  int wander_size_ = 0;  // frames in the set
+  bool wander_ = false;  // a Wander is on
+  std::uint64_t wander_rng_ = 0;
+  std::int64_t wander_step_ = 0;
+  float wander_sigma_ = 1.0f;
+  WanderOptions wander_options_;
 };
 
 }  // namespace ctex

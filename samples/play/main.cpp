@@ -18,33 +18,6 @@
 
 namespace {
 
-// Parses "17" or "walk:5"; -1 when it names no frame of `asset`.
-int ParseFrame(const ctex::Asset& asset, std::string_view text) {
-  auto parse_int = [](std::string_view s, int* out) {
-    if (s.empty() || s.size() > 9) return false;
-    int v = 0;
-    for (char c : s) {
-      if (c < '0' || c > '9') return false;
-      v = v * 10 + (c - '0');
-    }
-    *out = v;
-    return true;
-  };
-  int value = 0;
-  const std::size_t colon = text.rfind(':');
-  if (colon == std::string_view::npos) {
-    return parse_int(text, &value) && value < asset.FrameCount() ? value : -1;
-  }
-  if (!parse_int(text.substr(colon + 1), &value)) return -1;
-  for (int c = 0; c < asset.ClipCount(); ++c) {
-    const ctex::ClipRecord clip = asset.Clip(c);
-    if (clip.name == text.substr(0, colon)) {
-      return value < clip.frame_count ? clip.first_frame + value : -1;
-    }
-  }
-  return -1;
-}
-
 struct Run {
   const ctex::Asset* asset = nullptr;
   ctex::Player* player = nullptr;
@@ -71,6 +44,15 @@ void OnEvent(const ctex::PlayerEvent& e, void* user) {
       break;
     case ctex::PlayerEventType::kArrived:
       std::snprintf(buf, sizeof buf, " arrived(%d)", e.target);
+      break;
+    case ctex::PlayerEventType::kClipLooped:
+      std::snprintf(buf, sizeof buf, " looped(clip %d)", e.clip);
+      break;
+    case ctex::PlayerEventType::kClipEnded:
+      std::snprintf(buf, sizeof buf, " ended(clip %d)", e.clip);
+      break;
+    case ctex::PlayerEventType::kFrameEvent:
+      std::snprintf(buf, sizeof buf, " event(%.*s)", int(e.event_name.size()), e.event_name.data());
       break;
   }
   run->events += buf;
@@ -135,7 +117,7 @@ int main(int argc, char** argv) {
   Run run;
   run.asset = &asset;
   for (const std::string& a : frame_args) {
-    const int f = ParseFrame(asset, a);
+    const int f = asset.FindFrame(a);  // the runtime's one parser of frame names
     if (f < 0) {
       std::fprintf(stderr, "ctex-play: %s: no such frame (0..%d or clip:index)\n", a.c_str(),
                    asset.FrameCount() - 1);

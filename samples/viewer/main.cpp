@@ -18,10 +18,13 @@
 #include <cstdlib>
 #include <exception>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "ctex/asset.h"
 #include "ctex/bake/error.h"
+#include "ctex/bake/events.h"
 #include "ctex/bake/image.h"
 #include "viewer.h"
 
@@ -36,24 +39,6 @@ int Usage(const char* message) {
       "  --goto A,B,...   play A, then queue the others (with --goto-every T: GoTo each\n"
       "                   in turn every T ticks, retargeting whatever is playing)\n");
   return 2;
-}
-
-// "17" or "walk:5"; -1 when it names no frame.
-int ParseFrame(const ctex::bake::AssetContents& a, const std::string& text) {
-  char* end = nullptr;
-  const std::size_t colon = text.rfind(':');
-  if (colon == std::string::npos) {
-    const long v = std::strtol(text.c_str(), &end, 10);
-    return !text.empty() && *end == '\0' && v >= 0 && v < long(a.frames.size()) ? int(v) : -1;
-  }
-  const std::string rest = text.substr(colon + 1);
-  const long v = std::strtol(rest.c_str(), &end, 10);
-  if (rest.empty() || *end != '\0' || v < 0) return -1;
-  for (const auto& clip : a.clips) {
-    if (clip.name == text.substr(0, colon))
-      return v < clip.frame_count ? clip.first_frame + int(v) : -1;
-  }
-  return -1;
 }
 
 }  // namespace
@@ -104,15 +89,20 @@ int main(int argc, char** argv) {
 
   // The asset and the keyframes first: their errors need no window.
   ctex::bake::AssetContents contents;
+  ctex::AssetFile file;
   std::vector<int> keys;
   try {
     contents = ctex::bake::ReadAsset(asset_path);
+    if (ctex::Status s = file.Open(asset_path.c_str()); !s.IsOk()) {
+      throw std::runtime_error(asset_path + ": " + s.Message());
+    }
     for (std::size_t start = 0; !goto_list.empty();) {
       const std::size_t comma = goto_list.find(',', start);
       const std::string key = goto_list.substr(start, comma - start);
-      const int frame = ParseFrame(contents, key);
+      const int frame = file.Get().FindFrame(key);  // the runtime's parser, as a game's
       if (frame < 0) {
-        throw std::invalid_argument("--goto: '" + key + "' is not a frame index or clip:index");
+        throw std::invalid_argument("--goto: '" + key +
+                                    "': " + ctex::bake::DescribeFrameName(file.Get(), key));
       }
       keys.push_back(frame);
       if (comma == std::string::npos) break;

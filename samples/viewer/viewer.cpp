@@ -120,6 +120,9 @@ void Viewer::Tick(float seconds) {
                         TransitionQualityName(e.quality));
       } else if (e.type == PlayerEventType::kAbruptTransition) {
         ++abrupt_;
+      } else if (e.type == PlayerEventType::kFrameEvent) {
+        log_.push_front("event " + std::string(e.event_name) + " at " +
+                        FrameName(contents(), e.frame));
       } else if (e.type == PlayerEventType::kArrived) {
         log_.push_front("arrived at " + FrameName(contents(), e.target));
         const auto it = std::find(pending_.begin(), pending_.end(), e.target);

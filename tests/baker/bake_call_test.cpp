@@ -72,9 +72,18 @@ TEST(Bake, FromAFolderGivesTheBytesOfItsStagesRunByHand) {
   NoteRecorder notes;
   const BakeResult result = Bake(inputs, options, &notes);
 
-  const FrameSet frames = LoadFrameSet(DiscoverClips({folder}), options.load);
+  LoadOptions load = options.load;
+  load.keep_trimmed = true;  // the atlas stage packs the frames' trimmed pixels
+  const FrameSet frames = LoadFrameSet(DiscoverClips({folder}), load);
   const Eigen::MatrixXf d = ComputeDistances(frames, options.distance);
-  const std::string by_hand = BuildAssetBytes(BakeFromDistances(frames, d, options));
+  AssetContents stages = BakeFromDistances(frames, d, options);
+  std::vector<std::string> names;
+  for (const FrameInfo& f : frames.frames) {
+    names.push_back("frame " + frames.clips[std::size_t(f.clip)].name + ":" +
+                    std::to_string(f.index_in_clip));
+  }
+  stages.atlas = PackAtlas(frames.trimmed, names, options.atlas);
+  const std::string by_hand = BuildAssetBytes(stages);
   EXPECT_EQ(result.bytes, by_hand);
   EXPECT_EQ(result.bytes, BuildAssetBytes(result.contents));
   EXPECT_EQ(result.report.frames, DescribeFrameSet(frames));

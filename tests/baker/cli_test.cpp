@@ -237,9 +237,11 @@ TEST(Cli, BakeRefusesBadOptionsAndMismatchedDistances) {
                       Quote(asset) + " --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const std::string reused = ReadAll(asset);
-  run = test::RunBake("bake " + frames + " -o " + Quote(dir + "/direct.ctex") + " --quiet");
+  // Rebaked to the same path: an asset names its pages after itself and its sources relative
+  // to its folder, so only the same path gives the same bytes.
+  run = test::RunBake("bake " + frames + " -o " + Quote(asset) + " --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_TRUE(ReadAll(dir + "/direct.ctex") == reused);
+  EXPECT_TRUE(ReadAll(asset) == reused);
 
   // A matrix for other frames: another size (with or without its frame list), or the same size
   // computed for other files (its frame list says so).

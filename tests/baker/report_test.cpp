@@ -404,7 +404,8 @@ TEST_F(ReportTest, BadInputsGiveOneLineAndANonZeroExit) {
             1);
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
 
-  // Source frames gone: a copy of the asset somewhere without them.
+  // render-path draws from the atlas pages: a copy of the asset without them fails naming the
+  // page, with them it needs no source frame.
   const fs::path lonely = kDir / "lonely";
   fs::create_directories(lonely);
   fs::copy_file(Asset(), lonely / "sprite.ctex", fs::copy_options::overwrite_existing);
@@ -415,18 +416,18 @@ TEST_F(ReportTest, BadInputsGiveOneLineAndANonZeroExit) {
       RunCommand("render-path",
                  {(lonely / "sprite.ctex").string(), "0", "5", "-o", (lonely / "a.gif").string()},
                  nullptr, &err);
-  // With --frames-root it finds them again.
-  const int found = RunCommand(
-      "render-path", {(lonely / "sprite.ctex").string(), "0", "5", "-o",
-                      (lonely / "a.gif").string(), "--frames-root", moved.string(), "--quiet"});
+  fs::copy_file(kDir / "sprite.0.png", lonely / "sprite.0.png",
+                fs::copy_options::overwrite_existing);
+  const int found = RunCommand("render-path", {(lonely / "sprite.ctex").string(), "0", "5", "-o",
+                                               (lonely / "a.gif").string(), "--quiet"});
   fs::rename(moved, kDir / "frames");
   EXPECT_EQ(code, 1);
-  EXPECT_NE(err.find("not found"), std::string::npos) << err;
+  EXPECT_NE(err.find("sprite.0.png: atlas page not found"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   EXPECT_EQ(found, 0);
 
-  // A corrupt frame file.
-  const std::string victim = ReadAsset(Asset().string()).frames[3].source_file;
+  // A corrupt atlas page.
+  const std::string victim = (Asset().parent_path() / "sprite.0.png").string();
   const fs::path backup = kDir / "victim.png";
   fs::copy_file(victim, backup, fs::copy_options::overwrite_existing);
   std::ofstream(victim, std::ios::trunc) << "not a png";

@@ -192,6 +192,71 @@ void CheckMetadata(const Asset& asset) {
   FUZZ_CHECK(asset.NextFrame(-1) == -1 && asset.NextFrame(n) == -1);
   FUZZ_CHECK(asset.NeighbourContinuity(n).empty() && asset.NeighbourPathCosts(-1).empty());
 
+  // Format 5: atlas pages, sprites, names and authored events.
+  const ctex::AtlasInfo atlas = asset.Atlas();
+  FUZZ_CHECK(atlas.page_count >= 0 && atlas.page_count <= n);
+  ForSomeIndices(atlas.page_count, [&](int p) {
+    const ctex::AtlasPageRecord page = asset.AtlasPage(p);
+    FUZZ_CHECK(!page.name.empty() && page.width >= 1 && page.height >= 1);
+    FUZZ_CHECK(page.name.find('/') == std::string_view::npos);
+    sum += Touch(page.name) + page.png.size();
+    if (!page.png.empty()) sum += std::size_t(page.png.back());
+  });
+  FUZZ_CHECK(asset.AtlasPage(-1).width == 0 && asset.AtlasPage(atlas.page_count).width == 0);
+  ForSomeIndices(n, [&](int i) {
+    const ctex::SpriteRect sprite = asset.Sprite(i);
+    if (atlas.page_count == 0) {
+      FUZZ_CHECK(sprite.page == -1);
+      return;
+    }
+    FUZZ_CHECK(sprite.page >= 0 && sprite.page < atlas.page_count);
+    const ctex::AtlasPageRecord page = asset.AtlasPage(sprite.page);
+    FUZZ_CHECK(sprite.width >= 1 && sprite.height >= 1 && sprite.x >= 0 && sprite.y >= 0);
+    FUZZ_CHECK(sprite.x + sprite.width <= page.width && sprite.y + sprite.height <= page.height);
+    FUZZ_CHECK(sprite.trim_x >= 0 && sprite.trim_y >= 0 &&
+               sprite.trim_x + sprite.width <= sprite.source_width &&
+               sprite.trim_y + sprite.height <= sprite.source_height);
+    FUZZ_CHECK(sprite.uv0.x >= 0.0f && sprite.uv1.x <= 1.0f && sprite.uv0.x < sprite.uv1.x);
+    FUZZ_CHECK(sprite.uv0.y >= 0.0f && sprite.uv1.y <= 1.0f && sprite.uv0.y < sprite.uv1.y);
+    FUZZ_CHECK(std::isfinite(sprite.origin.x) && std::isfinite(sprite.origin.y));
+  });
+  FUZZ_CHECK(asset.Sprite(-1).page == -1 && asset.Sprite(n).page == -1);
+  ForSomeIndices(asset.EventNameCount(), [&](int e) {
+    const std::string_view name = asset.EventName(e);
+    FUZZ_CHECK(!name.empty());
+    FUZZ_CHECK(asset.FindEvent(name) == e);  // names are unique
+    sum += Touch(name);
+  });
+  FUZZ_CHECK(asset.EventName(-1).empty() && asset.EventName(asset.EventNameCount()).empty());
+  const auto all_events = asset.AllFrameEvents();
+  for (std::size_t k = 1; k < all_events.size() && k < std::size_t(kMaxRecords); ++k) {
+    FUZZ_CHECK(all_events[k - 1].frame < all_events[k].frame ||
+               (all_events[k - 1].frame == all_events[k].frame &&
+                all_events[k - 1].name < all_events[k].name));
+  }
+  ForSomeIndices(n, [&](int i) {
+    for (const ctex::FrameEventRecord& e : asset.FrameEvents(i)) {
+      FUZZ_CHECK(e.frame == std::uint32_t(i));
+      FUZZ_CHECK(int(e.name) < asset.EventNameCount());
+    }
+  });
+  FUZZ_CHECK(asset.FrameEvents(-1).empty() && asset.FrameEvents(n).empty());
+  ForSomeIndices(asset.ClipCount(), [&](int c) {
+    const ctex::ClipRecord clip = asset.Clip(c);
+    // Names need not be unique in a hand-made asset: FindClip gives the first of that name.
+    const int found = asset.FindClip(clip.name);
+    FUZZ_CHECK(found >= 0 && found <= c && asset.Clip(found).name == clip.name);
+  });
+  {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%d", n - 1);
+    FUZZ_CHECK(asset.FindFrame(name) == n - 1);
+    std::snprintf(name, sizeof(name), "%d", n);
+    FUZZ_CHECK(asset.FindFrame(name) == -1);
+    FUZZ_CHECK(asset.FindFrame("") == -1 && asset.FindFrame(":") == -1 &&
+               asset.FindFrame("-1") == -1);
+  }
+
   const auto coordinates = asset.EmbeddingCoordinates();
   FUZZ_CHECK(coordinates.empty() ||
              coordinates.size() == std::size_t(n) * std::size_t(asset.StoredDimensions()));
@@ -386,15 +451,25 @@ struct PlayerCheck {
 
 void CheckEvent(const PlayerCheck& check, const ctex::PlayerEvent& e) {
   const int n = check.asset->FrameCount();
-  FUZZ_CHECK(e.type <= ctex::PlayerEventType::kArrived);
+  FUZZ_CHECK(e.type <= ctex::PlayerEventType::kFrameEvent);
   FUZZ_CHECK(e.frame >= 0 && e.frame < n);
   FUZZ_CHECK(e.previous_frame >= -1 && e.previous_frame < n);
   FUZZ_CHECK(e.quality <= ctex::TransitionQuality::kAbrupt);
+  FUZZ_CHECK(e.clip == check.asset->Frame(e.frame).clip);
   if (e.type == ctex::PlayerEventType::kArrived) {
     FUZZ_CHECK(e.target >= 0 && e.target < n);
     FUZZ_CHECK(e.request >= 1 && e.request <= check.last_request);
+  } else if (e.type == ctex::PlayerEventType::kClipEnded) {
+    // The request whose arrival led there, 0 after Play.
+    FUZZ_CHECK(e.target == -1 && e.request <= check.last_request);
   } else {
     FUZZ_CHECK(e.target == -1 && e.request == 0);
+  }
+  if (e.type == ctex::PlayerEventType::kFrameEvent) {
+    FUZZ_CHECK(e.event >= 0 && e.event < check.asset->EventNameCount());
+    FUZZ_CHECK(e.event_name == check.asset->EventName(e.event));
+  } else {
+    FUZZ_CHECK(e.event == -1 && e.event_name.empty());
   }
 }
 
@@ -434,6 +509,19 @@ void Retarget(PlayerCheck& check, bool queue) {
   }
 }
 
+// GoToClip to a hashed clip; statuses as player.h allows once a frame is shown.
+void RetargetClip(PlayerCheck& check) {
+  const int clip = check.rng->Below(check.asset->ClipCount());
+  std::uint32_t request = 0;
+  const Status s = check.player->GoToClip(clip, &request);
+  FUZZ_CHECK_CODE(s, "Player::GoToClip", StatusCode::kOk, StatusCode::kUnreachable,
+                  StatusCode::kCorrupt);
+  if (s.IsOk()) {
+    FUZZ_CHECK(request > check.last_request);
+    check.last_request = request;
+  }
+}
+
 // From inside Update: re-plan a bounded number of times; Update itself is refused.
 void OnEvent(const ctex::PlayerEvent& event, void* user) {
   auto& check = *static_cast<PlayerCheck*>(user);
@@ -442,13 +530,16 @@ void OnEvent(const ctex::PlayerEvent& event, void* user) {
                   StatusCode::kInvalidArgument);
   if (event.type != ctex::PlayerEventType::kArrived || check.replans_left <= 0) return;
   --check.replans_left;
-  switch (check.rng->Below(3)) {
+  switch (check.rng->Below(4)) {
     case 0:
       FUZZ_CHECK_CODE(check.player->Play(check.rng->Below(check.asset->FrameCount())),
                       "Player::Play (from the callback)", StatusCode::kOk);
       break;
     case 1:
       Retarget(check, false);
+      break;
+    case 2:
+      RetargetClip(check);
       break;
     default:
       Retarget(check, true);
@@ -485,6 +576,7 @@ void DrivePlayer(const Asset& asset, Rng& rng) {
 
   // Before Play: no frame to plan from; time passes without one.
   FUZZ_CHECK_CODE(player.GoTo(0), "Player::GoTo (before Play)", StatusCode::kNotReady);
+  FUZZ_CHECK_CODE(player.GoToClip(0), "Player::GoToClip (before Play)", StatusCode::kNotReady);
   ctex::SpriteState state;
   FUZZ_CHECK_CODE(player.Update(1.0f / 30.0f, &state), "Player::Update (before Play)",
                   StatusCode::kOk);
@@ -494,6 +586,8 @@ void DrivePlayer(const Asset& asset, Rng& rng) {
   Retarget(check, false);
   Retarget(check, true);
   FUZZ_CHECK_CODE(player.GoTo(-1), "Player::GoTo (out of range)", StatusCode::kInvalidArgument);
+  FUZZ_CHECK_CODE(player.GoToClip(asset.ClipCount()), "Player::GoToClip (out of range)",
+                  StatusCode::kInvalidArgument);
   FUZZ_CHECK_CODE(player.Update(std::nanf(""), &state), "Player::Update (NaN)",
                   StatusCode::kInvalidArgument);
   FUZZ_CHECK_CODE(player.Update(-1.0f, &state), "Player::Update (negative)",
@@ -508,6 +602,9 @@ void DrivePlayer(const Asset& asset, Rng& rng) {
     switch (tick % 16) {
       case 5:
         Retarget(check, false);
+        break;
+      case 7:
+        RetargetClip(check);
         break;
       case 9:
         Retarget(check, true);

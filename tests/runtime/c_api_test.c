@@ -1,11 +1,166 @@
 /* SPDX-License-Identifier: MIT */
 /* The C API from C: c_api_test ASSET.ctex (written by make_test_asset). */
 #include <math.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "ctex/ctex.h"
+
+/* ---- ABI: the size and every field offset of each public struct (ctex.h, "ABI") ----
+ * FFI users mirror these structs by hand (samples/love/main.lua, C# StructLayout.Sequential): a
+ * change here breaks them, so it must be deliberate (fields only appended, in a new major
+ * version). Structs of int32_t, uint32_t, uint64_t and float only are the same on every platform
+ * ctex targets; those holding pointers are pinned for 64-bit ones. */
+#define CTEX_LAYOUT_SIZE(type, size) _Static_assert(sizeof(type) == (size), "sizeof " #type)
+#define CTEX_LAYOUT_FIELD(type, field, offset) \
+  _Static_assert(offsetof(type, field) == (offset), "offsetof " #type " " #field)
+
+CTEX_LAYOUT_SIZE(ctex_frame_info, 60);
+CTEX_LAYOUT_FIELD(ctex_frame_info, clip, 0);
+CTEX_LAYOUT_FIELD(ctex_frame_info, index_in_clip, 4);
+CTEX_LAYOUT_FIELD(ctex_frame_info, source_file, 8);
+CTEX_LAYOUT_FIELD(ctex_frame_info, subimage, 12);
+CTEX_LAYOUT_FIELD(ctex_frame_info, source_width, 16);
+CTEX_LAYOUT_FIELD(ctex_frame_info, source_height, 20);
+CTEX_LAYOUT_FIELD(ctex_frame_info, centroid_x, 24);
+CTEX_LAYOUT_FIELD(ctex_frame_info, centroid_y, 28);
+CTEX_LAYOUT_FIELD(ctex_frame_info, velocity_x, 32);
+CTEX_LAYOUT_FIELD(ctex_frame_info, velocity_y, 36);
+CTEX_LAYOUT_FIELD(ctex_frame_info, pixel_volume, 40);
+CTEX_LAYOUT_FIELD(ctex_frame_info, bounds_x0, 44);
+CTEX_LAYOUT_FIELD(ctex_frame_info, bounds_y0, 48);
+CTEX_LAYOUT_FIELD(ctex_frame_info, bounds_x1, 52);
+CTEX_LAYOUT_FIELD(ctex_frame_info, bounds_y1, 56);
+
+CTEX_LAYOUT_SIZE(ctex_atlas_info, 24);
+CTEX_LAYOUT_FIELD(ctex_atlas_info, page_count, 0);
+CTEX_LAYOUT_FIELD(ctex_atlas_info, padding, 4);
+CTEX_LAYOUT_FIELD(ctex_atlas_info, extrude, 8);
+CTEX_LAYOUT_FIELD(ctex_atlas_info, premultiplied, 12);
+CTEX_LAYOUT_FIELD(ctex_atlas_info, power_of_two, 16);
+CTEX_LAYOUT_FIELD(ctex_atlas_info, max_page_size, 20);
+
+CTEX_LAYOUT_SIZE(ctex_sprite_rect, 60);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, page, 0);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, x, 4);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, y, 8);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, width, 12);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, height, 16);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, trim_x, 20);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, trim_y, 24);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, source_width, 28);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, source_height, 32);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, u0, 36);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, v0, 40);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, u1, 44);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, v1, 48);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, origin_x, 52);
+CTEX_LAYOUT_FIELD(ctex_sprite_rect, origin_y, 56);
+
+CTEX_LAYOUT_SIZE(ctex_resequence_options, 40);
+CTEX_LAYOUT_FIELD(ctex_resequence_options, fill_skipped, 0);
+CTEX_LAYOUT_FIELD(ctex_resequence_options, fill_window, 4);
+CTEX_LAYOUT_FIELD(ctex_resequence_options, match_velocity, 8);
+CTEX_LAYOUT_FIELD(ctex_resequence_options, correct_scale, 12);
+CTEX_LAYOUT_FIELD(ctex_resequence_options, override_thresholds, 16);
+CTEX_LAYOUT_FIELD(ctex_resequence_options, good_threshold, 20);
+CTEX_LAYOUT_FIELD(ctex_resequence_options, abrupt_threshold, 24);
+CTEX_LAYOUT_FIELD(ctex_resequence_options, start_offset_x, 28);
+CTEX_LAYOUT_FIELD(ctex_resequence_options, start_offset_y, 32);
+CTEX_LAYOUT_FIELD(ctex_resequence_options, start_scale, 36);
+
+CTEX_LAYOUT_SIZE(ctex_sequence_frame, 36);
+CTEX_LAYOUT_FIELD(ctex_sequence_frame, frame, 0);
+CTEX_LAYOUT_FIELD(ctex_sequence_frame, path_index, 4);
+CTEX_LAYOUT_FIELD(ctex_sequence_frame, filled, 8);
+CTEX_LAYOUT_FIELD(ctex_sequence_frame, starts_subsequence, 12);
+CTEX_LAYOUT_FIELD(ctex_sequence_frame, offset_x, 16);
+CTEX_LAYOUT_FIELD(ctex_sequence_frame, offset_y, 20);
+CTEX_LAYOUT_FIELD(ctex_sequence_frame, scale, 24);
+CTEX_LAYOUT_FIELD(ctex_sequence_frame, cost, 28);
+CTEX_LAYOUT_FIELD(ctex_sequence_frame, quality, 32);
+
+CTEX_LAYOUT_SIZE(ctex_sprite_state, 104);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, frame, 0);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, clip, 4);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, source_file, 8);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, subimage, 12);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, anchor_x, 16);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, anchor_y, 20);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, offset_x, 24);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, offset_y, 28);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, scale, 32);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, root_delta_x, 36);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, root_delta_y, 40);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, travelling, 44);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, deadline_missed, 48);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_from_frame, 52);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_from_source_file, 56);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_from_subimage, 60);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_from_anchor_x, 64);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_from_anchor_y, 68);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_from_offset_x, 72);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_from_offset_y, 76);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_from_scale, 80);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_weight, 84);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, position_x, 88);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, position_y, 92);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_from_position_x, 96);
+CTEX_LAYOUT_FIELD(ctex_sprite_state, blend_from_position_y, 100);
+
+CTEX_LAYOUT_SIZE(ctex_wander_options, 24);
+CTEX_LAYOUT_FIELD(ctex_wander_options, seed, 0);
+CTEX_LAYOUT_FIELD(ctex_wander_options, sigma_scale, 8);
+CTEX_LAYOUT_FIELD(ctex_wander_options, future_discount, 12);
+CTEX_LAYOUT_FIELD(ctex_wander_options, no_repeat, 16);
+CTEX_LAYOUT_FIELD(ctex_wander_options, min_jump, 20);
+
+#if UINTPTR_MAX == UINT64_MAX
+CTEX_LAYOUT_SIZE(ctex_clip_info, 32);
+CTEX_LAYOUT_FIELD(ctex_clip_info, name, 0);
+CTEX_LAYOUT_FIELD(ctex_clip_info, origin, 8);
+CTEX_LAYOUT_FIELD(ctex_clip_info, first_frame, 16);
+CTEX_LAYOUT_FIELD(ctex_clip_info, frame_count, 20);
+CTEX_LAYOUT_FIELD(ctex_clip_info, fps, 24);
+CTEX_LAYOUT_FIELD(ctex_clip_info, loops, 28);
+
+CTEX_LAYOUT_SIZE(ctex_atlas_page, 32);
+CTEX_LAYOUT_FIELD(ctex_atlas_page, name, 0);
+CTEX_LAYOUT_FIELD(ctex_atlas_page, width, 8);
+CTEX_LAYOUT_FIELD(ctex_atlas_page, height, 12);
+CTEX_LAYOUT_FIELD(ctex_atlas_page, png, 16);
+CTEX_LAYOUT_FIELD(ctex_atlas_page, png_size, 24);
+
+CTEX_LAYOUT_SIZE(ctex_event, 48);
+CTEX_LAYOUT_FIELD(ctex_event, type, 0);
+CTEX_LAYOUT_FIELD(ctex_event, frame, 4);
+CTEX_LAYOUT_FIELD(ctex_event, previous_frame, 8);
+CTEX_LAYOUT_FIELD(ctex_event, cost, 12);
+CTEX_LAYOUT_FIELD(ctex_event, quality, 16);
+CTEX_LAYOUT_FIELD(ctex_event, target, 20);
+CTEX_LAYOUT_FIELD(ctex_event, request, 24);
+CTEX_LAYOUT_FIELD(ctex_event, clip, 28);
+CTEX_LAYOUT_FIELD(ctex_event, event, 32);
+CTEX_LAYOUT_FIELD(ctex_event, event_name, 40);
+
+CTEX_LAYOUT_SIZE(ctex_player_options, 96);
+CTEX_LAYOUT_FIELD(ctex_player_options, resequence, 0);
+CTEX_LAYOUT_FIELD(ctex_player_options, arrival, 40);
+CTEX_LAYOUT_FIELD(ctex_player_options, root_motion, 44);
+CTEX_LAYOUT_FIELD(ctex_player_options, speed, 48);
+CTEX_LAYOUT_FIELD(ctex_player_options, offset_half_life, 52);
+CTEX_LAYOUT_FIELD(ctex_player_options, scale_step, 56);
+CTEX_LAYOUT_FIELD(ctex_player_options, mix_time, 60);
+CTEX_LAYOUT_FIELD(ctex_player_options, transition_budget, 64);
+CTEX_LAYOUT_FIELD(ctex_player_options, max_targets, 68);
+CTEX_LAYOUT_FIELD(ctex_player_options, event_capacity, 72);
+CTEX_LAYOUT_FIELD(ctex_player_options, max_frames_per_update, 76);
+CTEX_LAYOUT_FIELD(ctex_player_options, callback, 80);
+CTEX_LAYOUT_FIELD(ctex_player_options, callback_user, 88);
+#endif
 
 static int failures = 0;
 
@@ -279,6 +434,308 @@ static void TestPlayer(ctex_asset* asset) {
   CHECK(ctex_player_create(asset, &options, &player) == CTEX_INVALID_ARGUMENT);
 }
 
+static void TestNames(ctex_asset* asset) {
+  ctex_clip_info clip;
+  CHECK(ctex_asset_clip(asset, 2, &clip) == CTEX_OK && clip.loops == 1);
+  CHECK(ctex_asset_clip(asset, 0, &clip) == CTEX_OK && clip.loops == 0);
+  CHECK(ctex_asset_find_clip(asset, "clip1") == 1);
+  CHECK(ctex_asset_find_clip(asset, "Clip1") == -1);
+  CHECK(ctex_asset_find_clip(asset, NULL) == -1);
+  CHECK(ctex_asset_find_clip(NULL, "clip1") == -1);
+  CHECK(ctex_asset_find_frame(asset, "clip1:1") == 13);
+  CHECK(ctex_asset_find_frame(asset, "clip2:13") == 35);
+  CHECK(ctex_asset_find_frame(asset, "clip1:10") == -1);
+  CHECK(ctex_asset_find_frame(asset, "35") == 35);
+  CHECK(ctex_asset_find_frame(asset, "36") == -1);
+  CHECK(ctex_asset_find_frame(asset, "clip1:x") == -1);
+  CHECK(ctex_asset_find_frame(asset, "walk") == -1);
+  CHECK(ctex_asset_find_frame(asset, NULL) == -1);
+  CHECK(ctex_asset_event_name_count(asset) == 2);
+  CHECK(strcmp(ctex_asset_event_name(asset, 0), "footstep") == 0);
+  CHECK(strcmp(ctex_asset_event_name(asset, 1), "land") == 0);
+  CHECK(ctex_asset_event_name(asset, 2) == NULL && ctex_asset_event_name(asset, -1) == NULL);
+  CHECK(ctex_asset_find_event(asset, "land") == 1);
+  CHECK(ctex_asset_find_event(asset, "jump") == -1);
+  CHECK(ctex_asset_find_event(asset, NULL) == -1);
+  {
+    int32_t names[4] = {-1, -1, -1, -1};
+    size_t count = 9;
+    CHECK(ctex_asset_frame_events(asset, 13, names, 4, &count) == CTEX_OK);
+    CHECK(count == 2 && names[0] == 0 && names[1] == 1);
+    CHECK(ctex_asset_frame_events(asset, 13, names, 1, &count) == CTEX_BUFFER_TOO_SMALL);
+    CHECK(count == 2);
+    CHECK(ctex_asset_frame_events(asset, 12, names, 4, &count) == CTEX_OK && count == 0);
+    CHECK(ctex_asset_frame_events(asset, 36, names, 4, &count) == CTEX_INVALID_ARGUMENT);
+    CHECK(count == 0);
+    CHECK(ctex_asset_frame_events(asset, 13, NULL, 0, &count) == CTEX_BUFFER_TOO_SMALL);
+    CHECK(count == 2);
+  }
+}
+
+static void TestClipEvents(ctex_asset* asset) {
+  ctex_player* player = NULL;
+  CHECK(ctex_player_create(asset, NULL, &player) == CTEX_OK);
+  CHECK(ctex_player_goto_clip(player, 1, NULL) == CTEX_NOT_READY);
+  CHECK(ctex_player_goto_clip(NULL, 1, NULL) == CTEX_INVALID_ARGUMENT);
+  CHECK(ctex_player_play(player, 12) == CTEX_OK);
+  CHECK(ctex_player_goto_clip(player, 3, NULL) == CTEX_INVALID_ARGUMENT);
+  /* Already in clip 1 (frames 12..21, plays once): it plays on from 12 and holds 21. */
+  uint32_t request = 0;
+  CHECK(ctex_player_goto_clip(player, 1, &request) == CTEX_OK && request != 0);
+  int arrived = 0, ended = 0, footsteps = 0, lands = 0, looped = 0;
+  ctex_sprite_state state;
+  for (int tick = 0; tick < 40; ++tick) {
+    CHECK(ctex_player_update(player, 1.0f / 24.0f * 1.01f, &state) == CTEX_OK);
+    ctex_event events[4];
+    size_t n;
+    while ((n = ctex_player_poll_events(player, events, 4)) > 0) {
+      for (size_t i = 0; i < n; ++i) {
+        const ctex_event* e = &events[i];
+        ctex_frame_info info;
+        CHECK(ctex_asset_frame(asset, e->frame, &info) == CTEX_OK && info.clip == e->clip);
+        if (e->type == CTEX_EVENT_FRAME_EVENT) {
+          CHECK(e->event >= 0 &&
+                strcmp(e->event_name, ctex_asset_event_name(asset, e->event)) == 0);
+          CHECK(e->frame == 13 || e->frame == 14);
+          footsteps += strcmp(e->event_name, "footstep") == 0;
+          lands += strcmp(e->event_name, "land") == 0;
+        } else {
+          CHECK(e->event == -1 && e->event_name != NULL && e->event_name[0] == '\0');
+        }
+        if (e->type == CTEX_EVENT_ARRIVED) {
+          ++arrived;
+          CHECK(e->request == request && e->target == 12);
+        }
+        if (e->type == CTEX_EVENT_CLIP_ENDED) {
+          ++ended;
+          CHECK(e->frame == 21 && e->clip == 1 && e->request == request);
+        }
+        if (e->type == CTEX_EVENT_CLIP_LOOPED) ++looped;
+      }
+    }
+  }
+  CHECK(state.frame == 21);
+  CHECK(arrived == 1 && ended == 1 && looped == 0);
+  CHECK(footsteps == 2 && lands == 1);
+  /* Clip 2 loops: entered at its cheapest frame, then looped with CLIP_LOOPED, never ended. */
+  CHECK(ctex_player_goto_clip(player, 2, &request) == CTEX_OK);
+  arrived = ended = looped = 0;
+  for (int tick = 0; tick < 200; ++tick) {
+    CHECK(ctex_player_update(player, 1.0f / 24.0f * 1.01f, &state) == CTEX_OK);
+    ctex_event events[4];
+    size_t n;
+    while ((n = ctex_player_poll_events(player, events, 4)) > 0) {
+      for (size_t i = 0; i < n; ++i) {
+        arrived += events[i].type == CTEX_EVENT_ARRIVED;
+        ended += events[i].type == CTEX_EVENT_CLIP_ENDED;
+        if (events[i].type == CTEX_EVENT_CLIP_LOOPED) {
+          ++looped;
+          CHECK(events[i].clip == 2 && events[i].frame == 22 && events[i].previous_frame == 35);
+        }
+        CHECK(events[i].type != CTEX_EVENT_TRANSITION || events[i].frame != 22 ||
+              events[i].previous_frame != 35);
+      }
+    }
+  }
+  CHECK(state.clip == 2 && arrived == 1 && ended == 0 && looped >= 5);
+  ctex_player_destroy(player);
+}
+
+/* Versions, the graph queries, an asset without atlas. */
+static void TestBindingQueries(ctex_asset* asset) {
+  int32_t major = -1, minor = -1, patch = -1;
+  ctex_version_numbers(&major, &minor, &patch);
+  {
+    char text[64];
+    snprintf(text, sizeof text, "%d.%d.%d", (int)major, (int)minor, (int)patch);
+    CHECK(strcmp(text, ctex_version()) == 0);
+  }
+  ctex_version_numbers(NULL, NULL, NULL);
+  CHECK(ctex_format_version() == 5);
+
+  /* make_test_asset's graph: clip chains plus bridges and random edges, symmetric. */
+  int32_t neighbours[64];
+  float costs[64], continuity[64], path_costs[64];
+  size_t count = 0, count2 = 0;
+  CHECK(ctex_asset_neighbours(asset, 11, neighbours, costs, 64, &count) == CTEX_OK);
+  CHECK(count >= 2);
+  {
+    int saw_12 = 0;
+    for (size_t k = 0; k < count; ++k) {
+      CHECK(neighbours[k] >= 0 && neighbours[k] < 36 && neighbours[k] != 11);
+      CHECK(k == 0 || neighbours[k] > neighbours[k - 1]);
+      CHECK(costs[k] >= 0.0f);
+      CHECK(costs[k] == ctex_asset_transition_cost(asset, 11, neighbours[k]));
+      if (neighbours[k] == 12) {
+        saw_12 = 1;
+        CHECK(costs[k] == 10.0f); /* the abrupt edge make_test_asset sets */
+      }
+      /* Symmetric: 11 is among its neighbour's neighbours. */
+      {
+        int32_t back[64];
+        size_t back_count = 0;
+        int found = 0;
+        CHECK(ctex_asset_neighbours(asset, neighbours[k], back, NULL, 64, &back_count) == CTEX_OK);
+        for (size_t b = 0; b < back_count; ++b) found |= back[b] == 11;
+        CHECK(found);
+      }
+    }
+    CHECK(saw_12);
+  }
+  CHECK(ctex_asset_neighbour_continuity(asset, 11, continuity, path_costs, 64, &count2) == CTEX_OK);
+  CHECK(count2 == count);
+  for (size_t k = 0; k < count2; ++k) CHECK(path_costs[k] >= 0.0f && isfinite(path_costs[k]));
+  CHECK(ctex_asset_neighbours(asset, 11, neighbours, NULL, 1, &count2) == CTEX_BUFFER_TOO_SMALL);
+  CHECK(count2 == count);
+  CHECK(ctex_asset_neighbours(asset, 11, NULL, NULL, 0, &count2) == CTEX_BUFFER_TOO_SMALL);
+  CHECK(count2 == count);
+  CHECK(ctex_asset_neighbours(asset, 11, NULL, NULL, 4, &count2) == CTEX_INVALID_ARGUMENT);
+  CHECK(ctex_asset_neighbours(asset, 36, neighbours, costs, 64, &count2) == CTEX_INVALID_ARGUMENT);
+  CHECK(count2 == 0);
+  CHECK(ctex_asset_neighbour_continuity(asset, -1, continuity, NULL, 64, &count2) ==
+        CTEX_INVALID_ARGUMENT);
+  CHECK(isnan(ctex_asset_transition_cost(asset, 0, 35)) ||
+        ctex_asset_transition_cost(asset, 0, 35) >= 0.0f);
+  CHECK(isnan(ctex_asset_transition_cost(asset, 0, 99)));
+  /* Clips 0 (0..11) and 1 (12..21) play once, clip 2 (22..35) loops. */
+  CHECK(ctex_asset_next_frame(asset, 3) == 4);
+  CHECK(ctex_asset_next_frame(asset, 11) == -1);
+  CHECK(ctex_asset_next_frame(asset, 35) == 22);
+  CHECK(ctex_asset_next_frame(asset, 36) == -1 && ctex_asset_next_frame(NULL, 3) == -1);
+
+  ctex_atlas_info atlas;
+  CHECK(ctex_asset_atlas(asset, &atlas) == CTEX_OK && atlas.page_count == 0);
+  CHECK(ctex_asset_atlas(asset, NULL) == CTEX_INVALID_ARGUMENT);
+  ctex_atlas_page page;
+  CHECK(ctex_asset_atlas_page(asset, 0, &page) == CTEX_INVALID_ARGUMENT);
+  ctex_sprite_rect rect;
+  rect.page = 7;
+  CHECK(ctex_asset_sprite(asset, 3, &rect) == CTEX_NOT_READY && rect.page == -1);
+  CHECK(ctex_asset_sprite(asset, 36, &rect) == CTEX_INVALID_ARGUMENT);
+}
+
+/* Plan inspection while travelling. */
+static void TestPlanInspection(ctex_asset* asset) {
+  ctex_player* player = NULL;
+  CHECK(ctex_player_create(asset, NULL, &player) == CTEX_OK);
+  CHECK(ctex_player_plan_frames_left(player) == 0 && ctex_player_seconds_to_arrival(player) == 0.0);
+  CHECK(ctex_player_play(player, 0) == CTEX_OK);
+  CHECK(ctex_player_goto(player, 30, NULL) == CTEX_OK);
+  ctex_sequence_frame plan[128];
+  size_t count = 0;
+  CHECK(ctex_player_plan(player, plan, 128, &count) == CTEX_OK);
+  int32_t left = ctex_player_plan_frames_left(player);
+  CHECK(left >= 1 && count == (size_t)left + 1);
+  CHECK(plan[0].frame == 0 && plan[count - 1].frame == 30);
+  CHECK(ctex_player_pending_targets(player) == 1);
+  {
+    /* Every planned frame at its clip's fps (24 for each clip of the test asset). */
+    const double seconds = ctex_player_seconds_to_arrival(player);
+    CHECK(fabs(seconds - (double)left / 24.0) < 1e-6);
+  }
+  {
+    size_t small = 0;
+    CHECK(ctex_player_plan(player, plan, 1, &small) == CTEX_BUFFER_TOO_SMALL && small == count);
+  }
+  ctex_sprite_state state;
+  int ticks = 0;
+  double last = ctex_player_seconds_to_arrival(player);
+  int32_t last_left = left;
+  while (ctex_player_plan_frames_left(player) > 0 && ticks < 1000) {
+    CHECK(ctex_player_update(player, 1.0f / 60.0f, &state) == CTEX_OK);
+    const double now = ctex_player_seconds_to_arrival(player);
+    CHECK(now <= last + 1e-9);
+    CHECK(ctex_player_plan_frames_left(player) <= last_left);
+    last = now;
+    last_left = ctex_player_plan_frames_left(player);
+    ++ticks;
+  }
+  CHECK(state.frame == 30);
+  /* About left / 24 seconds of 60 Hz ticks. */
+  CHECK(abs(ticks - (int)ceil((double)left / 24.0 * 60.0)) <= 2);
+  CHECK(ctex_player_state(player, &state) == CTEX_OK && state.frame == 30);
+  CHECK(ctex_player_goto(player, 2, NULL) == CTEX_OK);
+  CHECK(ctex_player_set_speed(player, 0.0f) == CTEX_OK);
+  CHECK(isinf(ctex_player_seconds_to_arrival(player)));
+  ctex_player_destroy(player);
+}
+
+/* Wander from C: deterministic for a seed, inside the clip, with jumps. */
+static void WanderRun(ctex_asset* asset, uint64_t seed, int32_t* frames, int steps, int* jumps) {
+  ctex_player* player = NULL;
+  CHECK(ctex_player_create(asset, NULL, &player) == CTEX_OK);
+  CHECK(ctex_player_play(player, 22) == CTEX_OK);
+  ctex_wander_options options;
+  ctex_wander_options_default(&options);
+  CHECK(options.seed == 1 && options.no_repeat == 8 && options.min_jump == 3);
+  CHECK(options.sigma_scale > 0.0f && options.future_discount >= 0.0f);
+  options.seed = seed;
+  options.sigma_scale = 1.0f; /* jump often: a short run shows the seed */
+  uint32_t request = 0;
+  CHECK(ctex_player_wander(player, 2, &options, &request) == CTEX_OK && request != 0);
+  CHECK(ctex_player_wandering(player) == 1);
+  *jumps = 0;
+  for (int k = 0; k < steps; ++k) {
+    ctex_sprite_state state;
+    CHECK(ctex_player_update(player, 1.0f / 24.0f * 1.01f, &state) == CTEX_OK);
+    frames[k] = state.frame;
+    CHECK(state.clip == 2);
+    ctex_event events[8];
+    size_t n;
+    while ((n = ctex_player_poll_events(player, events, 8)) > 0) {
+      for (size_t i = 0; i < n; ++i) {
+        *jumps += events[i].type == CTEX_EVENT_TRANSITION;
+        CHECK(events[i].type != CTEX_EVENT_CLIP_ENDED);
+      }
+    }
+  }
+  CHECK(ctex_player_wandering(player) == 1);
+  CHECK(ctex_player_goto(player, 3, NULL) == CTEX_OK);
+  CHECK(ctex_player_wandering(player) == 0);
+  ctex_player_destroy(player);
+}
+
+static void TestWander(ctex_asset* asset) {
+  enum { kSteps = 400 };
+  int32_t a[kSteps], b[kSteps], c[kSteps];
+  int jumps_a = 0, jumps_b = 0, jumps_c = 0;
+  WanderRun(asset, 7, a, kSteps, &jumps_a);
+  WanderRun(asset, 7, b, kSteps, &jumps_b);
+  WanderRun(asset, 8, c, kSteps, &jumps_c);
+  CHECK(memcmp(a, b, sizeof a) == 0 && jumps_a == jumps_b);
+  CHECK(memcmp(a, c, sizeof a) != 0);
+  CHECK(jumps_a > 0 && jumps_c > 0);
+
+  ctex_player* player = NULL;
+  CHECK(ctex_player_create(asset, NULL, &player) == CTEX_OK);
+  CHECK(ctex_player_wander(player, 2, NULL, NULL) == CTEX_NOT_READY);
+  CHECK(ctex_player_play(player, 0) == CTEX_OK);
+  CHECK(ctex_player_wander(player, 3, NULL, NULL) == CTEX_INVALID_ARGUMENT);
+  {
+    ctex_wander_options bad;
+    ctex_wander_options_default(&bad);
+    bad.future_discount = 1.0f;
+    CHECK(ctex_player_wander(player, 2, &bad, NULL) == CTEX_INVALID_ARGUMENT);
+    CHECK(ctex_player_wandering(player) == 0);
+  }
+  {
+    /* A frame set: the looping clip 2's frames, given out of order; reached by a path first. */
+    int32_t set[14];
+    for (int k = 0; k < 14; ++k) set[k] = 35 - k;
+    CHECK(ctex_player_wander_frames(player, set, 14, NULL, NULL) == CTEX_OK);
+    CHECK(ctex_player_wander_frames(player, set, 0, NULL, NULL) == CTEX_INVALID_ARGUMENT);
+    CHECK(ctex_player_wandering(player) == 1);
+    set[3] = 36;
+    CHECK(ctex_player_wander_frames(player, set, 14, NULL, NULL) == CTEX_INVALID_ARGUMENT);
+    CHECK(ctex_player_wandering(player) == 1); /* a failed call changes nothing */
+    ctex_sprite_state state;
+    for (int k = 0; k < 300; ++k)
+      CHECK(ctex_player_update(player, 1.0f / 30.0f, &state) == CTEX_OK);
+    CHECK(state.frame >= 22 && state.frame <= 35);
+  }
+  ctex_player_destroy(player);
+}
+
 static void TestBadBytes(const unsigned char* data, size_t size) {
   ctex_asset* asset = (ctex_asset*)1;
   const char* message = NULL;
@@ -318,6 +775,11 @@ int main(int argc, char** argv) {
     TestAsset(asset);
     TestPaths(asset);
     TestPlayer(asset);
+    TestNames(asset);
+    TestClipEvents(asset);
+    TestBindingQueries(asset);
+    TestPlanInspection(asset);
+    TestWander(asset);
     ctex_asset_close(asset);
   }
   ctex_asset* mapped = NULL;

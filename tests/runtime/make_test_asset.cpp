@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
         if ((i == 11 && j == 12) || (i == 12 && j == 11)) contents.transition_cost[e] = 10.0f;
       }
     }
+    // Names and events for the C tests: clip 2 loops; authored events on frames 13 and 14.
+    contents.clips[2].loops = true;
+    contents.event_names = {"footstep", "land"};
+    contents.frame_events = {{13, 0}, {13, 1}, {14, 0}};
     const std::filesystem::path out(argv[1]);
     if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
     ctex::bake::WriteAsset(argv[1], contents);

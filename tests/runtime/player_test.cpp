@@ -362,12 +362,15 @@ TEST_F(PlayerTest, ArrivalLoopClip) {
   }
   EXPECT_EQ(frames, (std::vector<int>{8, 9, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 0, 1}));
   const auto events = Drain(p);
-  const auto transitions = OfType(events, PlayerEventType::kTransition);
-  ASSERT_EQ(transitions.size(), 2u);
-  EXPECT_EQ(transitions[0].previous_frame, 9);
-  EXPECT_EQ(transitions[0].frame, 0);
-  EXPECT_TRUE(std::isnan(transitions[0].cost));  // 9 and 0 are not joined in the chain
-  EXPECT_EQ(transitions[0].quality, TransitionQuality::kInspect);
+  // A wrap is the clip starting over, not a planned jump: kClipLooped, never kTransition.
+  EXPECT_TRUE(OfType(events, PlayerEventType::kTransition).empty());
+  const auto loops = OfType(events, PlayerEventType::kClipLooped);
+  ASSERT_EQ(loops.size(), 2u);
+  EXPECT_EQ(loops[0].previous_frame, 9);
+  EXPECT_EQ(loops[0].frame, 0);
+  EXPECT_EQ(loops[0].clip, 0);
+  EXPECT_TRUE(std::isnan(loops[0].cost));  // 9 and 0 are not joined in the chain
+  EXPECT_EQ(loops[0].quality, TransitionQuality::kInspect);
   // Velocity matching across the loop: frame 9 at x = 109 (velocity 1) puts frame 0 at 110 on
   // stage; its own centroid is at 100, so the offset is 10, then 20 after the second loop.
   ASSERT_TRUE(p.Update(0.0f, &s).IsOk());

@@ -11,9 +11,11 @@
 #include <vector>
 
 #include "ctex/bake/asset.h"
+#include "ctex/bake/atlas.h"
 #include "ctex/bake/distances.h"
 #include "ctex/bake/embedding.h"
 #include "ctex/bake/error.h"
+#include "ctex/bake/events.h"
 #include "ctex/bake/frameset.h"
 #include "ctex/bake/graph.h"
 #include "ctex/bake/path_tables.h"
@@ -36,6 +38,14 @@ struct BakeOptions {
   /// Clip loop flags given by name (true: loops), overriding DetectLoops for those clips; a name
   /// the inputs do not have is an UnknownClipError.
   std::vector<std::pair<std::string, bool>> loop_overrides;
+  /// The atlas pages (AssetContents::atlas), packed from the frames' trimmed source pixels;
+  /// atlas.enabled = false bakes an asset without one.
+  AtlasOptions atlas;
+  /// Authored frame events (`--event Run:3=footstep`), each frame named as Asset::FindFrame
+  /// names it; Bake adds those of every input folder's events.json (kEventsFileName) and stores
+  /// them all (AssetContents::event_names, frame_events). A frame the bake does not have is a
+  /// FrameEventError.
+  std::vector<FrameEventSpec> events;
 
   /// Throws Error naming the first option out of range for `frame_count` frames.
   void Validate(int frame_count) const;

@@ -56,6 +56,9 @@ struct LoadOptions {
   /// Draw scales given by clip name, which override detection for those clips; each name must be a
   /// clip of the set (else LoadFrameSet throws), given once, with a factor in (0, 64].
   std::vector<std::pair<std::string, float>> clip_scales;
+  /// Also keep each frame's source pixels trimmed to its coverage (FrameSet::trimmed), for the
+  /// atlas (ctex/bake/atlas.h). Not stored in the asset.
+  bool keep_trimmed = false;
 
   /// Throws Error naming the first field out of range.
   void Validate() const;
@@ -113,6 +116,15 @@ struct FrameInfo {
   glm::vec2 anchor{0.0f};
 };
 
+/// A frame's source pixels trimmed to its coverage: the bounding box of coverage > 0, at source
+/// resolution. Straight-alpha RGBA whose alpha is the coverage: a file's own alpha (colours as
+/// stored), or for key-colour segmentation the matte, with each rim pixel's colour un-mixed from
+/// the key ((p - (1 - a) K) / a) and background pixels (0, 0, 0, 0).
+struct TrimmedFrame {
+  int x = 0, y = 0;  ///< the image's top-left corner in the source canvas, source pixels
+  RgbaImage image;
+};
+
 /// Frames whose registered images (ink and coverage) are equal (exact) or nearly so (held
 /// drawings).
 struct DuplicatePair {
@@ -148,6 +160,8 @@ struct FrameSet {
   std::vector<std::uint8_t> coverage;
   /// Exact duplicates anywhere in the set, near-duplicates between consecutive frames of a clip.
   std::vector<DuplicatePair> duplicates;
+  /// Per frame, its trimmed source pixels when LoadOptions::keep_trimmed was set; else empty.
+  std::vector<TrimmedFrame> trimmed;
 
   int FrameCount() const { return int(frames.size()); }
   int PixelCount() const { return working_width * working_height; }

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+// A small strict JSON reader (RFC 8259) for the baker's sidecar files (events.json).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace ctex::bake {
+
+/// One JSON value as plain data. Only the member of its type is set.
+struct JsonValue {
+  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject };
+  Type type = Type::kNull;
+  bool boolean = false;
+  double number = 0.0;
+  std::string string;  ///< UTF-8, escapes decoded
+  std::vector<JsonValue> array;
+  /// Members in the order of the text; keys are unique (a repeated key is an error).
+  std::vector<std::pair<std::string, JsonValue>> object;
+  int line = 0, column = 0;  ///< where the value starts in the text, 1-based (column in bytes)
+};
+
+/// "null", "true or false", "number", "string", "array" or "object" (static).
+const char* JsonTypeName(JsonValue::Type type);
+
+/// Parses `text` as one JSON document (RFC 8259), strictly: no comments, no trailing commas, no
+/// single quotes, no NaN or Infinity, no control characters inside strings, valid UTF-8 only
+/// (\u escapes with surrogate pairs decoded to UTF-8; a lone surrogate is an error), a repeated
+/// key in an object is an error, nesting at most 256 deep, nothing but white space after the
+/// value. A UTF-8 byte order mark at the start is skipped. Throws Error "<name>:<line>:<column>:
+/// <what is wrong>" (one line) at the first fault.
+JsonValue ParseJson(std::string_view text, const std::string& name);
+
+}  // namespace ctex::bake
