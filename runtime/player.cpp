@@ -258,16 +258,17 @@ Status Player::CheapestEntry(int first, int count, const int* list, int* entry) 
   int best_frame = -1;
   for (int k = 0; k < count; ++k) {
     const int f = list ? list[k] : first + k;
-    int count = 0;
-    const Status s = FindPath(asset_, frame_, f, path, &count);
+    int path_frames = 0;
+    const Status s = FindPath(asset_, frame_, f, path, &path_frames);
     if (s.Code() == StatusCode::kUnreachable) continue;
     if (!s.IsOk()) return s;
     // The walk's cost by the directed step weights the tables minimise; stop once it is dearer.
     double cost = 0.0;
-    for (int k = 1; k < count && (best_frame < 0 || cost < best); ++k) {
-      const int e = asset_.EdgeIndex(path[std::size_t(k - 1)], path[std::size_t(k)]);
+    for (int step = 1; step < path_frames && (best_frame < 0 || cost < best); ++step) {
+      const int from = path[std::size_t(step - 1)];
+      const int e = asset_.EdgeIndex(from, path[std::size_t(step)]);
       if (e < 0) return Status(StatusCode::kCorrupt, "a path step is not an edge");
-      cost += double(asset_.NeighbourPathCosts(path[std::size_t(k - 1)])[std::size_t(e)]);
+      cost += double(asset_.NeighbourPathCosts(from)[std::size_t(e)]);
     }
     if (best_frame < 0 || cost < best) {  // strictly: ties keep the earlier (lower) frame
       best = cost;

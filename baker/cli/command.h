@@ -31,5 +31,6 @@ extern const Command kUpgradeCommand;
 extern const Command kPathCommand;
 extern const Command kReportCommand;
 extern const Command kRenderPathCommand;
+extern const Command kExportCommand;
 
 }  // namespace ctex::bake::cli

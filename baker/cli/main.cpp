@@ -19,7 +19,7 @@ namespace ctex::bake::cli {
 std::span<const Command* const> Commands() {
   static const Command* const kAll[] = {
       &kSynthCommand,   &kRenderCommand, &kDistancesCommand, &kBakeCommand,       &kInfoCommand,
-      &kUpgradeCommand, &kPathCommand,   &kReportCommand,    &kRenderPathCommand,
+      &kUpgradeCommand, &kPathCommand,   &kReportCommand,    &kRenderPathCommand, &kExportCommand,
   };
   return kAll;
 }

@@ -194,8 +194,9 @@ const Command kRenderPathCommand = {
     "         [--frames-root DIR] [--list]\n"
     "      the animation through keyframes as a game's Player shows it (one tick per drawn\n"
     "      frame: offsets decaying, scale, crossfades, then --hold ticks after arrival,\n"
-    "      default 12; --paper: the paper's placement), on the source background: an\n"
-    "      animated GIF or PNG frames\n",
+    "      default 12; --paper: the paper's placement), drawn from the atlas pages over\n"
+    "      white (or over the source background from the source frames for an asset\n"
+    "      without an atlas): an animated GIF or PNG frames\n",
     RunRenderPath};
 
 }  // namespace ctex::bake::cli

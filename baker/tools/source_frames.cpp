@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 
+#include "ctex/bake/atlas.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/tools/source_frames.h"
 #include "ctex/path.h"
@@ -37,9 +38,14 @@ std::string SourceFrames::Resolve(int frame) const {
   }
   const fs::path stored = contents_->frames[frame].source_file;
   const fs::path asset_dir = fs::path(asset_path_).parent_path();
-  std::vector<fs::path> candidates{stored};
-  if (!root_.empty() && stored.is_relative()) candidates.push_back(fs::path(root_) / stored);
-  if (stored.is_relative()) candidates.push_back(asset_dir / stored);
+  // A relative name is relative to the asset's folder (asset_files.h) before the working
+  // directory: an asset baked elsewhere must not pick up a same-named file where the tool runs.
+  std::vector<fs::path> candidates;
+  if (stored.is_relative()) {
+    if (!root_.empty()) candidates.push_back(fs::path(root_) / stored);
+    candidates.push_back(asset_dir / stored);
+  }
+  candidates.push_back(stored);
   if (!root_.empty()) candidates.push_back(fs::path(root_) / stored.filename());
   candidates.push_back(asset_dir / stored.filename());
   for (const fs::path& p : candidates) {
@@ -53,10 +59,64 @@ std::string SourceFrames::Resolve(int frame) const {
               ")");
 }
 
+const RgbaImage& SourceFrames::Page(int page) {
+  if (!FromAtlas()) throw Error(asset_path_ + ": has no atlas pages");
+  if (pages_.empty()) {
+    pages_.resize(contents_->atlas->pages.size());
+    pages_loaded_.assign(contents_->atlas->pages.size(), false);
+  }
+  if (page < 0 || page >= int(pages_.size())) {
+    throw Error(asset_path_ + ": atlas page " + std::to_string(page) + " out of range");
+  }
+  if (!pages_loaded_[std::size_t(page)]) {
+    pages_[std::size_t(page)] = LoadAtlasPage(*contents_->atlas, page, asset_path_);
+    pages_loaded_[std::size_t(page)] = true;
+  }
+  return pages_[std::size_t(page)];
+}
+
+// The frame as a game draws it: its page rect, placed into a transparent source canvas at its
+// trim offset (docs/FORMAT.md, "Drawing").
+void SourceFrames::LoadFromAtlas(int frame, Entry& entry) {
+  const FrameInfo& info = contents_->frames[std::size_t(frame)];
+  const SpriteData& s = contents_->atlas->sprites[std::size_t(frame)];
+  const RgbaImage& page = Page(s.page);
+  if (s.x < 0 || s.y < 0 || s.x + s.width > page.width || s.y + s.height > page.height ||
+      s.trim_x < 0 || s.trim_y < 0 || s.trim_x + s.width > info.source_width ||
+      s.trim_y + s.height > info.source_height) {
+    throw Error(asset_path_ + ": " + FrameLabel(*contents_, frame) +
+                ": its sprite rect lies outside its page or its source canvas");
+  }
+  const bool premultiplied = contents_->atlas->premultiplied;
+  RgbaImage image(info.source_width, info.source_height);  // zeroed: transparent
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) {
+      const std::uint8_t* p = page.At(s.x + x, s.y + y);
+      std::uint8_t* d = image.At(s.trim_x + x, s.trim_y + y);
+      d[3] = p[3];
+      for (int c = 0; c < 3; ++c) {
+        d[c] = !premultiplied ? p[c]
+               : p[3] == 0    ? 0
+                              : std::uint8_t(std::min(255L, std::lround(p[c] * 255.0 / p[3])));
+      }
+    }
+  }
+  entry.image = std::move(image);
+  entry.background = {0, 0, 0, 0};
+  entry.loaded = true;
+}
+
 const RgbaImage& SourceFrames::Load(int frame) {
-  const std::string file = Resolve(frame);
+  if (frame < 0 || frame >= int(contents_->frames.size())) {
+    throw Error(asset_path_ + ": frame " + std::to_string(frame) + " out of range");
+  }
   Entry& entry = cache_[frame];
   if (entry.loaded) return entry.image;
+  if (FromAtlas()) {
+    LoadFromAtlas(frame, entry);
+    return entry.image;
+  }
+  const std::string file = Resolve(frame);
   const FrameInfo& info = contents_->frames[frame];
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);

@@ -44,12 +44,14 @@ Viewer::Viewer(const std::string& asset_path, const std::string& frames_root,
   asset_ = bake::OpenAsset(asset_path);
   sources_ = std::make_unique<bake::SourceFrames>(&asset_->contents, asset_path, frames_root);
   textures_.assign(asset_->contents.frames.size(), 0u);
+  page_textures_.assign(std::size_t(asset_->view().Atlas().page_count), 0u);
   options_.arrival = ArrivalMode::kLoopClip;
   const Status status = player_.Init(asset_->view(), options_);
   if (!status.IsOk()) throw bake::Error(asset_path + ": player: " + status.Message());
   player_.Play(keyframes.empty() ? 0 : keyframes[0]);
   for (std::size_t i = 1; i < keyframes.size(); ++i) Target(keyframes[i], true);
-  // Load the first frame now so a missing source fails before the window opens.
+  // Load the first frame now (its atlas page, or its source) so a missing file fails before the
+  // window opens.
   sources_->Load(keyframes.empty() ? 0 : keyframes[0]);
 }
 
@@ -57,11 +59,14 @@ Viewer::~Viewer() {
   for (unsigned t : textures_) {
     if (t) glDeleteTextures(1, &t);
   }
+  for (unsigned t : page_textures_) {
+    if (t) glDeleteTextures(1, &t);
+  }
 }
 
-unsigned Viewer::Texture(int frame) {
-  if (textures_[frame]) return textures_[frame];
-  const bake::RgbaImage& image = sources_->Load(frame);
+namespace {
+
+GLuint UploadTexture(const bake::RgbaImage& image) {
   GLuint texture = 0;
   glGenTextures(1, &texture);
   glBindTexture(GL_TEXTURE_2D, texture);
@@ -72,8 +77,62 @@ unsigned Viewer::Texture(int frame) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                image.pixels.data());
-  textures_[frame] = texture;
   return texture;
+}
+
+}  // namespace
+
+unsigned Viewer::PageTexture(int page) {
+  if (page_textures_[std::size_t(page)]) return page_textures_[std::size_t(page)];
+  const bake::RgbaImage& stored = sources_->Page(page);
+  GLuint texture = 0;
+  if (asset_->view().Atlas().premultiplied) {
+    // ImGui blends straight alpha (src alpha, 1 - src alpha): undo the premultiplication, as an
+    // engine that blends so would (one that blends premultiplied uses the page as it is).
+    bake::RgbaImage straight = stored;
+    for (std::size_t i = 0; i < straight.pixels.size(); i += 4) {
+      const int a = straight.pixels[i + 3];
+      for (int c = 0; c < 3; ++c) {
+        std::uint8_t& v = straight.pixels[i + std::size_t(c)];
+        v = a ? std::uint8_t(std::min(255L, std::lround(v * 255.0 / a))) : 0;
+      }
+    }
+    texture = UploadTexture(straight);
+  } else {
+    texture = UploadTexture(stored);
+  }
+  page_textures_[std::size_t(page)] = texture;
+  return texture;
+}
+
+void Viewer::DrawSprite(ImDrawList* draw, int frame, glm::vec2 position, float scale,
+                        glm::vec2 anchor, glm::vec2 screen_offset, float screen_scale,
+                        unsigned tint) {
+  auto screen = [&](glm::vec2 p) {
+    const glm::vec2 q = screen_offset + screen_scale * p;
+    return ImVec2(q.x, q.y);
+  };
+  const SpriteRect sprite = asset_->view().Sprite(frame);
+  if (sprite.page >= 0) {
+    // The runtime's formula (asset.h): top-left = position - scale * origin, size = scale *
+    // (width, height), texture from uv0 to uv1 of the page.
+    const glm::vec2 top_left = position - scale * sprite.origin;
+    const glm::vec2 size = scale * glm::vec2(float(sprite.width), float(sprite.height));
+    draw->AddImage(ImTextureID(std::intptr_t(PageTexture(sprite.page))), screen(top_left),
+                   screen(top_left + size), ImVec2(sprite.uv0.x, sprite.uv0.y),
+                   ImVec2(sprite.uv1.x, sprite.uv1.y), tint);
+    return;
+  }
+  const bake::FrameInfo& f = contents().frames[std::size_t(frame)];
+  const glm::vec2 canvas(float(f.source_width), float(f.source_height));
+  draw->AddImage(ImTextureID(std::intptr_t(Texture(frame))), screen(position - scale * anchor),
+                 screen(position + scale * (canvas - anchor)), ImVec2(0, 0), ImVec2(1, 1), tint);
+}
+
+unsigned Viewer::Texture(int frame) {
+  if (textures_[frame]) return textures_[frame];
+  textures_[frame] = UploadTexture(sources_->Load(frame));
+  return textures_[frame];
 }
 
 void Viewer::Target(int frame, bool queue) {
@@ -186,22 +245,18 @@ void Viewer::DrawStage(Box box) {
     // (player.h; position carries the clip's alignment and the decaying offset).
     const glm::vec2 anchor = f.anchor;
     auto place = [&](glm::vec2 x) { return object_ + s.position + s.scale * (x - anchor); };
-    const glm::vec2 p0 = place(glm::vec2(0.0f));
-    const glm::vec2 p1 = place(glm::vec2(float(f.source_width), float(f.source_height)));
+    // to_screen as an affine map, for DrawSprite.
+    const glm::vec2 screen_offset =
+        glm::vec2(origin.x, origin.y) - (object_ + camera_) * view_scale_;
     draw->PushClipRect(origin, {origin.x + avail.x, origin.y + avail.y}, true);
-    draw->AddImage(ImTextureID(std::intptr_t(Texture(s.frame))), to_screen(p0), to_screen(p1));
+    DrawSprite(draw, s.frame, object_ + s.position, s.scale, anchor, screen_offset, view_scale_,
+               IM_COL32(255, 255, 255, 255));
     // The crossfade hint, as an engine with alpha only draws it (player.h): the from-frame over
     // the frame with alpha blend_weight.
     if (s.blend_weight > 0.0f && s.blend_from_frame >= 0) {
-      const bake::FrameInfo& from = a.frames[std::size_t(s.blend_from_frame)];
-      auto place_from = [&](glm::vec2 x) {
-        return object_ + s.blend_from_position + s.blend_from_scale * (x - s.blend_from_anchor);
-      };
-      const glm::vec2 q1 =
-          place_from(glm::vec2(float(from.source_width), float(from.source_height)));
-      draw->AddImage(ImTextureID(std::intptr_t(Texture(s.blend_from_frame))),
-                     to_screen(place_from(glm::vec2(0.0f))), to_screen(q1), ImVec2(0, 0),
-                     ImVec2(1, 1), IM_COL32(255, 255, 255, int(std::lround(255 * s.blend_weight))));
+      DrawSprite(draw, s.blend_from_frame, object_ + s.blend_from_position, s.blend_from_scale,
+                 s.blend_from_anchor, screen_offset, view_scale_,
+                 IM_COL32(255, 255, 255, int(std::lround(255 * s.blend_weight))));
       layout_.crossfade = s.blend_weight;
     }
     draw->PopClipRect();
@@ -409,10 +464,13 @@ void Viewer::DrawFilmstrip(Box box) {
     const ImVec2 t0{p.x + (cell - thumb) / 2, p.y + band + 2};
     const ImVec2 t1{t0.x + thumb, t0.y + thumb};
     draw->AddRectFilled(t0, t1, Col(bg));
-    const ImVec2 uv0{(ccx - side / 2) / info.source_width, (ccy - side / 2) / info.source_height};
-    const ImVec2 uv1{(ccx + side / 2) / info.source_width, (ccy + side / 2) / info.source_height};
+    // The frame at scale 1 with its anchor at the anchor (source pixels as drawn), the crop
+    // square [ccx - side / 2, ccy - side / 2] + side mapped onto the thumbnail.
+    const float k = thumb / side;
     draw->PushClipRect(t0, t1, true);
-    draw->AddImage(ImTextureID(std::intptr_t(Texture(f.frame))), t0, t1, uv0, uv1);
+    DrawSprite(draw, f.frame, info.anchor, 1.0f, info.anchor,
+               glm::vec2(t0.x - (ccx - side / 2) * k, t0.y - (ccy - side / 2) * k), k,
+               IM_COL32(255, 255, 255, 255));
     draw->PopClipRect();
     if (i == current)
       draw->AddRect({t0.x - 2, t0.y - 2}, {t1.x + 2, t1.y + 2}, IM_COL32(220, 0, 0, 255), 0, 0,

@@ -15,6 +15,8 @@
 #include "ctex/bake/tools/report.h"
 #include "ctex/player.h"
 
+struct ImDrawList;
+
 namespace ctex::viewer {
 
 /// A rectangle in window pixels (y down).
@@ -59,7 +61,14 @@ class Viewer {
   std::string LayoutText() const;
 
  private:
-  unsigned Texture(int frame);
+  unsigned Texture(int frame);     // frame's source canvas (an asset without an atlas)
+  unsigned PageTexture(int page);  // an atlas page, straight alpha
+  // Draws `frame` as one textured quad, as a game draws it (ctex/asset.h, SpriteRect): source
+  // pixel x lands at position + scale * (x - anchor), in object space, then on the screen at
+  // screen_offset + screen_scale * that; `tint` multiplies the texture (alpha for a crossfade).
+  // From the frame's atlas rect when the asset has an atlas, else its whole source canvas.
+  void DrawSprite(ImDrawList* draw, int frame, glm::vec2 position, float scale, glm::vec2 anchor,
+                  glm::vec2 screen_offset, float screen_scale, unsigned tint);
   void Restart();  // re-initialises the player after an option change, keeping targets
   void Target(int frame, bool queue);
   void DrawStage(Box box);
@@ -71,7 +80,8 @@ class Viewer {
   std::unique_ptr<bake::SourceFrames> sources_;
   Player player_;
   PlayerOptions options_;
-  std::vector<unsigned> textures_;
+  std::vector<unsigned> textures_;        // per frame, without an atlas
+  std::vector<unsigned> page_textures_;   // per atlas page
   std::vector<int> pending_;              // targets not yet arrived at, in order
   std::vector<SequenceFrame> last_plan_;  // the latest plan in full, kept after arrival
   std::deque<std::string> log_;

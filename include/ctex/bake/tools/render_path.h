@@ -18,8 +18,9 @@ namespace ctex::bake {
 struct RenderPathOptions {
   /// Extra pixels around the union of the source canvas and every placed frame's box.
   int margin = 8;
-  /// Background; a = 0 means the first frame's own background (key colour, or white for frames
-  /// with alpha).
+  /// Background; a = 0 means the first frame's own background (SourceFrames::Background: the key
+  /// colour of an atlas-less asset's opaque source), or white when that is transparent (atlas
+  /// frames, sources with alpha).
   plot::Colour background{0, 0, 0, 0};
 };
 
@@ -33,12 +34,14 @@ std::vector<SpriteState> PlayPath(const ctex::Asset& asset, const std::vector<in
                                   int max_ticks = 4096);
 
 /// The animation drawn as a game draws it (player.h): for state k, source pixel x of its frame's
-/// image lands at position + scale * (x - anchor), composited by coverage over the
-/// background; while states[k].blend_weight > 0 the crossfade's from-frame is drawn by its own
-/// blend_from_* fields and the two are cross-dissolved (premultiplied, weight blend_weight for
-/// the from-frame). One canvas holds every placed frame (`*origin` receives the canvas position
-/// of source pixel (0, 0), so a point p in source pixels is at p - origin). Throws Error as
-/// SourceFrames does, or when the canvas would exceed 8192 pixels on a side.
+/// image (SourceFrames::Load: its atlas rect in a transparent source canvas, or its source image
+/// for an asset without an atlas) lands at position + scale * (x - anchor), sampled bilinearly and
+/// composited by coverage over the background; while states[k].blend_weight > 0 the crossfade's
+/// from-frame is drawn by its own blend_from_* fields and the two are cross-dissolved
+/// (premultiplied, weight blend_weight for the from-frame). One canvas holds every placed frame
+/// (`*origin` receives the canvas position of source pixel (0, 0), so a point p in source pixels is
+/// at p - origin). Throws Error as SourceFrames does, or when the canvas would exceed 8192 pixels
+/// on a side.
 std::vector<RgbaImage> RenderStates(SourceFrames& sources, const AssetContents& contents,
                                     const std::vector<SpriteState>& states,
                                     const RenderPathOptions& options, float origin[2]);

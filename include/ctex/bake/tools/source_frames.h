@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// An asset opened for the tools (ctex-bake report, render-path, the viewer): its source frames
-// found and decoded on demand, and paths and re-sequencing through the runtime, as a game plans.
+// An asset opened for the tools (ctex-bake report, render-path, the viewer): its frames' pixels
+// from the atlas pages (or the source images of an asset without an atlas), decoded on demand,
+// and paths and re-sequencing through the runtime, as a game plans.
 #pragma once
 
 #include <memory>
@@ -25,26 +26,38 @@ struct PathTransition {
   TransitionQuality quality = TransitionQuality::kGood;
 };
 
-/// The source images an asset names, found and decoded on demand. A stored name is tried as
-/// written (absolute, or relative to the working directory as it was at bake time), then
-/// relative to `root` when given, then relative to the asset's folder, then as its file name
-/// alone in `root` and in the asset's folder.
+/// The pixels of an asset's frames for the tools, drawn as a game draws them: from the atlas
+/// pages when the asset has an atlas (pages beside the asset, or embedded), else from the source
+/// images the asset names. Source names are found by Resolve: a stored name is tried as written
+/// when absolute; a relative one relative to `root` when given, then to the asset's folder (where
+/// the bake stores them relative to), then to the working directory; then its file name alone in
+/// `root` and in the asset's folder.
 class SourceFrames {
  public:
   /// `contents` must outlive this object. `root` may be empty.
   SourceFrames(const AssetContents* contents, std::string asset_path, std::string root = {});
 
-  /// The file frame `frame` resolves to; throws Error naming the frame and the stored name when
-  /// no candidate exists.
+  /// The source file frame `frame` resolves to; throws Error naming the frame and the stored name
+  /// when no candidate exists. Used for the source images only (the atlas needs none).
   std::string Resolve(int frame) const;
-  /// Frame `frame`'s source image as straight-alpha RGBA (its subimage for multi-frame files),
-  /// with coverage in alpha: the file's alpha when it has a real one, otherwise 1 - the
-  /// key-colour ramp of the asset's load options (key = most common border colour), colours
-  /// untouched. Cached. Throws Error naming the file when it is unreadable or its size differs
-  /// from the size the asset recorded.
+  /// True when Load draws from the atlas pages (the asset has an atlas).
+  bool FromAtlas() const {
+    return contents_->atlas.has_value() && !contents_->atlas->pages.empty();
+  }
+  /// Frame `frame`'s image at its source canvas size as straight-alpha RGBA, with coverage in
+  /// alpha. From the atlas: a transparent canvas with the frame's page rect placed at its trim
+  /// offset (premultiplied pages un-premultiplied), so every FrameRecord measure holds on it.
+  /// From a source image (its subimage for multi-frame files): the file's alpha when it has a
+  /// real one, otherwise 1 - the key-colour ramp of the asset's load options (key = most common
+  /// border colour), colours untouched. Cached. Throws Error naming the page or file when it is
+  /// missing, unreadable or of another size than the asset records.
   const RgbaImage& Load(int frame);
-  /// The background of frame `frame`'s file: its key colour (opaque), or transparent when the
-  /// file has alpha. Loads the frame.
+  /// Atlas page `page` as stored (premultiplied when the atlas says so), decoded once and cached;
+  /// throws Error as LoadAtlasPage does, or when the asset has no atlas.
+  const RgbaImage& Page(int page);
+  /// What lies under frame `frame` in its source: transparent for an atlas frame (the page holds
+  /// the character alone) and for a file with alpha, else the file's key colour (opaque). Loads
+  /// the frame.
   plot::Colour Background(int frame);
 
  private:
@@ -53,10 +66,13 @@ class SourceFrames {
     RgbaImage image;
     plot::Colour background;
   };
+  void LoadFromAtlas(int frame, Entry& entry);
   const AssetContents* contents_;
   std::string asset_path_;
   std::string root_;
   std::vector<Entry> cache_;
+  std::vector<RgbaImage> pages_;
+  std::vector<bool> pages_loaded_;
 };
 
 /// An asset opened twice over: as plain contents (ReadAsset) for the tools and through the
