@@ -23,6 +23,9 @@ namespace {
 
 namespace fbs = ctex::schema;
 
+// The largest source canvas side Open accepts, pixels.
+constexpr std::uint32_t kMaxCanvasSide = 1u << 20;
+
 constexpr Status Corrupt(const char* message) {
   return Status(StatusCode::kCorrupt, message);
 }
@@ -375,6 +378,11 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
       return Corrupt("frames: clip or index_in_clip disagrees with the clip table");
     }
     if (f->source_file() >= files->size()) return Corrupt("frames: source_file out of range");
+    // FrameRecord and SpriteRect hold canvas sides as int: bounded so that nothing built from
+    // them (a trim offset plus a width) can overflow.
+    if (f->source_width() > kMaxCanvasSide || f->source_height() > kMaxCanvasSide) {
+      return Corrupt("frames: source_width or source_height above 1048576");
+    }
     if (!Finite(f->centroid()) || !Finite(f->velocity())) {
       return Corrupt("frames: centroid or velocity is not finite");
     }

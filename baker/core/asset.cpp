@@ -83,6 +83,10 @@ void AssetContents::ValidateExceptPaths() const {
   for (std::size_t i = 0; i < n; ++i) {
     Require(std::isfinite(frames[i].anchor.x) && std::isfinite(frames[i].anchor.y),
             "frames[" + std::to_string(i) + "].anchor is not finite");
+    // The runtime refuses larger canvases (its records hold them as int).
+    Require(frames[i].source_width >= 0 && frames[i].source_width <= (1 << 20) &&
+                frames[i].source_height >= 0 && frames[i].source_height <= (1 << 20),
+            "frames[" + std::to_string(i) + "]: source canvas side outside [0, 1048576]");
   }
   if (atlas) {
     const AtlasContents& at = *atlas;

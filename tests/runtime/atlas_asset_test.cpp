@@ -198,6 +198,9 @@ TEST(AtlasAsset, BadTablesAreRefused) {
        "event_names: a name given twice"},
       {"an empty name", [](bake::AssetContents& a) { a.event_names[0].clear(); },
        "event_names: an empty name"},
+      // Found by the fuzzer: a canvas side above INT_MAX made SpriteRect's ints wrap.
+      {"a huge canvas", [](bake::AssetContents& a) { a.frames[0].source_height = (1 << 20) + 1; },
+       "frames: source_width or source_height above 1048576"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
