@@ -226,20 +226,10 @@ bool SmallestBin(const std::vector<Slot>& slots, const std::vector<int>& order, 
   return found;
 }
 
-// Only buckets candidates (equal images are compared whole), so FNV-1a over 8-byte words.
+// Only buckets candidates (equal images are compared whole, sizes included).
 std::uint64_t HashImage(const RgbaImage& image) {
-  std::uint64_t hash =
-      1469598103934665603ull ^ (std::uint64_t(image.width) << 32) ^ std::uint64_t(image.height);
-  const std::uint8_t* bytes = image.pixels.data();
-  const std::size_t size = image.pixels.size();
-  std::size_t i = 0;
-  for (; i + 8 <= size; i += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, bytes + i, 8);
-    hash = (hash ^ word) * 1099511628211ull;
-  }
-  for (; i < size; ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
-  return hash ^ (hash >> 29);
+  return HashBytes(image.pixels.data(), image.pixels.size()) ^
+         ((std::uint64_t(image.width) << 32) | std::uint64_t(image.height));
 }
 
 std::uint8_t Premultiply(std::uint8_t c, std::uint8_t a) {

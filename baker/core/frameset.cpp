@@ -1079,21 +1079,6 @@ void ParallelFor(int count, const std::function<void(int)>& body) {
   if (failure) std::rethrow_exception(failure);
 }
 
-std::uint64_t HashBytes(const void* data, std::size_t size) {
-  // Only used to bucket candidates (equality is checked exactly afterwards), so it need not be
-  // strong, just fast: FNV-1a over 8-byte words, then the tail bytes.
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  std::uint64_t hash = 1469598103934665603ull;
-  std::size_t i = 0;
-  for (; i + 8 <= size; i += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, bytes + i, 8);
-    hash = (hash ^ word) * 1099511628211ull;
-  }
-  for (; i < size; ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
-  return hash ^ (hash >> 29);
-}
-
 double Median(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());

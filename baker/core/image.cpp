@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "ctex/bake/error.h"
 #include "ctex/bake/file_util.h"
@@ -59,6 +60,19 @@ void WriteImage(const std::string& path, const GrayImage& image) {
     return std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
   });
   WritePixels(path, image.width, image.height, 1, bytes.data());
+}
+
+std::uint64_t HashBytes(const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  std::uint64_t hash = 1469598103934665603ull;
+  std::size_t i = 0;
+  for (; i + 8 <= size; i += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, bytes + i, 8);
+    hash = (hash ^ word) * 1099511628211ull;
+  }
+  for (; i < size; ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
+  return hash ^ (hash >> 29);
 }
 
 }  // namespace ctex::bake

@@ -14,6 +14,7 @@
 
 #include "ctex/path.h"
 #include "ctex/player.h"
+#include "player_events.h"
 #include "test_assets.h"
 
 namespace ctex {
@@ -25,20 +26,8 @@ float Frames(int n) {
   return kTick * (float(n) + 0.01f);
 }
 
-std::vector<PlayerEvent> Drain(Player& p) {
-  std::vector<PlayerEvent> all;
-  PlayerEvent buf[5];
-  for (int n; (n = p.PollEvents(buf)) > 0;) all.insert(all.end(), buf, buf + n);
-  return all;
-}
-
-std::vector<PlayerEvent> OfType(const std::vector<PlayerEvent>& events, PlayerEventType type) {
-  std::vector<PlayerEvent> out;
-  for (const auto& e : events) {
-    if (e.type == type) out.push_back(e);
-  }
-  return out;
-}
+using test::Drain;
+using test::OfType;
 
 class ClipEvents : public ::testing::Test {
  protected:

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "ctex/path.h"
+#include "player_events.h"
 #include "test_assets.h"
 
 namespace ctex {
@@ -13,20 +14,8 @@ namespace {
 
 constexpr float kTick = 1.0f / 24.0f;
 
-std::vector<PlayerEvent> Drain(Player& p) {
-  std::vector<PlayerEvent> all;
-  PlayerEvent buf[7];
-  for (int n; (n = p.PollEvents(buf)) > 0;) all.insert(all.end(), buf, buf + n);
-  return all;
-}
-
-std::vector<PlayerEvent> OfType(const std::vector<PlayerEvent>& events, PlayerEventType type) {
-  std::vector<PlayerEvent> out;
-  for (const auto& e : events) {
-    if (e.type == type) out.push_back(e);
-  }
-  return out;
-}
+using test::Drain;
+using test::OfType;
 
 class PlayerTest : public ::testing::Test {
  protected:

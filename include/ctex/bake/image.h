@@ -51,4 +51,9 @@ void WriteImage(const std::string& path, const GrayImage& image);
 /// small part of decoding a frame, so holding it costs little (docs/benchmarks.md).
 std::unique_lock<std::mutex> LockImageOpen();
 
+/// A fast, non-cryptographic hash of `size` bytes (FNV-1a over 8-byte words, then the tail), for
+/// bucketing candidates whose equality is then checked exactly (duplicate frames, shared atlas
+/// rects). Deterministic on one platform.
+std::uint64_t HashBytes(const void* data, std::size_t size);
+
 }  // namespace ctex::bake
