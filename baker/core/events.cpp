@@ -20,29 +20,13 @@ namespace {
 // Whether `text` is valid UTF-8 (no overlongs, surrogates or code points above U+10FFFF).
 bool ValidUtf8(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    int extra = 0;
-    std::uint32_t cp = 0, min = 0;
-    if (c < 0x80) {
+    if (static_cast<unsigned char>(text[i]) < 0x80) {
       ++i;
       continue;
-    } else if (c >= 0xC2 && c <= 0xDF) {
-      extra = 1, cp = c & 0x1F, min = 0x80;
-    } else if (c >= 0xE0 && c <= 0xEF) {
-      extra = 2, cp = c & 0x0F, min = 0x800;
-    } else if (c >= 0xF0 && c <= 0xF4) {
-      extra = 3, cp = c & 0x07, min = 0x10000;
-    } else {
-      return false;
     }
-    if (i + std::size_t(extra) >= text.size()) return false;
-    for (int k = 1; k <= extra; ++k) {
-      const unsigned char d = static_cast<unsigned char>(text[i + std::size_t(k)]);
-      if ((d & 0xC0) != 0x80) return false;
-      cp = (cp << 6) | (d & 0x3F);
-    }
-    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
-    i += std::size_t(extra) + 1;
+    const int length = Utf8SequenceLength(text, i);
+    if (length <= 0) return false;
+    i += std::size_t(length);
   }
   return true;
 }

@@ -207,33 +207,13 @@ class Parser {
     }
   }
 
-  // One UTF-8 sequence starting at pos_ (a byte >= 0x80), checked (no overlongs, no
-  // surrogates, at most U+10FFFF) and copied.
+  // One UTF-8 sequence starting at pos_ (a byte >= 0x80), checked and copied.
   void Utf8(std::string& out) {
-    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text_[i]); };
-    const unsigned char c = byte(pos_);
-    int extra = 0;
-    std::uint32_t cp = 0, min = 0;
-    if (c >= 0xC2 && c <= 0xDF) {
-      extra = 1, cp = c & 0x1F, min = 0x80;
-    } else if (c >= 0xE0 && c <= 0xEF) {
-      extra = 2, cp = c & 0x0F, min = 0x800;
-    } else if (c >= 0xF0 && c <= 0xF4) {
-      extra = 3, cp = c & 0x07, min = 0x10000;
-    } else {
-      Fail("invalid UTF-8 (" + Describe() + ")");
-    }
-    if (pos_ + std::size_t(extra) >= text_.size()) Fail("invalid UTF-8 (truncated sequence)");
-    for (int i = 1; i <= extra; ++i) {
-      const unsigned char d = byte(pos_ + std::size_t(i));
-      if ((d & 0xC0) != 0x80) Fail("invalid UTF-8 (" + Describe() + ")");
-      cp = (cp << 6) | (d & 0x3F);
-    }
-    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) {
-      Fail("invalid UTF-8 (" + Describe() + ")");
-    }
-    out.append(text_.substr(pos_, std::size_t(extra) + 1));
-    pos_ += std::size_t(extra) + 1;
+    const int length = Utf8SequenceLength(text_, pos_);
+    if (length < 0) Fail("invalid UTF-8 (truncated sequence)");
+    if (length == 0) Fail("invalid UTF-8 (" + Describe() + ")");
+    out.append(text_.substr(pos_, std::size_t(length)));
+    pos_ += std::size_t(length);
   }
 
   std::string String() {
@@ -362,6 +342,29 @@ const char* JsonTypeName(JsonValue::Type type) {
 
 JsonValue ParseJson(std::string_view text, const std::string& name) {
   return Parser(text, name).Document();
+}
+
+int Utf8SequenceLength(std::string_view text, std::size_t pos) {
+  const unsigned char c = static_cast<unsigned char>(text[pos]);
+  int extra = 0;
+  std::uint32_t cp = 0, min = 0;
+  if (c >= 0xC2 && c <= 0xDF) {
+    extra = 1, cp = c & 0x1F, min = 0x80;
+  } else if (c >= 0xE0 && c <= 0xEF) {
+    extra = 2, cp = c & 0x0F, min = 0x800;
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    extra = 3, cp = c & 0x07, min = 0x10000;
+  } else {
+    return 0;
+  }
+  if (pos + std::size_t(extra) >= text.size()) return -1;
+  for (int i = 1; i <= extra; ++i) {
+    const unsigned char d = static_cast<unsigned char>(text[pos + std::size_t(i)]);
+    if ((d & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (d & 0x3F);
+  }
+  if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
+  return extra + 1;
 }
 
 }  // namespace ctex::bake

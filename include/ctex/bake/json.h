@@ -33,4 +33,9 @@ const char* JsonTypeName(JsonValue::Type type);
 /// <what is wrong>" (one line) at the first fault.
 JsonValue ParseJson(std::string_view text, const std::string& name);
 
+/// The length (2 to 4) of the UTF-8 sequence starting at text[pos] (a byte >= 0x80), checked: no
+/// overlongs, no surrogates, at most U+10FFFF. 0 when it is not valid UTF-8, -1 when it is cut
+/// short by the end of `text`.
+int Utf8SequenceLength(std::string_view text, std::size_t pos);
+
 }  // namespace ctex::bake
