@@ -189,6 +189,63 @@ NamedFile ParseName(const fs::path& path) {
   return named;
 }
 
+// The characters a character sheet's shared prefix ends with ("adventurer_").
+bool IsNameSeparator(char c) {
+  return c == '_' || c == '-' || c == ' ' || c == '.';
+}
+
+// A pose sheet, as character packs name them: `<prefix><motion><n>` for the frames of short
+// motions (adventurer_walk1, adventurer_walk2) beside single poses (adventurer_idle). Applies when
+// the strict patterns do not: at least two motions of at least two frames each, and either
+// every file is a motion frame or all names share a prefix ending in a separator (the
+// character's name); then the single poses become one-frame clips of their own
+// and nothing is left out. Otherwise nothing changes and it returns false. On success `named`
+// holds every file (motion = the motion, or the pose's whole stem) and `unnamed` the rest.
+bool SplitPoseSheet(const std::vector<fs::path>& images, std::vector<NamedFile>* named,
+                    std::vector<NamedFile>* unnamed) {
+  static const std::regex kGlued(R"(^(.*[A-Za-z])(\d+)$)");
+  std::vector<NamedFile> motion_frames, poses;
+  std::map<std::string, int> frames_of_motion;
+  for (const auto& image : images) {
+    NamedFile file{image, "", 0};
+    const std::string stem = image.stem().string();
+    std::smatch match;
+    if (std::regex_match(stem, match, kGlued)) {
+      file.motion = match[1].str();
+      file.number = std::stoll(match[2].str().substr(0, 15));
+      ++frames_of_motion[file.motion];
+      motion_frames.push_back(std::move(file));
+    } else {
+      poses.push_back(std::move(file));
+    }
+  }
+  int motions = 0;
+  for (const auto& [motion, count] : frames_of_motion) motions += count >= 2;
+  if (motions < 2) return false;
+  if (!poses.empty()) {
+    // The prefix all stems share, cut back to its last separator.
+    std::string prefix = images.front().stem().string();
+    for (const auto& image : images) {
+      const std::string stem = image.stem().string();
+      std::size_t k = 0;
+      while (k < prefix.size() && k < stem.size() && prefix[k] == stem[k]) ++k;
+      prefix.resize(k);
+    }
+    while (!prefix.empty() && !IsNameSeparator(prefix.back())) prefix.pop_back();
+    if (prefix.empty()) return false;
+    for (auto& pose : poses) {
+      pose.motion = pose.path.stem().string();
+      // `walk.png` beside `walk1.png`: a preview or a frame? Too ambiguous to guess.
+      if (frames_of_motion.count(pose.motion)) return false;
+    }
+  }
+  *named = std::move(motion_frames);
+  named->insert(named->end(), std::make_move_iterator(poses.begin()),
+                std::make_move_iterator(poses.end()));
+  unnamed->clear();
+  return true;
+}
+
 std::vector<fs::path> SortedEntries(const fs::path& folder) {
   std::vector<fs::path> entries;
   std::error_code ec;
@@ -213,7 +270,8 @@ std::vector<ClipSource> ClipsFromFolder(const fs::path& folder, const std::vecto
   const std::string folder_name = folder.filename().string();
   // Motion frames only where they are most of the folder: a few stray names among "frame"
   // names make no motion clips.
-  const bool by_motion = named.size() >= 2 && named.size() > unnamed.size();
+  bool by_motion = named.size() >= 2 && named.size() > unnamed.size();
+  if (!by_motion && SplitPoseSheet(images, &named, &unnamed)) by_motion = true;
   if (!by_motion) {
     ClipSource clip{folder_name.empty() ? folder.string() : folder_name, folder.string(), {}, {}};
     for (const auto& image : images) clip.frames.push_back({image.string(), 0});

@@ -195,6 +195,59 @@ TEST_F(DiscoverTest, UnderscoreNamesAndPlainFoldersAndSubfolders) {
   EXPECT_NE(clips[0].name, clips[2].name);
 }
 
+TEST_F(DiscoverTest, PoseSheetsGroupNumberedPosesAndKeepSinglePoses) {
+  // Shaped like Kenney's platformer characters: two-drawing motions beside single poses, every
+  // name prefixed with the character's.
+  auto names_of = [](const std::vector<ClipSource>& clips) {
+    std::vector<std::string> names;
+    for (const auto& clip : clips)
+      names.push_back(clip.name + "/" + std::to_string(clip.frames.size()));
+    return names;
+  };
+  const std::string sheet = ScratchDir("discover_pose_sheet");
+  for (const char* name : {"hero_walk2", "hero_walk1", "hero_climb1", "hero_climb2", "hero_idle",
+                           "hero_jump", "hero_back", "hero_duck", "hero_fall"}) {
+    WriteDisc(sheet + "/" + name + ".png");
+  }
+  Notes notes;
+  std::vector<std::string> left_out;
+  auto clips = DiscoverClips({sheet}, {}, &notes, &left_out);
+  // More single poses than motion frames, as in Kenney's sheets (12 and 12).
+  EXPECT_EQ(names_of(clips),
+            (std::vector<std::string>{"hero_back/1", "hero_climb/2", "hero_duck/1", "hero_fall/1",
+                                      "hero_idle/1", "hero_jump/1", "hero_walk/2"}));
+  ASSERT_EQ(clips.size(), 7u);
+  EXPECT_EQ(fs::path(clips[6].frames[0].file).filename().string(), "hero_walk1.png");
+  EXPECT_TRUE(left_out.empty());
+  EXPECT_TRUE(notes.lines.empty());
+  // Strict discovery has nothing to refuse: every file is in a clip.
+  EXPECT_EQ(DiscoverClips({sheet}, DiscoverOptions{true}).size(), 7u);
+
+  // Motion frames alone need no shared prefix.
+  const std::string motions = ScratchDir("discover_glued_motions");
+  for (const char* name : {"walk1", "walk2", "run1", "run2", "run3"}) {
+    WriteDisc(motions + "/" + name + ".png");
+  }
+  EXPECT_EQ(names_of(DiscoverClips({motions})), (std::vector<std::string>{"run/3", "walk/2"}));
+
+  // Single poses without a shared prefix, one motion only, or a pose named like a motion: one
+  // clip of every file, as before.
+  for (const auto& [folder, files] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"discover_no_prefix", {"walk1", "walk2", "run1", "run2", "preview"}},
+           {"discover_one_motion", {"frame1", "frame2", "frame3", "cover"}},
+           {"discover_ambiguous",
+            {"hero_walk", "hero_walk1", "hero_walk2", "hero_run1", "hero_run2"}}}) {
+    const std::string dir = ScratchDir(folder);
+    for (const auto& name : files) WriteDisc(dir + "/" + name + ".png");
+    left_out.clear();
+    clips = DiscoverClips({dir}, {}, nullptr, &left_out);
+    ASSERT_EQ(clips.size(), 1u) << folder;
+    EXPECT_EQ(clips[0].name, folder);
+    EXPECT_EQ(clips[0].frames.size(), files.size()) << folder;
+    EXPECT_TRUE(left_out.empty()) << folder;
+  }
+}
+
 // Writes `frames` as the subimages of one multi-frame file (GIF, TIFF).
 void WriteMultiFrame(const std::string& path, const std::vector<RgbaImage>& frames, int channels) {
   auto out = OIIO::ImageOutput::create(path);

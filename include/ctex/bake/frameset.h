@@ -207,6 +207,10 @@ struct DiscoverOptions {
 ///   sprite packs are downloaded (frames beside one-file previews `Run.png` and unrelated art):
 ///   the same, and the other images are left out: one note per folder through `progress` lists
 ///   them, `left_out` (when given) receives their paths; options.strict refuses the folder;
+/// - a pose sheet, as character packs name them (`hero_walk1`, `hero_walk2`, `hero_idle`): at
+///   least two motions `<motion><n>` of at least two frames each, and either no other file or
+///   all names sharing a prefix that ends in `_`, `-`, ` ` or `.`: one
+///   clip per motion in numeric order and a one-frame clip per other pose, named by its stem;
 /// - a folder of other image names: one clip named after the folder, in natural order;
 /// - a folder holding no images but sub-folders: each sub-folder as above;
 /// - an image file: a multi-frame file (GIF, video) is one clip of all its frames; a still is a
