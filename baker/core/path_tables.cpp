@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ctex/bake/error.h"
+#include "ctex/resequence.h"
 
 namespace ctex::bake {
 
@@ -331,6 +332,22 @@ DerivedThresholds DeriveThresholds(const Eigen::MatrixXf& distances,
   return t;
 }
 
+// The clip of each of the n frames; throws Error when a frame is in no clip or a clip's frames
+// fall outside [0, n).
+static std::vector<int> ClipOfFrames(const std::vector<ClipInfo>& clips, int n) {
+  std::vector<int> clip_of(std::size_t(n), -1);
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    for (int i = clips[c].first_frame; i < clips[c].first_frame + clips[c].frame_count; ++i) {
+      if (i < 0 || i >= n) throw Error("clips: frames outside the graph's " + std::to_string(n));
+      clip_of[std::size_t(i)] = int(c);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (clip_of[std::size_t(i)] < 0) throw Error("clips: frame " + std::to_string(i) + " in none");
+  }
+  return clip_of;
+}
+
 int NextFrameInClip(const std::vector<ClipInfo>& clips, const std::vector<int>& clip_of,
                     int frame) {
   const ClipInfo& clip = clips[std::size_t(clip_of[std::size_t(frame)])];
@@ -365,7 +382,9 @@ std::vector<bool> DetectLoops(const Eigen::MatrixXf& distances,
     for (int i = first; i < last; ++i) {
       if (distances(i, i + 1) > 0.0f) steps.push_back(distances(i, i + 1));
     }
-    if (steps.size() < 2) continue;  // stills and held drawings: nothing to judge by
+    // Stills and held drawings: nothing to judge by. One drawn step (a two-drawing cycle such as
+    // walk1, walk2) is judged by itself: its wrap is that same step.
+    if (steps.empty()) continue;
     loops[c] = distances(last, first) <= kLoopFactor * Median(steps);
   }
   return loops;
@@ -423,10 +442,28 @@ ContinuityWeights ContinuityPathWeights(const NeighbourGraph& graph,
   out.scale = drawn_median > 0.0f ? embedded_median / drawn_median : 0.0f;
   out.step_cost = kStepCostFactor * embedded_median;
   const float factor = weight * out.scale;
-  for (std::size_t e = 0; e < edges; ++e) {
-    // An unknown (NaN) continuity adds nothing beyond the manifold cost and the step cost.
-    const float c = std::isnan(continuity[e]) ? 0.0f : continuity[e];
-    out.weights[e] = manifold[e] + factor * c + out.step_cost;
+  const int n = int(graph.offsets.size()) - 1;
+  const std::vector<int> clip_of = ClipOfFrames(clips, n);
+  const int fill_window = ResequenceOptions{}.fill_window;
+  const float reversal_cost = weight * kReversalFactor * embedded_median;
+  for (int a = 0; a < n; ++a) {
+    for (std::uint32_t e = graph.offsets[std::size_t(a)]; e < graph.offsets[std::size_t(a) + 1];
+         ++e) {
+      // An unknown (NaN) continuity adds nothing beyond the manifold cost and the time cost.
+      const float c = std::isnan(continuity[e]) ? 0.0f : continuity[e];
+      // The time cost counts the frames the step shows: the Player fills a forward jump inside
+      // a clip, so a -> a + 3 takes three frames of screen time, not one.
+      const int b = int(graph.neighbours[e]);
+      const bool filled =
+          clip_of[std::size_t(a)] == clip_of[std::size_t(b)] && b - a > 1 && b - a <= fill_window;
+      const float shown = filled ? float(b - a) : 1.0f;
+      // A step back inside a clip plays the drawn motion in reverse; its continuity error can
+      // be small where the clip moves slowly, but the reversal shows (moonwalking).
+      const bool reversed = clip_of[std::size_t(a)] == clip_of[std::size_t(b)] && a - b >= 1 &&
+                            a - b <= fill_window && b != NextFrameInClip(clips, clip_of, a);
+      out.weights[e] =
+          manifold[e] + factor * c + out.step_cost * shown + (reversed ? reversal_cost : 0.0f);
+    }
   }
   return out;
 }
@@ -439,16 +476,7 @@ std::vector<float> ContinuityErrors(const NeighbourGraph& graph, const Eigen::Ma
                 std::to_string(distances.cols()) + " matrix for a graph of " + std::to_string(n) +
                 " frames");
   }
-  std::vector<int> clip_of(std::size_t(n), -1);
-  for (std::size_t c = 0; c < clips.size(); ++c) {
-    for (int i = clips[c].first_frame; i < clips[c].first_frame + clips[c].frame_count; ++i) {
-      if (i < 0 || i >= n) throw Error("clips: frames outside the graph's " + std::to_string(n));
-      clip_of[std::size_t(i)] = int(c);
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    if (clip_of[std::size_t(i)] < 0) throw Error("clips: frame " + std::to_string(i) + " in none");
-  }
+  const std::vector<int> clip_of = ClipOfFrames(clips, n);
   std::vector<float> errors(graph.neighbours.size());
   for (int a = 0; a < n; ++a) {
     const int next = NextFrameInClip(clips, clip_of, a);

@@ -34,6 +34,11 @@ first_after() {
 expect_mode() {  # tick mode facing
   grep -q "^tick $1 mode $2 facing $3\$" "$log" || fail "no 'tick $1 mode $2 facing $3'"
 }
+expect_mode_between() {  # from to mode facing: the mode starts in [from, to)
+  local t
+  t=$(first_after "$1" " mode $3 facing $4\$")
+  if [ -z "$t" ] || [ "$t" -ge "$2" ]; then fail "no 'mode $3 facing $4' in ticks [$1, $2)"; fi
+}
 expect_clip_between() {  # from to clip: a frame of the clip is shown in [from, to)
   local t
   t=$(first_after "$1" " clip $3 frame $3:")
@@ -49,9 +54,11 @@ expect_mode 160 jump right
 # The jump plays from its first frame to its last and lands (CLIP_ENDED), then walks on.
 expect_clip_between 160 250 "$jump"
 grep -q " clip $jump frame $jump:0\$" "$log" || fail "the jump did not start at $jump:0"
+# The jump is 32 frames (80 ticks) after a path of a few frames into its first: it lands a little
+# before or after the right arrow is let go at 250, and idle starts then.
 landed=$(first_after 160 " event clip_ended ")
-[ -n "$landed" ] && [ "$landed" -lt 250 ] || fail "the jump never landed (no clip_ended)"
-expect_mode 250 idle right
+[ -n "$landed" ] && [ "$landed" -lt 275 ] || fail "the jump never landed (no clip_ended)"
+expect_mode_between 250 276 idle right
 expect_mode 280 walk left
 expect_clip_between 280 340 "$walk"
 expect_mode 340 idle left

@@ -98,8 +98,8 @@ TEST(Continuity, DefinitionOnAHandMadeSet) {
 
 TEST(Continuity, LoopsAreDetectedWhenTheLastFrameLeadsBackToTheFirst) {
   // Clip 0 (0..4): steps 1.0 each, last to first 1.0: loops. Clip 1 (5..9): steps 1.0, last to
-  // first 3.0: does not. Clip 2 (10..11): one step, too little to judge. Clip 3 (12..14): held
-  // drawings only.
+  // first 3.0: does not. Clip 2 (10..11): two drawings, one step, whose wrap is that step: loops
+  // (walk1, walk2 alternating). Clip 3 (12..14): held drawings only: never.
   const int n = 15;
   Eigen::MatrixXf d = Eigen::MatrixXf::Constant(n, n, 5.0f);
   for (int i = 0; i < n; ++i) d(i, i) = 0.0f;
@@ -114,12 +114,55 @@ TEST(Continuity, LoopsAreDetectedWhenTheLastFrameLeadsBackToTheFirst) {
   set(14, 12, 0.0f);
   std::vector<ClipInfo> clips = {Clip("a", 0, 5, false), Clip("b", 5, 5, false),
                                  Clip("c", 10, 2, false), Clip("d", 12, 3, false)};
-  EXPECT_EQ(DetectLoops(d, clips), (std::vector<bool>{true, false, false, false}));
+  EXPECT_EQ(DetectLoops(d, clips), (std::vector<bool>{true, false, true, false}));
   // The rule's edge: exactly kLoopFactor x the median step still loops, a little more does not.
   set(9, 5, kLoopFactor);
   EXPECT_TRUE(DetectLoops(d, clips)[1]);
   set(9, 5, kLoopFactor * 1.01f);
   EXPECT_FALSE(DetectLoops(d, clips)[1]);
+}
+
+TEST(Continuity, StepWeightsCountShownFramesAndReversals) {
+  // "cycle" 0..4 loops, "once" 5..16 does not. Every drawn step is D = 2 and 3 embedding units
+  // apart, so s = 1.5 and a median drawn step is 3 units: the time cost T = kStepCostFactor x 3
+  // per frame shown and the reversal cost R = W x kReversalFactor x 3.
+  const int n = 17;
+  Eigen::MatrixXf d = RandomDistances(n, 5);
+  const std::vector<ClipInfo> clips = {Clip("cycle", 0, 5, true), Clip("once", 5, 12, false)};
+  for (const ClipInfo& c : clips) {
+    for (int i = c.first_frame; i + 1 < c.first_frame + c.frame_count; ++i) {
+      d(i, i + 1) = d(i + 1, i) = 2.0f;
+    }
+  }
+  Embedding embedding;
+  embedding.coordinates = Eigen::MatrixXf::Zero(n, 2);
+  for (int i = 0; i < n; ++i) embedding.coordinates(i, 0) = 3.0f * float(i);
+  const NeighbourGraph g = CompleteGraph(d);
+  const std::vector<float> manifold(g.neighbours.size(), 0.25f);
+  const std::vector<float> c = ContinuityErrors(g, d, clips);
+  const float w = 4.0f;
+  const ContinuityWeights weights =
+      ContinuityPathWeights(g, manifold, c, embedding, 1, d, clips, w);
+  EXPECT_FLOAT_EQ(weights.scale, 1.5f);
+  const float t = kStepCostFactor * 3.0f, r = w * kReversalFactor * 3.0f;
+  EXPECT_FLOAT_EQ(weights.step_cost, t);
+  auto expect = [&](int a, int b, float value) {
+    EXPECT_FLOAT_EQ(EdgeValue(g, weights.weights, a, b), value) << a << " -> " << b;
+  };
+  const float k = w * 1.5f;                        // continuity weight times s
+  expect(5, 6, 0.25f + t);                         // the drawn step: one frame of time
+  expect(5, 8, 0.25f + k * d(6, 8) + 3.0f * t);    // filled (6, 7 inserted): three frames shown
+  expect(5, 13, 0.25f + k * d(6, 13) + 8.0f * t);  // the fill window's edge, 8 ahead
+  expect(5, 14, 0.25f + k * d(6, 14) + t);         // 9 ahead: not filled, a cut of one frame
+  expect(8, 6, 0.25f + k * d(9, 6) + t + r);       // 2 back: a reversal
+  expect(13, 5, 0.25f + k * d(14, 5) + t + r);     // 8 back: still one
+  expect(14, 5, 0.25f + k * d(15, 5) + t);         // 9 back: a cut
+  expect(3, 1, 0.25f + k * d(4, 1) + t + r);       // back inside the cycle
+  expect(4, 0, 0.25f + t);                         // the cycle's wrap is drawn motion
+  expect(16, 2, 0.25f + k * d(16, 2) + t);         // from the end of "once" to another clip
+  expect(2, 7, 0.25f + k * d(3, 7) + t);           // to another clip: no fill, no reversal
+  // Weight 0: the manifold cost exactly, nothing added.
+  EXPECT_EQ(ContinuityPathWeights(g, manifold, c, embedding, 1, d, clips, 0.0f).weights, manifold);
 }
 
 // ---- Directed tables against brute force ----

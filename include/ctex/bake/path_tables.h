@@ -31,7 +31,8 @@ std::vector<int> NextFrames(const std::vector<ClipInfo>& clips);
 
 /// A clip loops when its last frame leads back to its first: D(last, first) is at most
 /// kLoopFactor times the median of the clip's non-zero drawn steps D(i, i + 1) (docs/PATHS.md).
-/// A clip with fewer than 2 non-zero steps never loops.
+/// A clip without a non-zero step (a still, held drawings) never loops; with one, it loops
+/// (its wrap is that step: two drawings alternate).
 inline constexpr float kLoopFactor = 1.75f;
 
 /// For each of `clips`, whether it loops by the rule above, from the N x N frame distances.
@@ -46,10 +47,17 @@ struct ContinuityWeights {
 
 /// The per-step constant, as a fraction of the median drawn step in the embedding: a time cost
 /// that keeps continuity-aware transitions short (docs/PATHS.md).
-inline constexpr float kStepCostFactor = 1.0f;
+inline constexpr float kStepCostFactor = 2.0f;
+
+/// The reversal cost of a step back inside a clip (1 to ResequenceOptions::fill_window frames,
+/// not a loop's wrap), as a multiple of the continuity weight times the median drawn step in the
+/// embedding (docs/PATHS.md).
+inline constexpr float kReversalFactor = 1.0f;
 
 /// The step weight of every edge (docs/PATHS.md): w(a -> b) = manifold[e] + weight * s *
-/// continuity[e] + step_cost, with s = (median embedding distance over the drawn steps i -> i + 1
+/// continuity[e] + step_cost * shown(a, b), shown(a, b) the frames the step shows (b - a for a
+/// forward jump inside a clip of at most ResequenceOptions::fill_window frames, which the Player
+/// fills, else 1), with s = (median embedding distance over the drawn steps i -> i + 1
 /// of the clips, held drawings excluded) / (median frame distance D(i, i + 1) over the same
 /// steps), and step_cost = kStepCostFactor times that median embedding distance. With weight 0
 /// the weights are `manifold` exactly (no step cost either): the paper's paths. `manifold` and
