@@ -483,6 +483,7 @@ void ctex_player_options_default(ctex_player_options* o) {
   o->max_frames_per_update = d.max_frames_per_update;
   o->callback = nullptr;
   o->callback_user = nullptr;
+  o->goto_within_budget = d.goto_within_budget ? 1 : 0;
 }
 
 ctex_status ctex_player_create(const ctex_asset* a, const ctex_player_options* options,
@@ -511,6 +512,7 @@ ctex_status ctex_player_create(const ctex_asset* a, const ctex_player_options* o
   o.max_targets = c.max_targets;
   o.event_capacity = c.event_capacity;
   o.max_frames_per_update = c.max_frames_per_update;
+  o.goto_within_budget = c.goto_within_budget != 0;
   p->callback = c.callback;
   p->user = c.callback_user;
   if (c.callback) {

@@ -558,26 +558,40 @@ Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending
 
   int path_count = 0;
   bool within = true;
-  if (max_seconds > 0.0f) {
-    // One leg, within the deadline: frames shown, the one on screen included.
+  const std::span<int> path(path_.get(), std::size_t(path_capacity_));
+  const int fill = options_.resequence.fill_skipped ? options_.resequence.fill_window : 1;
+  // Frames a deadline allows, the one on screen included (fps of the clip on screen).
+  auto deadline_frames = [&](float seconds) {
     const double fps = double(asset_.Clip(asset_.Frame(frame_).clip).fps) * options_.speed;
     double frames = double(search_.MaxFrames());
-    if (fps > 0.0) frames = std::min(frames, std::floor(double(max_seconds) * fps + 1e-6) + 1.0);
-    const int fill = options_.resequence.fill_skipped ? options_.resequence.fill_window : 1;
-    if (Status s = search_.Find(frame_, extra_target, int(frames), fill,
-                                std::span<int>(path_.get(), std::size_t(path_capacity_)),
+    if (fps > 0.0) frames = std::min(frames, std::floor(double(seconds) * fps + 1e-6) + 1.0);
+    return int(frames);
+  };
+  auto bounded = [&](float seconds) {
+    if (Status s = search_.Find(frame_, extra_target, deadline_frames(seconds), fill, path,
                                 &path_count, &within);
         !s.IsOk()) {
       return s;
     }
     leg_ends_[0] = 0;
     leg_ends_[1] = path_count - 1;
-  } else if (Status s =
-                 FindPathThrough(asset_, std::span<const int>(keyframes_.get(), std::size_t(keys)),
-                                 std::span<int>(path_.get(), std::size_t(path_capacity_)),
-                                 &path_count, std::span<int>(leg_ends_.get(), std::size_t(keys)));
-             !s.IsOk()) {
-    return s;
+    return Status();
+  };
+  if (max_seconds > 0.0f) {
+    if (Status s = bounded(max_seconds); !s.IsOk()) return s;
+  } else {
+    if (Status s =
+            FindPathThrough(asset_, std::span<const int>(keyframes_.get(), std::size_t(keys)), path,
+                            &path_count, std::span<int>(leg_ends_.get(), std::size_t(keys)));
+        !s.IsOk()) {
+      return s;
+    }
+    // One target and a table path longer than the budget: the best path within the budget.
+    if (keys == 2 && options_.goto_within_budget && search_.IsReady() &&
+        ShownFrames(asset_, std::span<const int>(path_.get(), std::size_t(path_count)), fill) >
+            deadline_frames(options_.transition_budget)) {
+      if (Status s = bounded(options_.transition_budget); !s.IsOk()) return s;
+    }
   }
   // The plan's offsets are not used (the player places frames itself, continuing from the
   // screen); its scales are the correction's targets. The paper (scale_step 0) continues at the

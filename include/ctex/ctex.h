@@ -342,6 +342,10 @@ typedef struct ctex_player_options {
   int32_t max_frames_per_update; /* [1, 2^20], default 64 */
   ctex_event_callback callback;  /* null: events are queued for ctex_player_poll_events */
   void* callback_user;
+  /* 1: ctex_player_goto (and goto_clip's and wander's way in) plans as goto_within(target,
+   * transition_budget) when the table path would show more than the budget allows (a hard
+   * budget); 0 (default): the asset's table paths, whose median the bake keeps within 0.5 s. */
+  int32_t goto_within_budget;
 } ctex_player_options;
 
 /* What to draw, relative to the game object, in source pixels (y down): source pixel x of the
@@ -380,7 +384,9 @@ CTEX_API ctex_status ctex_player_create(const ctex_asset* asset, const ctex_play
 CTEX_API void ctex_player_destroy(ctex_player* player);
 /* A cut to `frame`; then behaves as on arrival. */
 CTEX_API ctex_status ctex_player_play(ctex_player* player, int32_t frame);
-/* Plans from the frame on screen to `target`; `request` (may be null) receives the id. On
+/* Plans from the frame on screen to `target` (the table path; with goto_within_budget, goto_
+ * within's path for the transition budget when the table path is longer); `request` (may be
+ * null) receives the id. On
  * failure (CTEX_UNREACHABLE, CTEX_INVALID_ARGUMENT, CTEX_NOT_READY before play) nothing changes. */
 CTEX_API ctex_status ctex_player_goto(ctex_player* player, int32_t target, uint32_t* request);
 /* As ctex_player_goto, arriving within `max_seconds` (> 0) of animation time: the cheapest path

@@ -123,6 +123,15 @@ struct PlayerOptions {
   /// and a longer deadline is searched within this one. 0: no deadline searches (GoTo with a
   /// deadline is then kInvalidArgument). Memory: about 24 bytes x frames x budget frames.
   float transition_budget = 0.5f;
+  /// A hard budget for every GoTo: when the table path of a GoTo(target) (also of GoToClip's and
+  /// Wander's way in) shows more than transition_budget allows (as GoTo(target,
+  /// transition_budget) counts), it is planned as GoTo(target, transition_budget) instead: the
+  /// cheapest path that fits, or the one with the fewest frames, with SpriteState::deadline_missed
+  /// set, when none does. Queue (several targets) keeps the table paths. Off by default: the
+  /// bake's time cost already keeps the median table path within 0.5 s on every measured set,
+  /// and squeezing the longer ones into the budget plays slow clips in reverse (Fox: 30 % of
+  /// steps backward against 6 %; docs/benchmarks.md, "Transition quality").
+  bool goto_within_budget = false;
   /// Targets pending at once (one GoTo plus queued ones), [1, 4096]. The plan buffers are sized
   /// from this and the asset's MaxPathFrames().
   int max_targets = 16;
@@ -249,7 +258,9 @@ class CTEX_API Player {
   /// Shows `frame` now (a cut: offset 0, correction 1, no hint, anything planned or queued
   /// dropped), then behaves as on arrival. The kFrameChanged event comes out of the next Update.
   Status Play(int frame);
-  /// Plans from the frame on screen to `target`, dropping queued targets; `*request` (optional)
+  /// Plans from the frame on screen to `target`, dropping queued targets: the asset's table path,
+  /// or, with PlayerOptions::goto_within_budget on and a table path longer than
+  /// transition_budget allows, GoTo(target, transition_budget)'s path. `*request` (optional)
   /// receives the id the kArrived event will carry. kNotReady before Play; kInvalidArgument for
   /// a target out of range; kUnreachable or kCorrupt from the path. On failure nothing changes
   /// (the running plan goes on): never a silent teleport.

@@ -146,7 +146,7 @@ CTEX_LAYOUT_FIELD(ctex_event, clip, 28);
 CTEX_LAYOUT_FIELD(ctex_event, event, 32);
 CTEX_LAYOUT_FIELD(ctex_event, event_name, 40);
 
-CTEX_LAYOUT_SIZE(ctex_player_options, 96);
+CTEX_LAYOUT_SIZE(ctex_player_options, 104);
 CTEX_LAYOUT_FIELD(ctex_player_options, resequence, 0);
 CTEX_LAYOUT_FIELD(ctex_player_options, arrival, 40);
 CTEX_LAYOUT_FIELD(ctex_player_options, root_motion, 44);
@@ -160,6 +160,7 @@ CTEX_LAYOUT_FIELD(ctex_player_options, event_capacity, 72);
 CTEX_LAYOUT_FIELD(ctex_player_options, max_frames_per_update, 76);
 CTEX_LAYOUT_FIELD(ctex_player_options, callback, 80);
 CTEX_LAYOUT_FIELD(ctex_player_options, callback_user, 88);
+CTEX_LAYOUT_FIELD(ctex_player_options, goto_within_budget, 96);
 #endif
 
 static int failures = 0;
@@ -356,6 +357,31 @@ static void TestPlayer(ctex_asset* asset) {
   ctex_player_options_default(&options);
   CHECK(options.offset_half_life == 0.1f && options.scale_step == 0.02f &&
         options.mix_time == 0.1f && options.transition_budget == 0.5f);
+  CHECK(options.goto_within_budget == 0);
+  {
+    /* A hard budget of 0.1 s (3 frames at 24 fps, the frame on screen included): every goto
+     * arrives within it or reports the miss, and never shows more than the table path. */
+    ctex_player *hard = NULL, *tables = NULL;
+    ctex_player_options o = options;
+    int bounded = 0;
+    o.transition_budget = 0.1f;
+    CHECK(ctex_player_create(asset, &o, &tables) == CTEX_OK);
+    o.goto_within_budget = 1;
+    CHECK(ctex_player_create(asset, &o, &hard) == CTEX_OK);
+    for (int32_t target = 1; target < ctex_asset_frame_count(asset); ++target) {
+      ctex_sprite_state s;
+      CHECK(ctex_player_play(hard, 0) == CTEX_OK && ctex_player_play(tables, 0) == CTEX_OK);
+      CHECK(ctex_player_goto(hard, target, NULL) == CTEX_OK);
+      CHECK(ctex_player_goto(tables, target, NULL) == CTEX_OK);
+      CHECK(ctex_player_state(hard, &s) == CTEX_OK);
+      CHECK(ctex_player_plan_frames_left(hard) <= ctex_player_plan_frames_left(tables));
+      CHECK(s.deadline_missed || ctex_player_plan_frames_left(hard) <= 2);
+      bounded += ctex_player_plan_frames_left(hard) < ctex_player_plan_frames_left(tables);
+    }
+    CHECK(bounded > 0);
+    ctex_player_destroy(hard);
+    ctex_player_destroy(tables);
+  }
   CHECK(ctex_player_create(asset, &options, &player) == CTEX_OK);
   CHECK(ctex_player_set_offset_half_life(player, -1.0f) == CTEX_INVALID_ARGUMENT);
   CHECK(ctex_player_set_offset_half_life(player, 0.1f) == CTEX_OK);

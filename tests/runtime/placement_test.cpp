@@ -420,6 +420,60 @@ TEST_F(Placement, GoToWithinADeadline) {
   EXPECT_EQ(q.GoTo(20, 0.5f).Code(), StatusCode::kInvalidArgument);
 }
 
+TEST_F(Placement, PlainGoToKeepsWithinTheBudget) {
+  Load(test::RandomContents(11, {12, 10, 14}, 14));
+  std::vector<int> path(std::size_t(asset_.FrameCount()));
+  PlayerOptions tight;
+  tight.transition_budget = 0.2f;  // 5 frames at 24 fps: many table paths are longer
+  tight.goto_within_budget = true;
+  PlayerOptions tables = tight;
+  tables.goto_within_budget = false;
+  EXPECT_FALSE(PlayerOptions{}.goto_within_budget) << "off by default: the table paths";
+  Player p, deadline, plain;
+  ASSERT_TRUE(p.Init(asset_, tight).IsOk());
+  ASSERT_TRUE(deadline.Init(asset_, tight).IsOk());
+  ASSERT_TRUE(plain.Init(asset_, tables).IsOk());
+  const int budget_frames = int(std::floor(0.2f * 24.0f + 1e-6f)) + 1;
+  int bounded = 0;
+  auto frames_of = [](std::span<const SequenceFrame> plan) {
+    std::vector<int> frames;
+    for (const auto& f : plan) frames.push_back(f.frame);
+    return frames;
+  };
+  for (int from : {0, 7, 15, 30}) {
+    for (int target = 0; target < asset_.FrameCount(); ++target) {
+      if (target == from) continue;
+      for (Player* q : {&p, &deadline, &plain}) ASSERT_TRUE(q->Play(from).IsOk());
+      ASSERT_TRUE(p.GoTo(target).IsOk());
+      ASSERT_TRUE(plain.GoTo(target).IsOk());
+      int count = 0;
+      ASSERT_TRUE(FindPath(asset_, from, target, path, &count).IsOk());
+      const long long table_frames =
+          ShownFrames(asset_, std::span<const int>(path.data(), std::size_t(count)), 8);
+      // Off: the table path, whatever its length.
+      EXPECT_EQ(int(plain.Plan().size()), table_frames);
+      EXPECT_FALSE(plain.DeadlineMissed());
+      if (table_frames <= budget_frames) {
+        // Within the budget: the table path itself.
+        EXPECT_EQ(frames_of(p.Plan()), frames_of(plain.Plan())) << from << " -> " << target;
+        EXPECT_FALSE(p.DeadlineMissed());
+      } else {
+        // Longer: exactly what a GoTo with the budget as deadline plans.
+        ++bounded;
+        ASSERT_TRUE(deadline.GoTo(target, 0.2f).IsOk());
+        EXPECT_EQ(frames_of(p.Plan()), frames_of(deadline.Plan())) << from << " -> " << target;
+        EXPECT_EQ(p.DeadlineMissed(), deadline.DeadlineMissed());
+        if (!p.DeadlineMissed()) {
+          EXPECT_LE(int(p.Plan().size()), budget_frames);
+        }
+        EXPECT_LE(int(p.Plan().size()), table_frames);  // the fewest frames, when none fits
+      }
+      EXPECT_EQ(p.Plan().back().frame, target);
+    }
+  }
+  EXPECT_GT(bounded, 20) << "the budget should bind on this set";
+}
+
 // ---- real sets ----
 
 // What 10000 random GoTos showed, in source pixels and fractions.
