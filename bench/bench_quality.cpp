@@ -3,8 +3,11 @@
 // A -> B of one set, with the set's own frame-distance matrix D, what a player shows for each way
 // of getting there, every path shown after Resequence's fill (window 8, the Player's default):
 //   paper     the table path of an asset baked with --continuity 0 (the paper's paths)
-//   default   the table path of an asset baked with the default options
-//   budget    BoundedPathSearch on the default asset with 0.5 s at A's clip fps
+//   default   the table path of an asset baked with the default options (what the Player's
+//             GoTo plans with the default PlayerOptions)
+//   budget    what GoTo plans on that asset with PlayerOptions::goto_within_budget on: the table
+//             path, or, when it shows more than the 0.5 s transition budget at A's clip fps, the
+//             cheapest path that fits (GoTo(target, budget), BoundedPathSearch)
 //   cut       a straight cut A -> B
 //   floor     the path of least total continuity error over the complete directed graph,
 //             unbounded in length (Dijkstra, weights D(next(a), b)): no path can do better
@@ -16,12 +19,14 @@
 //   vs_cut                 worst_med over the cut's worst_med
 //   above_p95              share of all shown steps above the source's 95th-percentile step
 //   backward               share of all shown steps that go 1-8 frames back in the same clip
-//   frames, seconds        median shown frames per transition (both ends) and their time at
-//                          each frame's clip fps
+//   frames, seconds        median shown frames per transition (both ends) and the time from
+//                          A on screen to B on screen (each frame before B shows for one frame
+//                          time of its clip: how GoTo(target, max_seconds) counts)
 //   in_budget              share of transitions that show at most 0.5 s
 // Usage: bench_quality --name NAME --paper P.ctex --default D.ctex --distances D.npy
-//                      [--pairs 300] [--seed 12] [--budget 0.5] [--header]
-// Prints markdown table rows (one per method); --header prints the table's header first.
+//                      [--pairs 300] [--seed 12] [--budget 0.5] [--header] [--examples N]
+// Prints markdown table rows (one per method); --header prints the table's header first;
+// --examples prints (to stderr) the first N hard-budget plans that hold a backward step.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,6 +41,7 @@
 #include "ctex/bake/error.h"
 #include "ctex/bake/npy.h"
 #include "ctex/path.h"
+#include "ctex/player.h"
 #include "ctex/resequence.h"
 
 namespace {
@@ -53,6 +59,7 @@ struct Options {
   unsigned seed = 12;
   double budget_seconds = 0.5;
   bool header = false;
+  int examples = 0;
 };
 
 Options ParseOptions(int argc, char** argv) {
@@ -77,6 +84,8 @@ Options ParseOptions(int argc, char** argv) {
       o.seed = unsigned(std::strtoul(value().c_str(), nullptr, 10));
     } else if (arg == "--budget") {
       o.budget_seconds = std::atof(value().c_str());
+    } else if (arg == "--examples") {
+      o.examples = std::atoi(value().c_str());
     } else if (arg == "--header") {
       o.header = true;
     } else {
@@ -185,6 +194,32 @@ double Quantile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
 }
 
+// Adds the frames `shown` (both ends) to `tally`; true when a step went backward.
+bool ShowFrames(const ctex::Asset& asset, const Source& source, const std::vector<int>& shown,
+                double budget_seconds, Tally* tally) {
+  const int count = int(shown.size());
+  double worst = 0, seconds = 0;
+  bool any_backward = false;
+  for (int k = 1; k < count; ++k) {
+    // Arrival time, as GoTo(target, max_seconds) counts it: each frame before B shows for one
+    // frame time of its clip.
+    seconds += 1.0 / double(asset.Clip(asset.Frame(shown[std::size_t(k - 1)]).clip).fps);
+    const int a = shown[std::size_t(k - 1)], b = shown[std::size_t(k)];
+    const double e = source.Continuity(a, b);
+    worst = std::max(worst, e / source.MedianStep());
+    ++tally->steps;
+    tally->above += e > source.P95Step();
+    tally->backward += source.Backward(a, b);
+    any_backward = any_backward || source.Backward(a, b);
+  }
+  tally->worst.push_back(worst);
+  tally->frames.push_back(count);
+  tally->seconds.push_back(seconds);
+  tally->in_budget += seconds <= budget_seconds + 1e-9;
+  ++tally->transitions;
+  return any_backward;
+}
+
 // Resequences `path` (fill window 8) on `asset` and adds what it shows to `tally`.
 void Show(const ctex::Asset& asset, const Source& source, const std::vector<int>& path,
           double budget_seconds, Tally* tally) {
@@ -194,22 +229,9 @@ void Show(const ctex::Asset& asset, const Source& source, const std::vector<int>
       std::size_t(ctex::ResequenceCapacity(int(path.size()), options)));
   int count = 0;
   if (!ctex::Resequence(asset, path, options, out, &count).IsOk()) Fail("Resequence failed");
-  double worst = 0, seconds = 0;
-  for (int k = 0; k < count; ++k) {
-    seconds += 1.0 / double(asset.Clip(asset.Frame(out[std::size_t(k)].frame).clip).fps);
-    if (k == 0) continue;
-    const int a = out[std::size_t(k - 1)].frame, b = out[std::size_t(k)].frame;
-    const double e = source.Continuity(a, b);
-    worst = std::max(worst, e / source.MedianStep());
-    ++tally->steps;
-    tally->above += e > source.P95Step();
-    tally->backward += source.Backward(a, b);
-  }
-  tally->worst.push_back(worst);
-  tally->frames.push_back(count);
-  tally->seconds.push_back(seconds);
-  tally->in_budget += seconds <= budget_seconds + 1e-9;
-  ++tally->transitions;
+  std::vector<int> shown;
+  for (int k = 0; k < count; ++k) shown.push_back(out[std::size_t(k)].frame);
+  ShowFrames(asset, source, shown, budget_seconds, tally);
 }
 
 std::vector<int> TablePath(const ctex::Asset& asset, int a, int b) {
@@ -253,31 +275,38 @@ int main(int argc, char** argv) {
     if (a != b) pairs.push_back({a, b});
   }
 
-  int budget_frames_max = 1;
-  for (int c = 0; c < chosen.ClipCount(); ++c) {
-    budget_frames_max =
-        std::max(budget_frames_max, int(std::floor(o.budget_seconds * chosen.Clip(c).fps + 1e-6)));
-  }
-  ctex::BoundedPathSearch search;
-  if (!search.Init(chosen, budget_frames_max).IsOk()) Fail("BoundedPathSearch::Init failed");
+  ctex::PlayerOptions player_options;  // the defaults, with the budget asked for
+  player_options.transition_budget = float(o.budget_seconds);
+  player_options.resequence.fill_window = kFillWindow;
+  player_options.goto_within_budget = true;
+  ctex::Player player;
+  if (!player.Init(chosen, player_options).IsOk()) Fail("Player::Init failed");
 
   Tally paper_t, default_t, budget_t, cut_t, floor_t;
-  long budget_met = 0;
+  long bounded = 0, missed = 0;
+  int examples = 0;
   std::vector<int> buffer(static_cast<std::size_t>(n));
   std::vector<std::vector<int>> trees(static_cast<std::size_t>(n));
   for (const auto& [a, b] : pairs) {
     Show(paper, source, TablePath(paper, a, b), o.budget_seconds, &paper_t);
-    Show(chosen, source, TablePath(chosen, a, b), o.budget_seconds, &default_t);
-    const int frames = std::max(
-        1, int(std::floor(o.budget_seconds * chosen.Clip(chosen.Frame(a).clip).fps + 1e-6)));
-    int count = 0;
-    bool within = false;
-    if (!search.Find(a, b, frames, kFillWindow, buffer, &count, &within).IsOk()) {
-      Fail("BoundedPathSearch::Find failed");
+    const std::vector<int> table = TablePath(chosen, a, b);
+    Show(chosen, source, table, o.budget_seconds, &default_t);
+    if (!player.Play(a).IsOk() || !player.GoTo(b).IsOk()) Fail("Player::GoTo failed");
+    std::vector<int> shown;
+    for (const ctex::SequenceFrame& f : player.Plan()) shown.push_back(f.frame);
+    bounded += ctex::ShownFrames(chosen, table, kFillWindow) != (long long)shown.size() ||
+               player.DeadlineMissed();
+    missed += player.DeadlineMissed();
+    if (ShowFrames(chosen, source, shown, o.budget_seconds, &budget_t) && examples < o.examples) {
+      ++examples;
+      std::fprintf(stderr, "%s:", o.name.c_str());
+      for (const int f : shown) {
+        const ctex::FrameRecord r = chosen.Frame(f);
+        const std::string_view clip = chosen.Clip(r.clip).name;
+        std::fprintf(stderr, " %.*s:%d", int(clip.size()), clip.data(), r.index_in_clip);
+      }
+      std::fprintf(stderr, "\n");
     }
-    budget_met += within;
-    Show(chosen, source, std::vector<int>(buffer.begin(), buffer.begin() + count), o.budget_seconds,
-         &budget_t);
     Show(paper, source, {a, b}, o.budget_seconds, &cut_t);
     std::vector<int>& tree = trees[std::size_t(a)];
     if (tree.empty()) tree = source.LeastContinuityTree(a);
@@ -305,10 +334,11 @@ int main(int argc, char** argv) {
                 Quantile(t.seconds, 0.5), 100.0 * double(t.in_budget) / double(t.transitions));
   };
   row("paper", paper_t);
-  row(same ? "default (= paper bake)" : "default", default_t);
-  char budget_name[96];
-  std::snprintf(budget_name, sizeof budget_name, "default, %.1f s budget (%.0f%% fit)",
-                o.budget_seconds, 100.0 * double(budget_met) / double(pairs.size()));
+  row(same ? "**default** (= paper bake)" : "**default**", default_t);
+  char budget_name[128];
+  std::snprintf(budget_name, sizeof budget_name, "hard %.1f s budget (%.0f%% bounded, %.0f%% miss)",
+                o.budget_seconds, 100.0 * double(bounded) / double(pairs.size()),
+                100.0 * double(missed) / double(pairs.size()));
   row(budget_name, budget_t);
   row("cut", cut_t);
   row("floor", floor_t);

@@ -74,5 +74,5 @@ for entry in "${sets[@]}"; do
   [ "$first" = 1 ] && header=(--header)
   first=0
   "$quality" --name "$name" --paper "$dir/paper.ctex" --default "$default" \
-    --distances "$dir/D.npy" "${header[@]}"
+    --distances "$dir/D.npy" "${header[@]}" ${CTEX_QUALITY_ARGS:-}
 done
