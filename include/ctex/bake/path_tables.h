@@ -107,7 +107,7 @@ struct PathOptions {
   /// exactly shortest paths. Near-equal routes are common in cartoon data (repeated cycles give
   /// nearly identical frames), and letting one first move serve them all is what makes the rows
   /// compress: docs/FORMAT.md has the measurements behind the default. In [0, 1].
-  float slack = 0.1f;
+  float slack = 0.2f;
   /// The target order of the compressed rows.
   FrameOrder order = kDefaultFrameOrder;
   /// W, the weight of the continuity error in the step weight the tables minimise
