@@ -44,8 +44,12 @@ if [ ${#declared[@]} -eq 0 ]; then
   echo "no C functions found in $header" >&2
   exit 1
 fi
+# A set, not `printf | grep -q`: grep -q exits at the first match, and printf's SIGPIPE then
+# fails the pipeline under pipefail (it did, now and then, under a loaded parallel ctest).
+declare -A exported=()
+for symbol in "${symbols[@]}"; do exported["$symbol"]=1; done
 for name in "${declared[@]}"; do
-  if ! printf '%s\n' "${symbols[@]}" | grep -qx "$name"; then
+  if [ -z "${exported[$name]:-}" ]; then
     echo "declared in ctex.h but not exported: $name" >&2
     bad=1
   fi

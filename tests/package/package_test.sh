@@ -44,7 +44,7 @@ soname="$(readelf -d "$libdir/libctex.so" | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/
 needed="$(readelf -d "$libdir/libctex.so" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p' | tr '\n' ' ')"
 [[ "$needed" == *libstdc++* ]] || fail "libctex.so does not link libstdc++ itself (NEEDED: $needed)"
 # The runtime's headers must not need flatc output.
-if find "$prefix/include" -name '*_generated.h' | grep -q .; then
+if [ -n "$(find "$prefix/include" -name '*_generated.h')" ]; then
   fail "a generated FlatBuffers header was installed"
 fi
 
@@ -63,10 +63,11 @@ quiet "$cc" -std=c99 -Wall -Wextra -pedantic -Werror -o "$work/c_shared" \
 # shellcheck disable=SC2046
 quiet "$cc" -std=c99 -Wall -Wextra -pedantic -Werror -o "$work/c_static_pc" \
   "$here/consumer/c_consumer.c" $(pkg-config --cflags --libs ctex-static)
-if readelf -d "$work/c_static_pc" | grep -q 'libctex\.so'; then
+# Captured first: `readelf | grep -q` can fail on readelf's SIGPIPE under pipefail.
+if grep -q 'libctex\.so' <<<"$(readelf -d "$work/c_static_pc")"; then
   fail "the ctex-static.pc build links libctex.so"
 fi
-readelf -d "$work/c_shared" | grep -q "\[libctex.so.${version%%.*}\]" ||
+grep -q "\[libctex.so.${version%%.*}\]" <<<"$(readelf -d "$work/c_shared")" ||
   fail "the ctex.pc build does not link libctex.so.${version%%.*}"
 
 # C++ (and C and the baker), the CMake way.
