@@ -439,6 +439,24 @@ TEST(Inputs, StrictRefusesFilesBesideMotionFrames) {
                   {c.Frames(), "follow no motion pattern", "Mapa Tileset.png"});
 }
 
+TEST(Inputs, PoseSheetsBecomeMotionClipsAndSinglePoses) {
+  // Named as Kenney's platformer characters are: two-drawing motions beside single poses.
+  const InputCase c("pose_sheet");
+  int drawing = 1;
+  for (const char* name :
+       {"hero_climb1", "hero_climb2", "hero_idle", "hero_jump", "hero_walk1", "hero_walk2"}) {
+    test::png::Write(c.Frames() + "/" + name + ".png",
+                     test::png::FromRgba(Frame(drawing++), ColourType::kRgba));
+  }
+  const Outcome run = RunBake({"distances", c.Frames(), "-o", c.Out()}, c.Root());
+  c.ExpectDistances(run, 6);
+  EXPECT_EQ(run.err.find("left out"), std::string::npos) << Shown(run);
+  EXPECT_NE((run.out + run.err)
+                .find("6 frames in 4 clips (hero_climb 2, hero_idle 1, hero_jump 1, hero_walk 2)"),
+            std::string::npos)
+      << Shown(run);
+}
+
 TEST(Inputs, FiveCopiesOfOneDrawingAreRefusedByBake) {
   const InputCase c("one_drawing");
   for (int n = 1; n <= 5; ++n) {
