@@ -170,7 +170,7 @@ const Command kBakeCommand = {
     "      be a folder, an image or multi-frame file, or a glTF model (toon-rendered first).\n"
     "      --continuity W weighs the continuity error in the paths (default 4; 0 = the\n"
     "      paper's paths), --continuity-edges N adds N jumps per frame toward the look-alikes\n"
-    "      of its next frame (default 3), --loop / --no-loop CLIP (repeatable) override the\n"
+    "      of its next frame (default 10), --loop / --no-loop CLIP (repeatable) override the\n"
     "      detected loop flags (docs/PATHS.md), --event Run:3=footstep (repeatable) authors\n"
     "      an event on a frame, as an input folder's events.json does\n"
     "      (docs/INPUTS.md)\n" CTEX_ATLAS_OPTIONS_USAGE,

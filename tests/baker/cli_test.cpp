@@ -177,8 +177,9 @@ TEST(Cli, BakeInfoAndPath) {
   const long stored = JsonInteger(run.output, "first_move_bytes");
   EXPECT_GT(stored, 0);
   EXPECT_LT(stored, 18432);
-  // Per frame: its record, anchor and coordinates, and per edge (about 30 a frame) five fields.
-  EXPECT_LT(JsonInteger(run.output, "file_bytes"), 18432 + JsonInteger(run.output, "frames") * 320);
+  // Per frame: its record, anchor and coordinates, and per edge (about 45 a frame with the
+  // continuity edges) five fields.
+  EXPECT_LT(JsonInteger(run.output, "file_bytes"), 18432 + JsonInteger(run.output, "frames") * 480);
 
   run = test::RunBake("path " + Quote(asset) + " walk:0 wave:3 5");
   ASSERT_EQ(run.exit_code, 0) << run.output;

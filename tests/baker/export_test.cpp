@@ -522,12 +522,17 @@ TEST_F(ExportTest, RenderPathNeedsOnlyTheAssetAndItsPages) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) EXPECT_TRUE(a[k] == b[k]) << "GIF frame " << k;
 
-  // Missing its pages, the shipped asset names the page it needs.
-  fs::remove(ship / "girl.0.png");
+  // Missing its pages, the shipped asset names the page it needs (whichever the path draws
+  // first).
+  for (int page = 0; fs::exists(ship / ("girl." + std::to_string(page) + ".png")); ++page) {
+    fs::remove(ship / ("girl." + std::to_string(page) + ".png"));
+  }
   const auto broken = RunBake("render-path " + Q(ship / "girl.ctex") + " walk:0 wave:3 -o " +
                               Q(ship / "b.gif") + " --quiet");
   EXPECT_EQ(broken.exit_code, 1);
-  EXPECT_NE(broken.output.find("girl.0.png"), std::string::npos) << broken.output;
+  const std::size_t named = broken.output.find("girl.");
+  ASSERT_NE(named, std::string::npos) << broken.output;
+  EXPECT_NE(broken.output.find(".png", named), std::string::npos) << broken.output;
 }
 
 TEST_F(ExportTest, ResolveTriesTheAssetsFolderBeforeTheWorkingDirectory) {

@@ -47,12 +47,12 @@ struct ContinuityWeights {
 
 /// The per-step constant, as a fraction of the median drawn step in the embedding: a time cost
 /// that keeps continuity-aware transitions short (docs/PATHS.md).
-inline constexpr float kStepCostFactor = 2.0f;
+inline constexpr float kStepCostFactor = 1.0f;
 
 /// The reversal cost of a step back inside a clip (1 to ResequenceOptions::fill_window frames,
 /// not a loop's wrap), as a multiple of the continuity weight times the median drawn step in the
 /// embedding (docs/PATHS.md).
-inline constexpr float kReversalFactor = 1.0f;
+inline constexpr float kReversalFactor = 1.5f;
 
 /// The step weight of every edge (docs/PATHS.md): w(a -> b) = manifold[e] + weight * s *
 /// continuity[e] + step_cost * shown(a, b), shown(a, b) the frames the step shows (b - a for a
@@ -81,7 +81,7 @@ inline constexpr float kDefaultContinuityWeight = 4.0f;
 /// The largest continuity weight accepted.
 inline constexpr float kMaxContinuityWeight = 1000.0f;
 /// The default number of continuity edges per frame (docs/PATHS.md).
-inline constexpr int kDefaultContinuityEdges = 3;
+inline constexpr int kDefaultContinuityEdges = 10;
 
 /// All-pairs shortest paths over a graph, as compressed first moves (paper 3.5, docs/FORMAT.md).
 struct PathTables {
