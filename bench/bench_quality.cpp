@@ -285,7 +285,6 @@ int main(int argc, char** argv) {
   Tally paper_t, default_t, budget_t, cut_t, floor_t;
   long bounded = 0, missed = 0;
   int examples = 0;
-  std::vector<int> buffer(static_cast<std::size_t>(n));
   std::vector<std::vector<int>> trees(static_cast<std::size_t>(n));
   for (const auto& [a, b] : pairs) {
     Show(paper, source, TablePath(paper, a, b), o.budget_seconds, &paper_t);

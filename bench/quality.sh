@@ -6,6 +6,7 @@
 # bake, both from that same matrix, then bench_quality over 200+ random pairs. Everything is cached
 # in WORKDIR (delete a file to redo it); absent sets are skipped.
 # Usage: bench/quality.sh [WORKDIR] [BUILD_DIR]   (defaults /tmp/ctex_quality, build)
+# CTEX_QUALITY_ARGS (optional) is passed on to every bench_quality run, e.g. "--examples 5".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data=../shared/data

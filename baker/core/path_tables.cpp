@@ -447,20 +447,21 @@ ContinuityWeights ContinuityPathWeights(const NeighbourGraph& graph,
   const int fill_window = ResequenceOptions{}.fill_window;
   const float reversal_cost = weight * kReversalFactor * embedded_median;
   for (int a = 0; a < n; ++a) {
+    const int next = NextFrameInClip(clips, clip_of, a);
     for (std::uint32_t e = graph.offsets[std::size_t(a)]; e < graph.offsets[std::size_t(a) + 1];
          ++e) {
       // An unknown (NaN) continuity adds nothing beyond the manifold cost and the time cost.
       const float c = std::isnan(continuity[e]) ? 0.0f : continuity[e];
-      // The time cost counts the frames the step shows: the Player fills a forward jump inside
-      // a clip, so a -> a + 3 takes three frames of screen time, not one.
       const int b = int(graph.neighbours[e]);
-      const bool filled =
-          clip_of[std::size_t(a)] == clip_of[std::size_t(b)] && b - a > 1 && b - a <= fill_window;
+      const bool same_clip = clip_of[std::size_t(a)] == clip_of[std::size_t(b)];
+      // The time cost counts the frames the step shows: the Player fills a forward jump inside
+      // a clip, so a -> a + 3 takes three frames of screen time, not one (runtime twin:
+      // ShownStepFrames, which needs an Asset).
+      const bool filled = same_clip && b - a > 1 && b - a <= fill_window;
       const float shown = filled ? float(b - a) : 1.0f;
       // A step back inside a clip plays the drawn motion in reverse; its continuity error can
       // be small where the clip moves slowly, but the reversal shows (moonwalking).
-      const bool reversed = clip_of[std::size_t(a)] == clip_of[std::size_t(b)] && a - b >= 1 &&
-                            a - b <= fill_window && b != NextFrameInClip(clips, clip_of, a);
+      const bool reversed = same_clip && a - b >= 1 && a - b <= fill_window && b != next;
       out.weights[e] =
           manifold[e] + factor * c + out.step_cost * shown + (reversed ? reversal_cost : 0.0f);
     }

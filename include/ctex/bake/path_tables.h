@@ -55,14 +55,16 @@ inline constexpr float kStepCostFactor = 1.0f;
 inline constexpr float kReversalFactor = 1.5f;
 
 /// The step weight of every edge (docs/PATHS.md): w(a -> b) = manifold[e] + weight * s *
-/// continuity[e] + step_cost * shown(a, b), shown(a, b) the frames the step shows (b - a for a
-/// forward jump inside a clip of at most ResequenceOptions::fill_window frames, which the Player
-/// fills, else 1), with s = (median embedding distance over the drawn steps i -> i + 1
-/// of the clips, held drawings excluded) / (median frame distance D(i, i + 1) over the same
-/// steps), and step_cost = kStepCostFactor times that median embedding distance. With weight 0
-/// the weights are `manifold` exactly (no step cost either): the paper's paths. `manifold` and
-/// `continuity` are per edge of `graph`; `embedding` (its first `dims` axes) and `distances`
-/// measure the drawn steps. Throws Error when sizes differ or weight is negative or not finite.
+/// continuity[e] + step_cost * shown(a, b) + R for a reversed step, shown(a, b) the frames the
+/// step shows (b - a for a forward jump inside a clip of at most ResequenceOptions::fill_window
+/// frames, which the Player fills, else 1), R = weight * kReversalFactor * that median embedding
+/// distance for a step 1 to fill_window frames back inside a clip (not a loop's wrap), with s =
+/// (median embedding distance over the drawn steps i -> i + 1 of the clips, held drawings excluded)
+/// / (median frame distance D(i, i + 1) over the same steps), and step_cost = kStepCostFactor times
+/// that median embedding distance. With weight 0 the weights are `manifold` exactly (no step or
+/// reversal cost either): the paper's paths. `manifold` and `continuity` are per edge of `graph`;
+/// `embedding` (its first `dims` axes) and `distances` measure the drawn steps. Throws Error when
+/// sizes differ or weight is negative or not finite.
 ContinuityWeights ContinuityPathWeights(const NeighbourGraph& graph,
                                         const std::vector<float>& manifold,
                                         const std::vector<float>& continuity,
