@@ -326,7 +326,11 @@ AssetContents BakeFromDistances(const FrameSet& frames, const Eigen::MatrixXf& d
   std::vector<float> continuity = ContinuityErrors(graph, distances, clips);
   ContinuityWeights path_weights = ContinuityPathWeights(graph, weights, continuity, embedding,
                                                          dims, distances, clips, continuity_weight);
-  PathTables tables = ComputePathTables(graph, path_weights.weights, progress, options.paths);
+  // Directed tables order their targets by likeness (TargetOrderWeights); the paper's keep the
+  // embedding's order.
+  PathTables tables = ComputePathTables(
+      graph, path_weights.weights, progress, options.paths,
+      continuity_weight > 0.0f ? TargetOrderWeights(graph) : std::vector<float>{});
 
   std::vector<std::pair<int, int>> ranges;
   for (const ClipInfo& clip : clips) ranges.push_back({clip.first_frame, clip.frame_count});

@@ -55,8 +55,21 @@ void PathOptions::Validate() const {
   }
 }
 
+std::vector<float> TargetOrderWeights(const NeighbourGraph& graph) {
+  if (graph.frame_distance.size() != graph.neighbours.size() ||
+      graph.is_temporal.size() != graph.neighbours.size()) {
+    throw Error("paths: the graph needs a frame distance and a temporal flag per edge");
+  }
+  std::vector<float> order(graph.frame_distance);
+  for (std::size_t e = 0; e < order.size(); ++e) {
+    if (graph.is_temporal[e]) order[e] *= kTemporalOrderFactor;
+  }
+  return order;
+}
+
 PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<float>& weights,
-                             ProgressSink* progress, const PathOptions& options) {
+                             ProgressSink* progress, const PathOptions& options,
+                             const std::vector<float>& order_weights) {
   const int n = graph.FrameCount();
   if (n > 65535) {
     throw Error("paths: " + std::to_string(n) +
@@ -69,6 +82,13 @@ PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<floa
   }
   for (float w : weights) {
     if (!std::isfinite(w) || w < 0) throw Error("paths: an edge weight is negative or not finite");
+  }
+  if (!order_weights.empty() && order_weights.size() != weights.size()) {
+    throw Error("paths: " + std::to_string(order_weights.size()) + " order weights for " +
+                std::to_string(weights.size()) + " edges");
+  }
+  for (float w : order_weights) {
+    if (!std::isfinite(w) || w < 0) throw Error("paths: an order weight is negative or not finite");
   }
   options.Validate();
   // The slack's unit: the median edge weight (of the non-zero ones: held drawings weigh 0).
@@ -101,7 +121,8 @@ PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<floa
     }
   }
   std::vector<std::uint16_t> rank =
-      RankFrames(graph.offsets, graph.neighbours, weights, options.order);
+      RankFrames(graph.offsets, graph.neighbours, order_weights.empty() ? weights : order_weights,
+                 options.order);
   std::vector<int> target_at(static_cast<std::size_t>(n));
   for (int t = 0; t < n; ++t) target_at[rank[std::size_t(t)]] = t;
   FirstMoveRowBuilder builder(graph.offsets, std::move(rank));

@@ -219,39 +219,84 @@ std::vector<double> DistancesTo(const DirectedGraph& g, int target) {
   return d;
 }
 
+// A symmetric weight per edge of `g` (the same both ways), for a target order of its own.
+std::vector<float> RandomSymmetricWeights(const NeighbourGraph& g, unsigned seed) {
+  std::vector<float> out(g.neighbours.size());
+  for (int a = 0; a < g.FrameCount(); ++a) {
+    for (std::uint32_t e = g.offsets[a]; e < g.offsets[a + 1]; ++e) {
+      const unsigned lo = std::min(unsigned(a), g.neighbours[e]);
+      const unsigned hi = std::max(unsigned(a), g.neighbours[e]);
+      out[e] = float((lo * 7919u + hi * 104729u + seed * 31u) % 97u) / 10.0f;
+    }
+  }
+  return out;
+}
+
 TEST(Continuity, DirectedTablesMatchBruteForce) {
   for (unsigned seed = 1; seed <= 12; ++seed) {
     const int n = 10 + int(seed) * 3;
     const DirectedGraph g = RandomDirected(n, 2 * n, seed);
-    for (float slack : {0.0f, 0.1f, 0.5f}) {
-      PathOptions options;
-      options.slack = slack;
-      const PathTables tables = ComputePathTables(g.graph, g.weights, nullptr, options);
-      const double step_slack = tables.moves.step_slack;
-      std::uint32_t longest = 1;
-      for (int t = 0; t < n; ++t) {
-        const std::vector<double> best = DistancesTo(g, t);
-        for (int s = 0; s < n; ++s) {
-          // WalkPath throws when a walk does not arrive within N frames: no cycles.
-          const std::vector<int> path = WalkPath(tables, s, t);
-          double cost = 0.0;
-          for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-            cost += EdgeValue(g.graph, g.weights, path[k], path[k + 1]);
+    const std::vector<float> order = RandomSymmetricWeights(g.graph, seed);
+    for (float slack : {0.0f, 0.1f, 0.5f})
+      for (bool own_order : {false, true}) {
+        PathOptions options;
+        options.slack = slack;
+        const PathTables tables = ComputePathTables(g.graph, g.weights, nullptr, options,
+                                                    own_order ? order : std::vector<float>{});
+        EXPECT_EQ(tables.moves.target_rank,
+                  RankFrames(g.graph.offsets, g.graph.neighbours, own_order ? order : g.weights,
+                             options.order))
+            << "seed " << seed;
+        const double step_slack = tables.moves.step_slack;
+        std::uint32_t longest = 1;
+        for (int t = 0; t < n; ++t) {
+          const std::vector<double> best = DistancesTo(g, t);
+          for (int s = 0; s < n; ++s) {
+            // WalkPath throws when a walk does not arrive within N frames: no cycles.
+            const std::vector<int> path = WalkPath(tables, s, t);
+            double cost = 0.0;
+            for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+              cost += EdgeValue(g.graph, g.weights, path[k], path[k + 1]);
+            }
+            const double steps = double(path.size() - 1);
+            const double bound = best[std::size_t(s)] + steps * step_slack;
+            ASSERT_LE(cost, bound + 1e-5 * (1.0 + bound))
+                << "seed " << seed << " slack " << slack << " " << s << " -> " << t;
+            if (slack == 0.0f) {
+              ASSERT_NEAR(cost, best[std::size_t(s)], 1e-5 * (1.0 + cost))
+                  << "seed " << seed << " " << s << " -> " << t;
+            }
+            longest = std::max(longest, std::uint32_t(path.size()));
           }
-          const double steps = double(path.size() - 1);
-          const double bound = best[std::size_t(s)] + steps * step_slack;
-          ASSERT_LE(cost, bound + 1e-5 * (1.0 + bound))
-              << "seed " << seed << " slack " << slack << " " << s << " -> " << t;
-          if (slack == 0.0f) {
-            ASSERT_NEAR(cost, best[std::size_t(s)], 1e-5 * (1.0 + cost))
-                << "seed " << seed << " " << s << " -> " << t;
-          }
-          longest = std::max(longest, std::uint32_t(path.size()));
+        }
+        EXPECT_EQ(tables.max_path_frames, longest) << "seed " << seed << " slack " << slack;
+        if (slack == 0.0f && own_order) {
+          // The order picks among allowed moves only: exact tables are the same moves.
+          const PathTables plain = ComputePathTables(g.graph, g.weights, nullptr, options);
+          EXPECT_EQ(DecompressFirstMoves(tables.moves, tables.offsets, tables.neighbours),
+                    DecompressFirstMoves(plain.moves, plain.offsets, plain.neighbours))
+              << "seed " << seed;
         }
       }
-      EXPECT_EQ(tables.max_path_frames, longest) << "seed " << seed << " slack " << slack;
-    }
   }
+}
+
+TEST(Continuity, TargetOrderWeightsAreFrameDistancesWithTemporalEdgesCloser) {
+  NeighbourGraph g;
+  g.offsets = {0, 2, 3, 4};
+  g.neighbours = {1, 2, 0, 0};
+  g.frame_distance = {2.0f, 3.0f, 2.0f, 3.0f};
+  g.graph_weight = {0.5f, 3.0f, 0.5f, 3.0f};
+  g.is_temporal = {1, 0, 1, 0};
+  EXPECT_EQ(TargetOrderWeights(g), (std::vector<float>{2.0f * kTemporalOrderFactor, 3.0f,
+                                                       2.0f * kTemporalOrderFactor, 3.0f}));
+  g.is_temporal.pop_back();
+  EXPECT_THROW(TargetOrderWeights(g), Error);
+  // ComputePathTables refuses order weights that do not fit the graph or are negative.
+  g.is_temporal.push_back(0);
+  EXPECT_THROW(ComputePathTables(g, g.frame_distance, nullptr, {}, {1.0f}), Error);
+  EXPECT_THROW(ComputePathTables(g, g.frame_distance, nullptr, {}, {1.0f, -1.0f, 1.0f, 1.0f}),
+               Error);
 }
 
 TEST(Continuity, DirectedWeightsChangeTheMovesOnlyWhereTheDirectionsDiffer) {
@@ -388,6 +433,15 @@ TEST(Continuity, DefaultBakeIsDirectedOverASymmetricGraph) {
     }
   }
   EXPECT_TRUE(directed);
+  // Its targets are ordered by likeness (the frame distance, temporal edges closer), not by the
+  // directed weights.
+  NeighbourGraph stored;
+  stored.offsets = a.offsets;
+  stored.neighbours = a.neighbours;
+  stored.frame_distance = a.transition_cost;
+  stored.is_temporal = a.temporal;
+  EXPECT_EQ(a.first_moves.target_rank,
+            RankFrames(a.offsets, a.neighbours, TargetOrderWeights(stored), kDefaultFrameOrder));
   // The asset opens in the runtime with every walk checked.
   const std::string bytes = BuildAssetBytes(a);
   std::vector<std::uint32_t> aligned((bytes.size() + 3) / 4);

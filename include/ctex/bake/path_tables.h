@@ -85,6 +85,18 @@ inline constexpr float kMaxContinuityWeight = 1000.0f;
 /// The default number of continuity edges per frame (docs/PATHS.md).
 inline constexpr int kDefaultContinuityEdges = 10;
 
+/// How much closer than its frame distance a temporal edge counts in TargetOrderWeights (chosen by
+/// measurement, docs/PATHS.md "Target order of directed tables").
+inline constexpr float kTemporalOrderFactor = 0.5f;
+
+/// Per edge of `graph` (CSR order), the symmetric closeness that orders the rows' targets of
+/// continuity-aware tables: the edge's frame distance, times kTemporalOrderFactor for a temporal
+/// edge. Directed paths play clips forward and jump between like drawings (the same phase of
+/// different cycles), so the targets one first move serves are drawings that look alike; the
+/// directed step weights themselves would order targets along each clip instead, which splits
+/// a row several times in every cycle of a repeated motion.
+std::vector<float> TargetOrderWeights(const NeighbourGraph& graph);
+
 /// All-pairs shortest paths over a graph, as compressed first moves (paper 3.5, docs/FORMAT.md).
 struct PathTables {
   int frame_count = 0;
@@ -137,10 +149,14 @@ struct PathOptions {
 /// one move for as many consecutive targets as it can (FirstMoveRowBuilder). Every walk strictly
 /// approaches its target (by distance, then by tree depth), so none can cycle; all N^2 walks are
 /// then measured for max_path_frames, which also proves each reaches its target. Deterministic:
-/// ties go by (distance, index) and nothing depends on thread count. Throws Error when the graph
-/// has more than 65535 frames, is not connected or not symmetric, or weights or options are bad.
+/// ties go by (distance, index) and nothing depends on thread count. The target order is
+/// RankFrames over `order_weights` (one finite weight >= 0 per edge, the same both ways; empty:
+/// `weights`, the paper's order); it changes which of the allowed moves a row keeps, never what is
+/// allowed, so with slack 0 the moves do not depend on it. Throws Error when the graph has more
+/// than 65535 frames, is not connected or not symmetric, or weights or options are bad.
 PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<float>& weights,
-                             ProgressSink* progress = nullptr, const PathOptions& options = {});
+                             ProgressSink* progress = nullptr, const PathOptions& options = {},
+                             const std::vector<float>& order_weights = {});
 
 /// Frames on the longest walk in `tables` (both ends included), walking every pair once with
 /// memoisation (O(N^2) lookups, parallel). Throws Error when a walk does not reach its target
