@@ -10,7 +10,10 @@
 //             cheapest path that fits (GoTo(target, budget), BoundedPathSearch)
 //   cut       a straight cut A -> B
 //   floor     the path of least total continuity error over the complete directed graph,
-//             unbounded in length (Dijkstra, weights D(next(a), b)): no path can do better
+//             unbounded in length (Dijkstra, weights D(next(a), b)): no path can do better in
+//             total
+//   bottleneck the path whose worst step is least, over the same graph: no path has a smaller
+//             worst step
 // Measures, per shown step a -> b, the continuity error: 0 when b is next(a) (the frame drawn
 // after a; Asset::NextFrame, wrapping in looping clips), D(a, b) when a ends a clip that does not
 // loop, D(next(a), b) otherwise. Reported in units of the source's median drawn step m (median
@@ -140,8 +143,10 @@ class Source {
   int FrameCount() const { return asset_.FrameCount(); }
 
   // The path of least total continuity error from `from` to every frame over the complete
-  // directed graph (Dijkstra with an array, O(N^2)), ties by fewer steps; parent per frame.
-  std::vector<int> LeastContinuityTree(int from) const {
+  // directed graph (Dijkstra with an array, O(N^2)), ties by fewer steps; parent per frame. With
+  // `bottleneck`, the path whose worst step is least instead (the same search, a path's value
+  // being the largest of its steps' errors rather than their sum).
+  std::vector<int> LeastContinuityTree(int from, bool bottleneck) const {
     const int n = FrameCount();
     std::vector<double> dist(std::size_t(n), std::numeric_limits<double>::infinity());
     std::vector<int> steps(std::size_t(n), 0), parent(std::size_t(n), -1);
@@ -161,7 +166,8 @@ class Source {
       done[std::size_t(u)] = 1;
       for (int v = 0; v < n; ++v) {
         if (done[std::size_t(v)] || v == u) continue;
-        const double nd = dist[std::size_t(u)] + double(Continuity(u, v));
+        const double c = double(Continuity(u, v));
+        const double nd = bottleneck ? std::max(dist[std::size_t(u)], c) : dist[std::size_t(u)] + c;
         const int ns = steps[std::size_t(u)] + 1;
         if (nd < dist[std::size_t(v)] ||
             (nd == dist[std::size_t(v)] && ns < steps[std::size_t(v)])) {
@@ -282,10 +288,10 @@ int main(int argc, char** argv) {
   ctex::Player player;
   if (!player.Init(chosen, player_options).IsOk()) Fail("Player::Init failed");
 
-  Tally paper_t, default_t, budget_t, cut_t, floor_t;
+  Tally paper_t, default_t, budget_t, cut_t, floor_t, bottleneck_t;
   long bounded = 0, missed = 0;
   int examples = 0;
-  std::vector<std::vector<int>> trees(static_cast<std::size_t>(n));
+  std::vector<std::vector<int>> trees(static_cast<std::size_t>(n)), bottleneck_trees(trees);
   for (const auto& [a, b] : pairs) {
     Show(paper, source, TablePath(paper, a, b), o.budget_seconds, &paper_t);
     const std::vector<int> table = TablePath(chosen, a, b);
@@ -307,12 +313,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "\n");
     }
     Show(paper, source, {a, b}, o.budget_seconds, &cut_t);
-    std::vector<int>& tree = trees[std::size_t(a)];
-    if (tree.empty()) tree = source.LeastContinuityTree(a);
-    std::vector<int> floor_path;
-    for (int v = b; v >= 0; v = v == a ? -1 : tree[std::size_t(v)]) floor_path.push_back(v);
-    std::reverse(floor_path.begin(), floor_path.end());
-    Show(paper, source, floor_path, o.budget_seconds, &floor_t);
+    for (const bool bottleneck : {false, true}) {
+      std::vector<int>& tree = (bottleneck ? bottleneck_trees : trees)[std::size_t(a)];
+      if (tree.empty()) tree = source.LeastContinuityTree(a, bottleneck);
+      std::vector<int> tree_path;
+      for (int v = b; v >= 0; v = v == a ? -1 : tree[std::size_t(v)]) tree_path.push_back(v);
+      std::reverse(tree_path.begin(), tree_path.end());
+      Show(paper, source, tree_path, o.budget_seconds, bottleneck ? &bottleneck_t : &floor_t);
+    }
   }
 
   if (o.header) {
@@ -341,5 +349,6 @@ int main(int argc, char** argv) {
   row(budget_name, budget_t);
   row("cut", cut_t);
   row("floor", floor_t);
+  row("bottleneck", bottleneck_t);
   return 0;
 }
