@@ -76,20 +76,20 @@ PathTables ComputePathTables(const NeighbourGraph& graph, const std::vector<floa
                 " frames; at most 65535 fit the 16-bit first-move tables");
   }
   if (n < 1) throw Error("paths: the graph has no frames");
-  if (weights.size() != graph.neighbours.size()) {
-    throw Error("paths: " + std::to_string(weights.size()) + " edge weights for " +
-                std::to_string(graph.neighbours.size()) + " edges");
-  }
-  for (float w : weights) {
-    if (!std::isfinite(w) || w < 0) throw Error("paths: an edge weight is negative or not finite");
-  }
-  if (!order_weights.empty() && order_weights.size() != weights.size()) {
-    throw Error("paths: " + std::to_string(order_weights.size()) + " order weights for " +
-                std::to_string(weights.size()) + " edges");
-  }
-  for (float w : order_weights) {
-    if (!std::isfinite(w) || w < 0) throw Error("paths: an order weight is negative or not finite");
-  }
+  // One finite value >= 0 per edge, for the step weights and for the order weights alike.
+  auto check_per_edge = [&](const std::vector<float>& values, const char* kind) {
+    if (values.size() != graph.neighbours.size()) {
+      throw Error("paths: " + std::to_string(values.size()) + " " + kind + " weights for " +
+                  std::to_string(graph.neighbours.size()) + " edges");
+    }
+    for (float w : values) {
+      if (!std::isfinite(w) || w < 0) {
+        throw Error(std::string("paths: an ") + kind + " weight is negative or not finite");
+      }
+    }
+  };
+  check_per_edge(weights, "edge");
+  if (!order_weights.empty()) check_per_edge(order_weights, "order");
   options.Validate();
   // The slack's unit: the median edge weight (of the non-zero ones: held drawings weigh 0).
   double step_slack = 0.0;

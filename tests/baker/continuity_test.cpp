@@ -237,7 +237,7 @@ TEST(Continuity, DirectedTablesMatchBruteForce) {
     const int n = 10 + int(seed) * 3;
     const DirectedGraph g = RandomDirected(n, 2 * n, seed);
     const std::vector<float> order = RandomSymmetricWeights(g.graph, seed);
-    for (float slack : {0.0f, 0.1f, 0.5f})
+    for (float slack : {0.0f, 0.1f, 0.5f}) {
       for (bool own_order : {false, true}) {
         PathOptions options;
         options.slack = slack;
@@ -278,6 +278,7 @@ TEST(Continuity, DirectedTablesMatchBruteForce) {
               << "seed " << seed;
         }
       }
+    }
   }
 }
 
