@@ -53,3 +53,6 @@ target_compile_definitions(ctex_runtime_shared PRIVATE CTEX_BUILDING_SHARED INTE
 if(NOT CTEX_SANITIZE)
   target_link_options(ctex_runtime_shared PRIVATE -Wl,--no-undefined)
 endif()
+
+# The same sources in WebAssembly, with the npm package around them (web/CMakeLists.txt).
+add_subdirectory(web)

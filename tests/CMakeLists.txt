@@ -46,6 +46,9 @@ if(CTEX_BUILD_BAKER)
   set_tests_properties(c_api_test PROPERTIES FIXTURES_REQUIRED ctex_c_api_asset TIMEOUT 120)
 endif()
 
+# The web runtime under node, against the native one (tests/web/).
+add_subdirectory(web)
+
 # The asset fuzz target and its corpus replay (docs/FUZZING.md).
 add_subdirectory(fuzz)
 

@@ -1,0 +1,34 @@
+# SPDX-License-Identifier: MIT
+# The web runtime under node (node_test.mjs): the package built by runtime/web against the native
+# runtime (script_native, over the C API) on an asset of the built-in set. Skipped, with the
+# reason, where there is no web build (no emscripten, the sanitizer build) or no node.
+find_program(CTEX_NODE node)
+set(web_skip "${CTEX_WEB_SKIP}")
+if(NOT web_skip AND NOT CTEX_NODE)
+  set(web_skip "node is not installed (scripts/setup installs nodejs)")
+endif()
+if(NOT web_skip AND NOT TARGET ctex-bake)
+  set(web_skip "the web tests bake their asset: CTEX_BUILD_BAKER is OFF")
+endif()
+if(web_skip)
+  add_test(NAME ctex_web_node COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${web_skip}")
+  set_tests_properties(ctex_web_node PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+  return()
+endif()
+
+add_executable(script_native script_native.c)
+target_link_libraries(script_native PRIVATE ctex_runtime)
+set_target_properties(script_native PROPERTIES LINKER_LANGUAGE CXX)
+
+set(web_data ${CMAKE_CURRENT_BINARY_DIR}/data)
+add_test(NAME ctex_web_frames COMMAND ctex-bake synth ${web_data}/frames --frames 160 --quiet)
+add_test(NAME ctex_web_bake COMMAND ctex-bake bake ${web_data}/frames -o ${web_data}/sprite.ctex
+                                    --quiet)
+set_tests_properties(ctex_web_frames PROPERTIES FIXTURES_SETUP ctex_web_frames)
+set_tests_properties(ctex_web_bake PROPERTIES FIXTURES_REQUIRED ctex_web_frames
+                                              FIXTURES_SETUP ctex_web_asset)
+add_test(NAME ctex_web_node
+         COMMAND ${CTEX_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/node_test.mjs)
+set_tests_properties(ctex_web_node PROPERTIES
+  FIXTURES_REQUIRED ctex_web_asset TIMEOUT 300
+  ENVIRONMENT "CTEX_WEB_PACKAGE=${CTEX_WEB_PACKAGE};CTEX_WEB_ASSET=${web_data}/sprite.ctex;CTEX_WEB_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/script.txt;CTEX_SCRIPT_NATIVE=$<TARGET_FILE:script_native>;CTEX_WEB_TMP=${web_data}/tmp;CTEX_GOLDEN=${PROJECT_SOURCE_DIR}/tests/golden")

@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: MIT
+// The web runtime under node, against the native runtime on the same assets (tests/web/
+// CMakeLists.txt runs it under ctest). Environment: CTEX_WEB_PACKAGE (the built npm package),
+// CTEX_WEB_ASSET (an asset of the built-in set), CTEX_WEB_SCRIPT (script.txt), CTEX_SCRIPT_NATIVE
+// (script_native), CTEX_WEB_TMP (a scratch folder), CTEX_GOLDEN (tests/golden).
+import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
+import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
+import { join } from "node:path";
+import { PerformanceObserver } from "node:perf_hooks";
+import { test } from "node:test";
+import { pathToFileURL } from "node:url";
+
+import { runScript } from "./script.mjs";
+
+const env = (name) => {
+  const value = process.env[name];
+  if (!value) throw new Error(`${name} is not set (run under ctest)`);
+  return value;
+};
+const ctex = await import(pathToFileURL(join(env("CTEX_WEB_PACKAGE"), "ctex.js")).href);
+const assetPath = env("CTEX_WEB_ASSET");
+const native = env("CTEX_SCRIPT_NATIVE");
+const tmp = env("CTEX_WEB_TMP");
+mkdirSync(tmp, { recursive: true });
+const assetBytes = new Uint8Array(readFileSync(assetPath));
+
+test("the scripted run is the native run, tick by tick", async () => {
+  const script = readFileSync(env("CTEX_WEB_SCRIPT"), "utf8");
+  const asset = await ctex.load(assetBytes);
+  const web = runScript(ctex, asset, script);
+  asset.close();
+  const nativeLog = execFileSync(native, [assetPath, env("CTEX_WEB_SCRIPT")], { encoding: "utf8" })
+                        .trimEnd().split("\n");
+  assert.ok(nativeLog.length > 1000, `the native log has only ${nativeLog.length} lines`);
+  // The script exercises every verb: each must have succeeded at least once, and failed where
+  // the script expects it to.
+  for (const verb of ["play", "goto", "gotowithin", "queue", "gotoclip", "wander"]) {
+    assert.ok(nativeLog.some((l) => l.includes(` ${verb} `) && l.includes("-> ok")),
+              `no successful ${verb} in the native log`);
+  }
+  assert.ok(nativeLog.some((l) => l.startsWith("cmd 0 goto") && l.includes("not ready")));
+  assert.ok(nativeLog.some((l) => l.startsWith("e ") && l.includes("type 1 ")), "no transition");
+  for (let i = 0; i < Math.max(web.length, nativeLog.length); i++) {
+    if (web[i] !== nativeLog[i]) {
+      assert.fail(`line ${i + 1} differs:\n  native: ${nativeLog[i]}\n  web:    ${web[i]}`);
+    }
+  }
+});
+
+// Damaged copies of the asset, each opened natively (script_native --open) and by ctex.load:
+// the same status and message, a rejected promise, never a crash.
+function damaged() {
+  const cases = [];
+  const n = assetBytes.length;
+  for (const size of [0, 3, 4, 8, 16, 100, n >> 1, n - 1]) {
+    cases.push([`truncated-${size}`, assetBytes.slice(0, size)]);
+  }
+  const flip = (name, at, value) => {
+    const copy = assetBytes.slice();
+    copy[at] = value ?? copy[at] ^ 0xff;
+    cases.push([name, copy]);
+  };
+  flip("identifier", 4, 0x41);
+  flip("root-offset", 0, 0xff);
+  flip("root-offset-high", 3, 0x7f);
+  for (let k = 1; k <= 12; k++) flip(`byte-${k}`, Math.floor((n * k) / 13));
+  let seed = 12345;
+  const random = new Uint8Array(4096).map(() => (seed = (seed * 1103515245 + 12345) >>> 0) >>> 24);
+  cases.push(["random", random]);
+  cases.push(["older-format", new Uint8Array(readFileSync(join(env("CTEX_GOLDEN"),
+                                                                 "sprite_v4.ctex")))]);
+  cases.push(["text", new TextEncoder().encode("<html>404 Not Found</html>")]);
+  return cases;
+}
+
+test("damaged and older assets are rejected with the native status and message", async () => {
+  const cases = damaged();
+  const files = cases.map(([name, bytes]) => {
+    const file = join(tmp, `${name}.ctex`);
+    writeFileSync(file, bytes);
+    return file;
+  });
+  const lines = execFileSync(native, ["--open", ...files], { encoding: "utf8" }).trimEnd()
+                    .split("\n");
+  assert.equal(lines.length, cases.length);
+  let rejected = 0;
+  for (let i = 0; i < cases.length; i++) {
+    const [file, status, message] = lines[i].split("\t");
+    assert.equal(file, files[i]);
+    const [name, bytes] = cases[i];
+    if (status === "ok") {
+      // A flipped byte the format does not check (padding, a cost): both open it.
+      const asset = await ctex.load(bytes);
+      asset.close();
+      continue;
+    }
+    rejected++;
+    await assert.rejects(ctex.load(bytes), (error) => {
+      assert.ok(error instanceof ctex.CtexError, `${name}: ${error}`);
+      assert.equal(error.status, status, `${name}: status`);
+      assert.equal(error.message, `asset bytes: ${message}`, `${name}: message`);
+      return true;
+    });
+  }
+  assert.ok(rejected >= cases.length - 6, `only ${rejected} of ${cases.length} were rejected`);
+  const older = lines[cases.findIndex(([name]) => name === "older-format")].split("\t")[1];
+  assert.equal(older, "older asset format");
+  // The runtime still works after all that.
+  const asset = await ctex.load(assetBytes);
+  assert.ok(asset.frameCount > 0);
+  asset.close();
+});
+
+test("bad inputs get clear errors, not crashes", async () => {
+  await assert.rejects(ctex.load(join(tmp, "no-such-file.ctex")),
+                       (e) => e instanceof ctex.CtexError && e.status === "i/o error" &&
+                              e.message.includes("no-such-file.ctex"));
+  await assert.rejects(ctex.load(42), TypeError);
+  await assert.rejects(ctex.load(assetBytes, { verification: "paranoid" }),
+                       (e) => e.status === "invalid argument" && /verification/.test(e.message));
+  const asset = await ctex.load(assetPath, { verification: "full" });
+  const player = new ctex.Player(asset);
+  for (const call of [() => player.goto("walk:3"), () => player.gotoClip("walk"),
+                      () => player.wander("wave")]) {
+    assert.throws(call, (e) => e.status === "not ready");
+  }
+  assert.throws(() => player.play("nosuch:0"), (e) => e.status === "invalid argument" &&
+                                                       /nosuch:0/.test(e.message));
+  assert.throws(() => new ctex.Player(asset, { speeed: 2 }), /unknown option speeed/);
+  assert.throws(() => new ctex.Player(asset, { maxTargets: 0 }),
+                (e) => e.status === "invalid argument");
+  assert.throws(() => player.setArrivalMode("loop"), /hold, loop-clip, play-on/);
+  player.play("walk:0");
+  assert.throws(() => player.update(-1), (e) => e.status === "invalid argument");
+  assert.throws(() => player.update(NaN), (e) => e.status === "invalid argument");
+  assert.equal(player.update(0.1).frame > 0, true);
+  asset.close();
+  assert.throws(() => player.update(0.1), /destroyed/);
+  assert.throws(() => asset.findFrame("walk:0"), /closed/);
+});
+
+test("findFrame and findClip: every frame's name, and names that are not frames", async () => {
+  const asset = await ctex.load(assetBytes);
+  for (let frame = 0; frame < asset.frameCount; frame++) {
+    const name = asset.frameName(frame);
+    assert.equal(asset.findFrame(name), frame, name);
+    assert.equal(asset.findFrame(String(frame)), frame);
+  }
+  for (const clip of asset.clips) assert.equal(asset.findClip(clip.name), clip.index);
+  const walk = asset.clips[asset.findClip("walk")];
+  const bad = ["", "walk", "walk:", `walk:${walk.frameCount}`, "walk:-1", "walk:1.5", "nosuch:0",
+               ":0", "42x", "-1", String(asset.frameCount), "walk:1 ", " walk:1", "WALK:1",
+               "walk:０", "x".repeat(5000) + ":0", "walk:\u0000"];
+  for (const name of bad) assert.equal(asset.findFrame(name), -1, JSON.stringify(name));
+  for (const name of ["", "Walk", "walk ", "x".repeat(5000)]) assert.equal(asset.findClip(name), -1);
+  assert.equal(asset.findFrame(1.5), -1);
+  assert.throws(() => asset.sprite(asset.frameCount), (e) => e.status === "invalid argument");
+  const rect = asset.sprite("walk:0");
+  assert.ok(rect.width > 0 && rect.height > 0 && rect.page >= 0);
+  assert.equal(asset.atlasPages.length, asset.atlas.pageCount);
+  asset.close();
+});
+
+test("findPath is the native path", async () => {
+  const asset = await ctex.load(assetBytes);
+  const path = asset.findPath("walk:0", "jump:20");
+  assert.equal(path[0], asset.findFrame("walk:0"));
+  assert.equal(path[path.length - 1], asset.findFrame("jump:20"));
+  asset.close();
+});
+
+// Allocation: with a young generation of a few MiB, a tick that allocated even 16 bytes would
+// set off scavenges within 300000 ticks; the same loop that also polls events() (which makes an
+// array per call) is the control that shows the observer sees them.
+// `work` returns its sum, kept in a local: a double stored in a closure's variable would box.
+function collectionsDuring(work) {
+  let count = 0;
+  const observer = new PerformanceObserver((list) => { count += list.getEntries().length; });
+  observer.observe({ entryTypes: ["gc"] });
+  const before = process.memoryUsage().heapUsed;
+  const sum = work();
+  const after = process.memoryUsage().heapUsed;
+  return new Promise((resolve) => setTimeout(() => {
+    observer.disconnect();
+    resolve({ count, grown: after - before, sum });
+  }, 50));
+}
+
+test("update allocates nothing on the JS side", async () => {
+  const asset = await ctex.load(assetBytes);
+  const player = new ctex.Player(asset);
+  player.play("wave:0");
+  player.wander("wave", { seed: 3 });
+  const ticks = 300000;
+  // The loop reads float fields as a game would, but counts in an integer: a running sum of
+  // doubles would allocate a heap number per tick in this very loop.
+  const loop = (n) => {
+    let count = 0;
+    for (let i = 0; i < n; i++) {
+      const s = player.update(1 / 60);
+      if (s.positionX + s.scale > s.blendWeight) count++;
+    }
+    return count;
+  };
+  loop(100000); // warm up the JIT
+  const quiet = await collectionsDuring(() => loop(ticks));
+  const control = await collectionsDuring(() => {
+    let count = 0;
+    for (let i = 0; i < ticks; i++) {
+      const s = player.update(1 / 60);
+      if (s.positionX + s.scale > s.blendWeight) count++;
+      count += player.events().length;
+    }
+    return count;
+  });
+  assert.equal(quiet.sum, ticks, "a state with a non-finite position or scale");
+  assert.ok(control.count > 0, "the control loop allocated but no collection was seen");
+  assert.equal(quiet.count, 0, `${quiet.count} collections during ${ticks} updates`);
+  // The JIT's own code and feedback may grow the heap a little; the smallest object a tick
+  // could allocate (16 bytes) would grow it by 4.8 MB.
+  assert.ok(quiet.grown < 1024 * 1024, `the heap grew by ${quiet.grown} bytes in ${ticks} updates`);
+  asset.close();
+});
