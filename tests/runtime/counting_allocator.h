@@ -18,6 +18,12 @@ void* Allocate(std::size_t size) {
 }
 }  // namespace
 
+// GCC 12 at -O1 inlines these replacements into new-expressions and then takes the free() below
+// for a mismatch with operator new (-Wmismatched-new-delete); both are these, pairing malloc/free.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t size) {
   void* p = Allocate(size);
   if (!p) std::abort();
@@ -50,3 +56,6 @@ void operator delete(void* p, const std::nothrow_t&) noexcept {
 void operator delete[](void* p, const std::nothrow_t&) noexcept {
   std::free(p);
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
