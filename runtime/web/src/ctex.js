@@ -388,13 +388,8 @@ export class Asset {
       }));
     }
     Object.freeze(this.atlasPages);
-    this._sprites = [];
-    if (this.atlas.pageCount > 0) {
-      for (let frame = 0; frame < this.frameCount; frame++) {
-        rt.check(c.ctex_asset_sprite(h, frame, buffer), "ctex_asset_sprite");
-        this._sprites.push(new SpriteRect(rt.views(), buffer));
-      }
-    }
+    // Read on first use: opening stays O(clips + pages), not O(frames).
+    this._sprites = new Array(this.frameCount).fill(null);
   }
 
   _live() {
@@ -438,13 +433,19 @@ export class Asset {
 
   /** Where frame `frame` is drawn from (a frozen SpriteRect, the same object every call). */
   sprite(frame) {
-    this._live();
+    const h = this._live();
     const index = this._frame(frame, "sprite");
-    if (this._sprites.length === 0) {
+    if (this.atlas.pageCount === 0) {
       throw new CtexError(named(CTEX_NOT_READY),
                           `${this.label} has no atlas: bake it without --no-atlas`);
     }
-    return this._sprites[index];
+    let rect = this._sprites[index];
+    if (rect === null) {
+      const rt = this._rt, buffer = rt.scratch + 64;
+      rt.check(rt.c.ctex_asset_sprite(h, index, buffer), "ctex_asset_sprite");
+      rect = this._sprites[index] = new SpriteRect(rt.views(), buffer);
+    }
+    return rect;
   }
 
   /** The frame's record (ctex_frame_info). */
@@ -600,6 +601,7 @@ const PLAYER_OPTION_FIELDS = {
   gotoWithinBudget: [88, "bool"],
 };
 const EVENT_BATCH = 64;
+const NO_EVENTS = Object.freeze([]);
 
 function enumValue(table, value, what) {
   if (typeof value === "number") return value;
@@ -809,14 +811,18 @@ export class Player {
   }
 
   /**
-   * The events queued since the last call, oldest first, as new objects: type (EventType),
+   * The events queued since the last call, oldest first, as new objects (an empty frozen array,
+   * the same every time, when there are none): type (EventType),
    * frame, previousFrame, cost, quality ("good", "inspect", "abrupt"), target, request, clip,
    * clipName, event (authored name index or -1), eventName ("" unless frame_event).
    */
   events() {
-    const h = this._live(), out = [];
+    const h = this._live();
+    let n = this._c.ctex_player_poll_events(h, this._events, EVENT_BATCH);
+    // Most ticks have no event: polling them allocates nothing either.
+    if (n === 0) return NO_EVENTS;
+    const out = [];
     for (;;) {
-      const n = this._c.ctex_player_poll_events(h, this._events, EVENT_BATCH);
       const { i32, u32, f32 } = this._rt.views();
       for (let k = 0; k < n; k++) {
         const w = (this._events >> 2) + k * (EVENT >> 2);
@@ -830,6 +836,7 @@ export class Player {
         });
       }
       if (n < EVENT_BATCH) return out;
+      n = this._c.ctex_player_poll_events(h, this._events, EVENT_BATCH);
     }
   }
 
