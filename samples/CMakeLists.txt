@@ -31,3 +31,5 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
 endif()
 # The LÖVE 11 sample: Lua over libctex.so (LuaJIT's FFI); played in Xvfb under ctest.
 add_subdirectory(love)
+# The web demo (Phaser and PixiJS pages over ctex-web), played in headless Chromium under ctest.
+add_subdirectory(web)

@@ -96,7 +96,7 @@ add_custom_command(OUTPUT ${wasm_module} ${wasm_binary}
   VERBATIM)
 
 # The package: the hand-written JS and typings beside the wasm.
-set(package_files ctex.js ctex.d.ts)
+set(package_files ctex.js ctex.d.ts phaser.js phaser.d.ts pixi.js pixi.d.ts)
 set(package_outputs)
 foreach(file ${package_files})
   add_custom_command(OUTPUT ${CTEX_WEB_PACKAGE}/${file}

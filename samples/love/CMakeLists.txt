@@ -35,7 +35,11 @@ set_tests_properties(ctex_love_synth_bake PROPERTIES FIXTURES_REQUIRED ctex_love
 add_test(NAME ctex_love_synth
          COMMAND ${love_run} ${love_dir}/sprite.ctex $<TARGET_FILE:ctex_runtime_shared>
                  ${CMAKE_CURRENT_SOURCE_DIR}/keys.txt ${love_dir}/synth wave walk - jump)
-set_tests_properties(ctex_love_synth PROPERTIES FIXTURES_REQUIRED ctex_love_asset TIMEOUT 300)
+# Its log is the native run the web demo's pages are compared with (samples/web, fixture
+# ctex_love_log, the folder in the global property CTEX_LOVE_DATA).
+set_tests_properties(ctex_love_synth PROPERTIES FIXTURES_REQUIRED ctex_love_asset
+                                                FIXTURES_SETUP ctex_love_log TIMEOUT 300)
+set_property(GLOBAL PROPERTY CTEX_LOVE_DATA ${love_dir})
 
 set(love_girl ${PROJECT_SOURCE_DIR}/../shared/data/sprites/cute-girl/frames)
 if(EXISTS ${love_girl})

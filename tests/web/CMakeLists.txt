@@ -16,6 +16,18 @@ if(web_skip)
   return()
 endif()
 
+# The hand-written typings, type-checked against a consumer (runtime/web/test/typings.ts) with
+# the lockfile's TypeScript.
+set(web_tsc ${PROJECT_SOURCE_DIR}/runtime/web/node_modules/typescript/bin/tsc)
+if(EXISTS ${web_tsc})
+  add_test(NAME ctex_web_typings
+           COMMAND ${CTEX_NODE} ${web_tsc} -p ${PROJECT_SOURCE_DIR}/runtime/web/tsconfig.json)
+else()
+  add_test(NAME ctex_web_typings COMMAND ${CMAKE_COMMAND} -E echo
+           "skipped: runtime/web/node_modules is missing: run scripts/setup (npm ci)")
+  set_tests_properties(ctex_web_typings PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+endif()
+
 add_executable(script_native script_native.c)
 target_link_libraries(script_native PRIVATE ctex_runtime)
 set_target_properties(script_native PROPERTIES LINKER_LANGUAGE CXX)
