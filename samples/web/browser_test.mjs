@@ -201,6 +201,19 @@ for (const engine of ["phaser", "pixi"]) {
   check(h >= 60 && w >= 20, `${engine}: the drawing is ${w}x${h}: too small for a character`);
   check(drawn.x0 > 0 && drawn.y0 > 0 && drawn.x1 < drawn.width - 1 && drawn.y1 < drawn.height - 1,
         `${engine}: the drawing ${w}x${h}+${drawn.x0}+${drawn.y0} touches the edge`);
+  // Bad calls on the live sprite (after the screenshot: the demo shows errors over the stage):
+  // null, a console error naming the problem, the page running on.
+  const before = consoleErrors.length;
+  const bad = await page.evaluate(() => {
+    const sprite = window.ctexDemo.sprite;
+    return [sprite.goto("nosuch:3"), sprite.gotoClip("NoSuchClip"), sprite.gotoWithin("walk:1", -1),
+            sprite.setSpeed(-1)];
+  });
+  check(bad.every((result) => result === null), `${engine}: bad verbs returned ${bad}`);
+  const said = consoleErrors.slice(before).join(" | ");
+  check(/nosuch:3/.test(said) && /NoSuchClip/.test(said) && /invalid argument/.test(said),
+        `${engine}: the bad verbs' console errors do not name them: ${said}`);
+
   await page.close();
 }
 

@@ -122,6 +122,7 @@ class DemoScene extends Phaser.Scene {
       this.add.graphics().lineStyle(1, 0x4d5766, 1).lineBetween(0, GROUND, WIDTH, GROUND);
     }
     const sprite = this.add.ctexSprite(WIDTH / 2, GROUND, "hero");
+    demo.sprite = sprite; // for the tests: the verbs' errors on a live page
     sprite.autoUpdate = false; // Character.step steps it, once per tick
     sprite.on("error", (error) => {
       this.running = false;

@@ -94,6 +94,7 @@ async function main() {
   const zoom = Math.max(0.2, Math.min(3, 0.45 * HEIGHT / Math.max(tall, 1)));
 
   const sprite = new CtexSprite(loaded);
+  demo.sprite = sprite; // for the tests: the verbs' errors on a live page
   sprite.autoUpdate = false; // one Character.step per frame drives it
   sprite.on("error", (error) => fail(error));
   const character = new Character(sprite, { log, width: WIDTH, seed: options.seed, keys });
