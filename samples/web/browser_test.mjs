@@ -206,9 +206,20 @@ for (const engine of ["phaser", "pixi"]) {
   const before = consoleErrors.length;
   const bad = await page.evaluate(() => {
     const sprite = window.ctexDemo.sprite;
+    // A second player of the page's asset, asked to move before play: "not ready", thrown.
+    const fresh = new sprite.player.constructor(sprite.asset);
+    let early = "no error";
+    try {
+      fresh.goto("walk:1");
+    } catch (error) {
+      early = error.status;
+    }
+    fresh.destroy();
     return [sprite.goto("nosuch:3"), sprite.gotoClip("NoSuchClip"), sprite.gotoWithin("walk:1", -1),
-            sprite.setSpeed(-1)];
+            sprite.setSpeed(-1), early];
   });
+  const early = bad.pop();
+  check(early === "not ready", `${engine}: goto before play gave ${early}`);
   check(bad.every((result) => result === null), `${engine}: bad verbs returned ${bad}`);
   const said = consoleErrors.slice(before).join(" | ");
   check(/nosuch:3/.test(said) && /NoSuchClip/.test(said) && /invalid argument/.test(said),
