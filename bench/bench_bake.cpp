@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // A whole bake of the built-in set at N = 2000 frames (hausdorff): loading from PNG, distances,
-// ST-Isomap, path tables and serialisation (issue: under 10 s on this 2-core machine), and each
+// ST-Isomap, path tables and serialisation (target: under 10 s on this 2-core machine), and each
 // second-half stage on its own.
 //
 //   build/bench/bench_bake --benchmark_repetitions=3 --benchmark_report_aggregates_only=true

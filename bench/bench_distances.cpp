@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Frame-distance matrices at N = 2000 frames of the built-in set, working size 160 (issue: the
+// Frame-distance matrices at N = 2000 frames of the built-in set, working size 160 (target: the
 // hausdorff matrix with edges and transforms under 2 s, l2 and corr under 1 s, on 2 cores), and
 // the loading and pre-processing in front of them.
 //

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Drift and pop (issue 13): 10000 random GoTos per set (random targets at random times, a quarter
+// Drift and pop: 10000 random GoTos per set (random targets at random times, a quarter
 // queued, every 25th let arrive and held half a second), with the paper's placement (offset
 // half-life 0, scale jumping to each subsequence's s = sqrt(Vol_a / Vol_s)) and the Player's
 // defaults (critically damped offsets, half-life 0.1 s; scale correction within 2 % per tick,

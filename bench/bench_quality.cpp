@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Transition quality (issue 12, docs/benchmarks.md "Transition quality"): over random pairs
+// Transition quality (docs/benchmarks.md, "Transition quality"): over random pairs
 // A -> B of one set, with the set's own frame-distance matrix D, what a player shows for each way
 // of getting there, every path shown after Resequence's fill (window 8, the Player's default):
 //   paper     the table path of an asset baked with --continuity 0 (the paper's paths)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Toon rendering of the shared Fox (issue: at least 100 frames/s at 256 x 256 on 2 cores):
+// Toon rendering of the shared Fox (target: at least 100 frames/s at 256 x 256 on 2 cores):
 // every frame of its three clips rendered in memory as `ctex-bake render` does (pose, skin,
 // rasterise, shade, outline, resolve; PNG encoding excluded), and one frame on one thread.
 //

@@ -10,8 +10,8 @@
 #include <cstring>
 #include <limits>
 #include <memory>
-#include <new>
 
+#include "allocate.h"
 #include "ctex/ctex_generated.h"
 
 namespace ctex {
@@ -157,8 +157,8 @@ Status VerifyFirstMoves(const Asset& asset) {
   const int n = asset.FrameCount();
   const int max_frames = asset.MaxPathFrames();
   constexpr std::int32_t kUnknown = -1, kOnStack = -2, kUnreachable = -3;
-  std::unique_ptr<std::int32_t[]> depth(new (std::nothrow) std::int32_t[std::size_t(n)]);
-  std::unique_ptr<std::int32_t[]> stack(new (std::nothrow) std::int32_t[std::size_t(n)]);
+  std::unique_ptr<std::int32_t[]> depth = internal::AllocateArray<std::int32_t>(std::size_t(n));
+  std::unique_ptr<std::int32_t[]> stack = internal::AllocateArray<std::int32_t>(std::size_t(n));
   if (!depth || !stack) {
     return Status(StatusCode::kOutOfMemory, "out of memory verifying first moves");
   }
@@ -267,6 +267,18 @@ Status VerifyRows(const Asset& asset, const fbs::PathTables* paths, std::size_t*
 }
 
 }  // namespace
+
+const char* AnchorModeName(AnchorMode mode) {
+  switch (mode) {
+    case AnchorMode::kGround:
+      return "ground";
+    case AnchorMode::kPivot:
+      return "pivot";
+    case AnchorMode::kCentroid:
+      break;
+  }
+  return "centroid";
+}
 
 const char* StatusCodeName(StatusCode code) {
   switch (code) {

@@ -16,7 +16,7 @@
 #include "ctex/version.h"
 
 struct ctex_asset {
-  ctex::MappedFile file;
+  ctex::AssetFile file;  // open only for ctex_asset_open_file: the mapping `asset` views
   ctex::Asset asset;
 };
 
@@ -194,7 +194,10 @@ ctex_status ctex_asset_open(const void* bytes, size_t size, int verification, ct
     return kInvalid;
   }
   auto* a = new (std::nothrow) ctex_asset;
-  if (a == nullptr) return CTEX_OUT_OF_MEMORY;
+  if (a == nullptr) {
+    if (message) *message = "out of memory for the asset handle";
+    return CTEX_OUT_OF_MEMORY;
+  }
   const Status s = a->asset.Open(bytes, size, ToVerification(verification));
   if (!s.IsOk()) {
     if (message) *message = s.Message();
@@ -214,14 +217,17 @@ ctex_status ctex_asset_open_file(const char* path, int verification, ctex_asset*
     return kInvalid;
   }
   auto* a = new (std::nothrow) ctex_asset;
-  if (a == nullptr) return CTEX_OUT_OF_MEMORY;
-  Status s = a->file.Open(path);
-  if (s.IsOk()) s = a->asset.Open(a->file.Bytes(), ToVerification(verification));
+  if (a == nullptr) {
+    if (message) *message = "out of memory for the asset handle";
+    return CTEX_OUT_OF_MEMORY;
+  }
+  const Status s = a->file.Open(path, ToVerification(verification));
   if (!s.IsOk()) {
     if (message) *message = s.Message();
     delete a;
     return ToC(s);
   }
+  a->asset = a->file.Get();  // a view of the mapping the handle keeps
   *out = a;
   return CTEX_OK;
 }

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <new>
+
+#include "allocate.h"
+#include "ctex/resequence.h"
 
 namespace ctex {
 
@@ -102,15 +104,9 @@ Status FindPathThrough(const Asset& asset, std::span<const int> keyframes, std::
 namespace {
 
 constexpr int kMaxBudgetFrames = 4096;
-constexpr int kMaxFillWindow = 1024;  // as Resequence's
 // Dial's ring: a step shows at most kMaxFillWindow frames, so a power of two above it suffices.
 constexpr int kBuckets = 2048;
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
-
-template <typename T>
-std::unique_ptr<T[]> Allocate(std::size_t count) {
-  return std::unique_ptr<T[]>(new (std::nothrow) T[count]);
-}
 
 }  // namespace
 
@@ -153,29 +149,29 @@ Status BoundedPathSearch::Init(const Asset& asset, int max_frames) {
   const std::size_t states = frames * std::size_t(max_frames);
   std::size_t edges = 0;
   for (int v = 0; v < n; ++v) edges += asset.Neighbours(v).size();
-  row_start_ = Allocate<std::uint32_t>(frames + 1);
-  in_cost_ = Allocate<float>(edges ? edges : 1);
-  clip_end_ = Allocate<int>(frames);
-  node_stamp_ = Allocate<std::uint32_t>(frames);
-  bound_ = Allocate<float>(frames);
+  row_start_ = internal::AllocateArray<std::uint32_t>(frames + 1);
+  in_cost_ = internal::AllocateArray<float>(edges ? edges : 1);
+  clip_end_ = internal::AllocateArray<int>(frames);
+  node_stamp_ = internal::AllocateArray<std::uint32_t>(frames);
+  bound_ = internal::AllocateArray<float>(frames);
   bool sides_ok = true;
   for (Side* side : {&forward_, &backward_}) {
-    side->stamp = Allocate<std::uint32_t>(frames);
-    side->done = Allocate<std::uint32_t>(frames);
-    side->frames = Allocate<int>(frames);
-    side->cost = Allocate<float>(frames);
-    side->link = Allocate<int>(frames);
-    side->prev = Allocate<int>(frames);
-    side->next = Allocate<int>(frames);
-    side->head = Allocate<int>(kBuckets);
+    side->stamp = internal::AllocateArray<std::uint32_t>(frames);
+    side->done = internal::AllocateArray<std::uint32_t>(frames);
+    side->frames = internal::AllocateArray<int>(frames);
+    side->cost = internal::AllocateArray<float>(frames);
+    side->link = internal::AllocateArray<int>(frames);
+    side->prev = internal::AllocateArray<int>(frames);
+    side->next = internal::AllocateArray<int>(frames);
+    side->head = internal::AllocateArray<int>(kBuckets);
     sides_ok = sides_ok && side->stamp && side->done && side->frames && side->cost && side->link &&
                side->prev && side->next && side->head;
   }
-  cost_ = Allocate<float>(states);
-  prefix_ = Allocate<float>(states);
-  parent_ = Allocate<int>(states);
-  heap_pos_ = Allocate<int>(states);
-  heap_ = Allocate<HeapEntry>(states);
+  cost_ = internal::AllocateArray<float>(states);
+  prefix_ = internal::AllocateArray<float>(states);
+  parent_ = internal::AllocateArray<int>(states);
+  heap_pos_ = internal::AllocateArray<int>(states);
+  heap_ = internal::AllocateArray<HeapEntry>(states);
   if (!sides_ok || !row_start_ || !in_cost_ || !clip_end_ || !node_stamp_ || !bound_ || !cost_ ||
       !prefix_ || !parent_ || !heap_pos_ || !heap_) {
     *this = BoundedPathSearch();

@@ -6,10 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <new>
 #include <utility>
 
+#include "allocate.h"
 #include "ctex/path.h"
+#include "ctex/splitmix64.h"
 
 namespace ctex {
 
@@ -18,11 +19,6 @@ namespace {
 constexpr int kMaxTargets = 4096;
 constexpr int kMaxEvents = 1 << 20;
 constexpr int kMaxFramesPerUpdate = 1 << 20;
-
-template <typename T>
-std::unique_ptr<T[]> Allocate(int count) {
-  return std::unique_ptr<T[]>(new (std::nothrow) T[std::size_t(count)]);
-}
 
 bool ValidSpeed(float speed) {
   return std::isfinite(speed) && speed >= 0.0f;
@@ -45,20 +41,6 @@ void Damp(double& x, double& u, double rate, double t) {
   u = (u - rate * j * t) * e;
 }
 
-// SplitMix64 (Steele, Lea and Flood 2014): a tiny, seedable generator whose sequence is the
-// same on every platform, so a wander seed plays the same frames everywhere.
-std::uint64_t SplitMix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-// Uniform in [0, 1) from the top 53 bits.
-double Uniform(std::uint64_t& state) {
-  return double(SplitMix64(state) >> 11) * (1.0 / 9007199254740992.0);
-}
-
 constexpr int kMaxWanderOption = 1 << 20;
 constexpr int kMaxFutureSweeps = 256;
 constexpr std::int64_t kNeverShown = std::numeric_limits<std::int64_t>::min() / 4;
@@ -78,15 +60,11 @@ Status ValidateWander(const WanderOptions& w) {
   return Status();
 }
 
-Status ValidateResequence(const ResequenceOptions& r) {
-  if (r.fill_window < 1 || r.fill_window > 1024) {
-    return Status(StatusCode::kInvalidArgument, "resequence.fill_window outside [1, 1024]");
-  }
-  if (r.thresholds && !(std::isfinite(r.thresholds->good) && std::isfinite(r.thresholds->abrupt) &&
-                        r.thresholds->good <= r.thresholds->abrupt)) {
-    return Status(StatusCode::kInvalidArgument, "resequence.thresholds invalid");
-  }
-  return Status();
+// Resequence's check, without the start offset and scale the player sets itself.
+Status ValidateResequence(ResequenceOptions r) {
+  r.start_offset = glm::vec2(0.0f);
+  r.start_scale = 0.0f;
+  return ValidateResequenceOptions(r);
 }
 
 }  // namespace
@@ -128,32 +106,32 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
   p.options_ = options;
   p.path_capacity_ = path_capacity;
   p.plan_capacity_ = plan_capacity;
-  p.path_ = Allocate<int>(path_capacity);
-  p.keyframes_ = Allocate<int>(keyframes);
-  p.leg_ends_ = Allocate<int>(keyframes);
-  p.plan_ = Allocate<SequenceFrame>(plan_capacity);
-  p.plan_scratch_ = Allocate<SequenceFrame>(plan_capacity);
-  p.targets_ = Allocate<Target>(options.max_targets);
-  p.targets_scratch_ = Allocate<Target>(options.max_targets);
-  p.events_ = Allocate<PlayerEvent>(options.event_capacity);
-  p.clip_shift_ = Allocate<glm::vec2>(std::max(asset.ClipCount(), 1));
+  p.path_ = internal::AllocateArray<int>(std::size_t(path_capacity));
+  p.keyframes_ = internal::AllocateArray<int>(std::size_t(keyframes));
+  p.leg_ends_ = internal::AllocateArray<int>(std::size_t(keyframes));
+  p.plan_ = internal::AllocateArray<SequenceFrame>(std::size_t(plan_capacity));
+  p.plan_scratch_ = internal::AllocateArray<SequenceFrame>(std::size_t(plan_capacity));
+  p.targets_ = internal::AllocateArray<Target>(std::size_t(options.max_targets));
+  p.targets_scratch_ = internal::AllocateArray<Target>(std::size_t(options.max_targets));
+  p.events_ = internal::AllocateArray<PlayerEvent>(std::size_t(options.event_capacity));
+  p.clip_shift_ = internal::AllocateArray<glm::vec2>(std::size_t(std::max(asset.ClipCount(), 1)));
   // Wander: a few arrays of N, and the candidates of one frame (its neighbours and its next).
   const int n = asset.FrameCount();
   int degree = 0;
   for (int f = 0; f < n; ++f) degree = std::max(degree, int(asset.Neighbours(f).size()));
   p.wander_degree_ = degree + 1;
-  p.wander_in_ = Allocate<std::uint8_t>(n);
-  p.wander_in_scratch_ = Allocate<std::uint8_t>(n);
-  p.wander_list_ = Allocate<int>(n);
-  p.wander_list_scratch_ = Allocate<int>(n);
-  p.wander_future_ = Allocate<float>(n);
-  p.wander_future_scratch_ = Allocate<float>(n);
-  p.wander_count_ = Allocate<int>(n);
-  p.wander_queue_ = Allocate<int>(n);
-  p.wander_shown_ = Allocate<std::int64_t>(n);
-  p.wander_next_ = Allocate<int>(p.wander_degree_);
-  p.wander_cost_ = Allocate<float>(p.wander_degree_);
-  p.wander_weight_ = Allocate<double>(p.wander_degree_);
+  p.wander_in_ = internal::AllocateArray<std::uint8_t>(std::size_t(n));
+  p.wander_in_scratch_ = internal::AllocateArray<std::uint8_t>(std::size_t(n));
+  p.wander_list_ = internal::AllocateArray<int>(std::size_t(n));
+  p.wander_list_scratch_ = internal::AllocateArray<int>(std::size_t(n));
+  p.wander_future_ = internal::AllocateArray<float>(std::size_t(n));
+  p.wander_future_scratch_ = internal::AllocateArray<float>(std::size_t(n));
+  p.wander_count_ = internal::AllocateArray<int>(std::size_t(n));
+  p.wander_queue_ = internal::AllocateArray<int>(std::size_t(n));
+  p.wander_shown_ = internal::AllocateArray<std::int64_t>(std::size_t(n));
+  p.wander_next_ = internal::AllocateArray<int>(std::size_t(p.wander_degree_));
+  p.wander_cost_ = internal::AllocateArray<float>(std::size_t(p.wander_degree_));
+  p.wander_weight_ = internal::AllocateArray<double>(std::size_t(p.wander_degree_));
   if (!p.path_ || !p.keyframes_ || !p.leg_ends_ || !p.plan_ || !p.plan_scratch_ || !p.targets_ ||
       !p.targets_scratch_ || !p.events_ || !p.clip_shift_ || !p.wander_in_ ||
       !p.wander_in_scratch_ || !p.wander_list_ || !p.wander_list_scratch_ || !p.wander_future_ ||
@@ -510,7 +488,7 @@ int Player::WanderStep() {
     wander_weight_[std::size_t(k)] = w;
     total += w;
   }
-  double u = Uniform(wander_rng_) * total;
+  double u = SplitMix64Uniform(wander_rng_) * total;
   int pick = -1;
   for (int k = 0; k < n; ++k) {
     if (wander_weight_[std::size_t(k)] <= 0.0) continue;

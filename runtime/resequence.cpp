@@ -11,7 +11,6 @@ namespace ctex {
 namespace {
 
 constexpr long long kMaxOutput = 1 << 30;
-constexpr int kMaxFillWindow = 1024;
 
 bool ValidThresholds(const Thresholds& t) {
   return std::isfinite(t.good) && std::isfinite(t.abrupt) && t.good <= t.abrupt;
@@ -53,22 +52,30 @@ glm::vec2 JumpCorrection(const Asset& asset, int a, int b) {
                         asset.ClipShift(asset.Frame(b).clip));
 }
 
+Status ValidateResequenceOptions(const ResequenceOptions& options) {
+  if (options.fill_window < 1 || options.fill_window > kMaxFillWindow) {
+    return Status(StatusCode::kInvalidArgument,
+                  "resequence options: fill_window outside [1, 1024]");
+  }
+  if (options.thresholds && !ValidThresholds(*options.thresholds)) {
+    return Status(StatusCode::kInvalidArgument,
+                  "resequence options: thresholds not finite or good exceeds abrupt");
+  }
+  if (!std::isfinite(options.start_offset.x) || !std::isfinite(options.start_offset.y) ||
+      !std::isfinite(options.start_scale) || options.start_scale < 0.0f) {
+    return Status(StatusCode::kInvalidArgument,
+                  "resequence options: start_offset or start_scale not finite, or scale < 0");
+  }
+  return Status();
+}
+
 Status Resequence(const Asset& asset, std::span<const int> path, const ResequenceOptions& options,
                   std::span<SequenceFrame> out, int* count) {
   if (count == nullptr) return Status(StatusCode::kInvalidArgument, "count is null");
   *count = 0;
   if (!asset.IsOpen()) return Status(StatusCode::kNotReady, "the asset is not open");
   if (path.empty()) return Status(StatusCode::kInvalidArgument, "empty path");
-  if (options.fill_window < 1 || options.fill_window > kMaxFillWindow) {
-    return Status(StatusCode::kInvalidArgument, "fill_window outside [1, 1024]");
-  }
-  if (options.thresholds && !ValidThresholds(*options.thresholds)) {
-    return Status(StatusCode::kInvalidArgument, "thresholds not finite or good exceeds abrupt");
-  }
-  if (!std::isfinite(options.start_offset.x) || !std::isfinite(options.start_offset.y) ||
-      !std::isfinite(options.start_scale) || options.start_scale < 0.0f) {
-    return Status(StatusCode::kInvalidArgument, "start_offset or start_scale not finite");
-  }
+  if (Status s = ValidateResequenceOptions(options); !s.IsOk()) return s;
   const int n = asset.FrameCount();
   for (int f : path) {
     if (f < 0 || f >= n) return Status(StatusCode::kInvalidArgument, "path frame out of range");

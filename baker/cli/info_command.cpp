@@ -13,17 +13,6 @@
 namespace ctex::bake::cli {
 namespace {
 
-const char* AnchorName(AnchorMode mode) {
-  switch (mode) {
-    case AnchorMode::kGround:
-      return "ground";
-    case AnchorMode::kPivot:
-      return "pivot";
-    default:
-      return "centroid";
-  }
-}
-
 int RunInfo(Args& args) {
   const bool json = args.Flag("--json");
   const std::vector<std::string> positional = args.Finish(1, 1, "info sprite.ctex [--json]");
@@ -61,7 +50,7 @@ int RunInfo(Args& args) {
       std::printf(", \"draw_scale\": %s}", JsonNumber(a.clips[c].draw_scale).c_str());
     }
     std::printf("],\n  \"anchor\": %s,\n  \"pivot\": [%s, %s],\n  \"clip_scale_auto\": %s",
-                JsonString(AnchorName(a.anchor)).c_str(), JsonNumber(a.pivot.x).c_str(),
+                JsonString(AnchorModeName(a.anchor)).c_str(), JsonNumber(a.pivot.x).c_str(),
                 JsonNumber(a.pivot.y).c_str(), a.clip_scale_auto ? "true" : "false");
     std::printf(",\n  \"metric\": %s,\n  \"k\": %d,\n  \"k_used\": %d,\n  \"temporal\": %d,\n",
                 JsonString(MetricName(a.metric)).c_str(), a.graph_options.k, a.k_used,

@@ -48,13 +48,11 @@ bool ParseNumber(const std::string& text, float* value) {
 }
 
 void ParsePivot(const std::string& command, const std::string& text, LoadOptions& options) {
-  if (text == "centroid") {
-    options.anchor = AnchorMode::kCentroid;
-    return;
-  }
-  if (text == "ground") {
-    options.anchor = AnchorMode::kGround;
-    return;
+  for (AnchorMode mode : {AnchorMode::kCentroid, AnchorMode::kGround}) {
+    if (text == AnchorModeName(mode)) {
+      options.anchor = mode;
+      return;
+    }
   }
   const std::size_t comma = text.find(',');
   float x = 0, y = 0;
@@ -137,11 +135,6 @@ int ParseFrameArgument(const std::string& command, const std::string& text,
   if (frame < 0)
     throw UsageError(command + ": frame '" + text + "': " + DescribeFrameName(asset, text));
   return frame;
-}
-
-std::string FrameName(int frame, const AssetContents& asset) {
-  const FrameInfo& f = asset.frames[frame];
-  return asset.clips[f.clip].name + ":" + std::to_string(f.index_in_clip);
 }
 
 }  // namespace ctex::bake::cli

@@ -36,7 +36,4 @@ DistanceOptions ParseDistanceOptions(Args& args);
 int ParseFrameArgument(const std::string& command, const std::string& text,
                        const ctex::Asset& asset);
 
-/// The "clip:index" name of `frame` in `asset`.
-std::string FrameName(int frame, const AssetContents& asset);
-
 }  // namespace ctex::bake::cli

@@ -59,8 +59,8 @@ int RunPath(Args& args) {
       std::printf(
           "    {\"from\": %d, \"to\": %d, \"from_name\": %s, \"to_name\": %s, \"cost\": %s, "
           "\"continuity\": %s, \"quality\": \"%s\"}%s\n",
-          steps[i].from, steps[i].to, JsonString(FrameName(steps[i].from, a)).c_str(),
-          JsonString(FrameName(steps[i].to, a)).c_str(), JsonNumber(steps[i].cost).c_str(),
+          steps[i].from, steps[i].to, JsonString(FrameName(a, steps[i].from)).c_str(),
+          JsonString(FrameName(a, steps[i].to)).c_str(), JsonNumber(steps[i].cost).c_str(),
           JsonNumber(steps[i].continuity).c_str(), steps[i].quality,
           i + 1 < steps.size() ? "," : "");
     }
@@ -69,7 +69,7 @@ int RunPath(Args& args) {
   }
   for (const Step& s : steps) {
     std::printf("%5d -> %-5d %-14s -> %-14s %10.6f  continuity %10.6f  %s\n", s.from, s.to,
-                FrameName(s.from, a).c_str(), FrameName(s.to, a).c_str(), s.cost, s.continuity,
+                FrameName(a, s.from).c_str(), FrameName(a, s.to).c_str(), s.cost, s.continuity,
                 s.quality);
   }
   std::printf(

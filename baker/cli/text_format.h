@@ -6,13 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "ctex/bake/json.h"
+
 namespace ctex::bake::cli {
 
-/// `text` as a JSON string literal, quotes included; control characters as \u00XX.
-std::string JsonString(const std::string& text);
-/// `value` as a JSON number with 9 significant digits; "null" when not finite.
-std::string JsonNumber(double value);
-/// `values` as a JSON array of JsonNumber.
+/// `values` as a JSON array of JsonNumber (ctex/bake/json.h, with JsonString).
 std::string JsonArray(const std::vector<float>& values);
 /// `text` as one CSV field: quoted (with "" for ") when it holds a comma, quote or newline.
 std::string CsvField(const std::string& text);

@@ -46,8 +46,7 @@ AtlasContents AtlasFromSources(AssetContents& a, const std::string& asset_path,
   for (std::size_t i = 0; i < a.frames.size(); ++i) {
     const FrameInfo& was = a.frames[i];
     const FrameInfo& now = set.frames[i];
-    const std::string name = "frame " + a.clips[std::size_t(was.clip)].name + ":" +
-                             std::to_string(was.index_in_clip) + " (" + now.source_file + ")";
+    const std::string name = "frame " + FrameName(a.clips, was) + " (" + now.source_file + ")";
     if (now.source_width != was.source_width || now.source_height != was.source_height) {
       throw Error(name + ": is " + std::to_string(now.source_width) + "x" +
                   std::to_string(now.source_height) + ", the asset recorded " +

@@ -51,8 +51,7 @@ std::vector<std::string> CsvFields(const std::string& line) {
 std::vector<std::string> FrameNames(const FrameSet& frames) {
   std::vector<std::string> names;
   for (const FrameInfo& f : frames.frames) {
-    names.push_back("frame " + frames.clips[std::size_t(f.clip)].name + ":" +
-                    std::to_string(f.index_in_clip) +
+    names.push_back("frame " + FrameName(frames.clips, f) +
                     (f.source_file.empty() ? "" : " (" + f.source_file + ")"));
   }
   return names;

@@ -1529,6 +1529,10 @@ FrameSet LoadFrameSetFromImages(const std::vector<std::vector<RgbaImage>>& clips
   return LoadFrameSet(sources, options, progress);
 }
 
+std::string FrameName(const std::vector<ClipInfo>& clips, const FrameInfo& frame) {
+  return clips[std::size_t(frame.clip)].name + ":" + std::to_string(frame.index_in_clip);
+}
+
 std::string DescribeFrameSet(const FrameSet& set, int left_out_files) {
   std::ostringstream text;
   text << set.FrameCount() << " frames in " << set.clips.size() << " clips (";
@@ -1545,10 +1549,8 @@ std::string DescribeFrameSet(const FrameSet& set, int left_out_files) {
        << scale << "), "
        << (set.segmentation == Segmentation::kAlpha ? "segmented by alpha"
                                                     : "segmented by key colour");
-  const char* anchor = set.anchor == AnchorMode::kGround  ? "ground (bottom centre)"
-                       : set.anchor == AnchorMode::kPivot ? "pivot"
-                                                          : "centroid";
-  text << "; anchor " << anchor;
+  text << "; anchor " << AnchorModeName(set.anchor);
+  if (set.anchor == AnchorMode::kGround) text << " (bottom centre)";
   if (set.anchor == AnchorMode::kPivot) text << " " << set.pivot.x << "," << set.pivot.y;
   text << " (" << (set.anchor_choice.empty() ? "given" : set.anchor_choice) << ")";
   return text.str();
@@ -1595,7 +1597,7 @@ std::string DescribeHeldDrawings(const FrameSet& set) {
     const auto& d = set.duplicates[k];
     text << (k ? ", " : "") << set.clips[set.frames[d.second].clip].name << ":"
          << set.frames[d.second].index_in_clip << (d.exact ? " = " : " ~ ")
-         << set.clips[set.frames[d.first].clip].name << ":" << set.frames[d.first].index_in_clip;
+         << FrameName(set, d.first);
   }
   text << (set.duplicates.size() > 4 ? ", ...)" : ")");
   return text.str();

@@ -10,40 +10,13 @@
 
 #include "ctex/bake/error.h"
 #include "ctex/bake/file_util.h"
+#include "ctex/bake/json.h"
 #include "ctex/version.h"
 
 namespace ctex::bake {
 namespace fs = std::filesystem;
 
 namespace {
-
-// A JSON string literal: quotes, backslashes and control characters escaped; other bytes (UTF-8)
-// as they are.
-std::string Quote(std::string_view text) {
-  std::string out = "\"";
-  for (const char ch : text) {
-    const unsigned char c = static_cast<unsigned char>(ch);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-      out += buffer;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
-
-// A finite number with 9 significant digits (a pivot fraction); the callers pass finite values.
-std::string Number(double value) {
-  if (!std::isfinite(value)) value = 0.0;
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", value);
-  return buffer;
-}
 
 std::string Rect(int x, int y, int w, int h) {
   return "{\"x\": " + std::to_string(x) + ", \"y\": " + std::to_string(y) +
@@ -62,8 +35,8 @@ std::string FrameMembers(const AssetContents& a, int frame, const std::string& i
   const FrameInfo& f = a.frames[std::size_t(frame)];
   const bool trimmed =
       s.trim_x != 0 || s.trim_y != 0 || s.width != f.source_width || s.height != f.source_height;
-  const std::string pivot = "{\"x\": " + Number(double(f.anchor.x) / f.source_width) +
-                            ", \"y\": " + Number(double(f.anchor.y) / f.source_height) + "}";
+  const std::string pivot = "{\"x\": " + JsonNumber(double(f.anchor.x) / f.source_width) +
+                            ", \"y\": " + JsonNumber(double(f.anchor.y) / f.source_height) + "}";
   std::string out;
   out += indent + "\"frame\": " + Rect(s.x, s.y, s.width, s.height) + ",\n";
   out += indent + "\"rotated\": false,\n";
@@ -77,7 +50,8 @@ std::string FrameMembers(const AssetContents& a, int frame, const std::string& i
 
 // "app" and "version" members, each on its own line after `indent`.
 std::string App(const std::string& indent) {
-  return indent + "\"app\": \"ctex-bake\",\n" + indent + "\"version\": " + Quote(VersionString());
+  return indent + "\"app\": \"ctex-bake\",\n" + indent +
+         "\"version\": " + JsonString(VersionString());
 }
 
 // TexturePacker's JSON (Hash) for one page: {"frames": {name: {...}}, "meta": {...}}.
@@ -89,20 +63,20 @@ std::string TexturePackerHash(const AssetContents& a, const std::string& image) 
     if (!first) out += ",\n";
     first = false;
     out +=
-        "    " + Quote(ExportFrameName(a, i)) + ": {\n" + FrameMembers(a, i, "      ") + "\n    }";
+        "    " + JsonString(FrameName(a, i)) + ": {\n" + FrameMembers(a, i, "      ") + "\n    }";
   }
   // PixiJS's Spritesheet makes an AnimatedSprite's frame list of each entry.
   out += "\n  },\n  \"animations\": {\n";
   for (std::size_t c = 0; c < a.clips.size(); ++c) {
     const ClipInfo& clip = a.clips[c];
-    out += "    " + Quote(clip.name) + ": [";
+    out += "    " + JsonString(clip.name) + ": [";
     for (int k = 0; k < clip.frame_count; ++k) {
-      out += (k ? ", " : "") + Quote(ExportFrameName(a, clip.first_frame + k));
+      out += (k ? ", " : "") + JsonString(FrameName(a, clip.first_frame + k));
     }
     out += std::string("]") + (c + 1 < a.clips.size() ? ",\n" : "\n");
   }
   out += "  },\n  \"meta\": {\n" + App("    ") + ",\n";
-  out += "    \"image\": " + Quote(image) + ",\n";
+  out += "    \"image\": " + JsonString(image) + ",\n";
   out += "    \"format\": \"RGBA8888\",\n";
   out += "    \"size\": " + Size(page.width, page.height) + ",\n";
   out += "    \"scale\": \"1\"\n  }\n}\n";
@@ -115,7 +89,7 @@ std::string TexturePackerMulti(const AssetContents& a, const std::vector<std::st
   std::string out = "{\n  \"textures\": [\n";
   for (std::size_t p = 0; p < a.atlas->pages.size(); ++p) {
     const AtlasPageData& page = a.atlas->pages[p];
-    out += "    {\n      \"image\": " + Quote(images[p]) + ",\n";
+    out += "    {\n      \"image\": " + JsonString(images[p]) + ",\n";
     out += "      \"format\": \"RGBA8888\",\n";
     out += "      \"size\": " + Size(page.width, page.height) + ",\n";
     out += "      \"scale\": 1,\n      \"frames\": [\n";
@@ -124,7 +98,7 @@ std::string TexturePackerMulti(const AssetContents& a, const std::vector<std::st
       if (a.atlas->sprites[std::size_t(i)].page != int(p)) continue;
       if (!first) out += ",\n";
       first = false;
-      out += "        {\n          \"filename\": " + Quote(ExportFrameName(a, i)) + ",\n" +
+      out += "        {\n          \"filename\": " + JsonString(FrameName(a, i)) + ",\n" +
              FrameMembers(a, i, "          ") + "\n        }";
     }
     out += std::string("\n      ]\n    }") + (p + 1 < a.atlas->pages.size() ? ",\n" : "\n");
@@ -141,18 +115,18 @@ std::string Aseprite(const AssetContents& a, const std::string& image) {
   for (int i = 0; i < int(a.frames.size()); ++i) {
     const ClipInfo& clip = a.clips[std::size_t(a.frames[std::size_t(i)].clip)];
     const long duration = std::lround(1000.0 / double(clip.fps));
-    out += "    {\n      \"filename\": " + Quote(std::to_string(i)) + ",\n" +
+    out += "    {\n      \"filename\": " + JsonString(std::to_string(i)) + ",\n" +
            FrameMembers(a, i, "      ") + ",\n      \"duration\": " + std::to_string(duration) +
            "\n    }" + (i + 1 < int(a.frames.size()) ? ",\n" : "\n");
   }
   out += "  ],\n  \"meta\": {\n" + App("    ") + ",\n";
-  out += "    \"image\": " + Quote(image) + ",\n";
+  out += "    \"image\": " + JsonString(image) + ",\n";
   out += "    \"format\": \"RGBA8888\",\n";
   out += "    \"size\": " + Size(page.width, page.height) + ",\n";
   out += "    \"scale\": \"1\",\n    \"frameTags\": [\n";
   for (std::size_t c = 0; c < a.clips.size(); ++c) {
     const ClipInfo& clip = a.clips[c];
-    out += "      {\"name\": " + Quote(clip.name) +
+    out += "      {\"name\": " + JsonString(clip.name) +
            ", \"from\": " + std::to_string(clip.first_frame) +
            ", \"to\": " + std::to_string(clip.first_frame + clip.frame_count - 1) +
            ", \"direction\": \"forward\"" + (clip.loops ? "" : ", \"repeat\": \"1\"") + "}" +
@@ -180,11 +154,6 @@ ExportFormat ParseExportFormat(std::string_view name) {
   if (name == "texturepacker") return ExportFormat::kTexturePacker;
   if (name == "aseprite") return ExportFormat::kAseprite;
   throw Error("export format '" + std::string(name) + "' is not known (texturepacker or aseprite)");
-}
-
-std::string ExportFrameName(const AssetContents& contents, int frame) {
-  const FrameInfo& f = contents.frames[std::size_t(frame)];
-  return contents.clips[std::size_t(f.clip)].name + ":" + std::to_string(f.index_in_clip);
 }
 
 std::string ExportJson(const AssetContents& contents, ExportFormat format,

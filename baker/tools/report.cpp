@@ -53,11 +53,6 @@ std::string Cost(float cost) {
   return Fixed(cost, cost >= 100 ? 1 : cost >= 10 ? 2 : 3);
 }
 
-std::string FrameName(const AssetContents& a, int frame) {
-  const FrameInfo& f = a.frames[frame];
-  return a.clips[f.clip].name + ":" + std::to_string(f.index_in_clip);
-}
-
 // The N x N matrix for Figure 3: from a .npy or recomputed from the source frames.
 Eigen::MatrixXf HeatMatrix(const OpenedAsset& asset, SourceFrames& sources,
                            const ReportOptions& options, ProgressSink* progress,

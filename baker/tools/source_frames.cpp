@@ -19,9 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string FrameLabel(const AssetContents& a, int frame) {
-  const FrameInfo& f = a.frames[frame];
-  return "frame " + std::to_string(frame) + " (" + a.clips[f.clip].name + ":" +
-         std::to_string(f.index_in_clip) + ")";
+  return "frame " + std::to_string(frame) + " (" + FrameName(a, frame) + ")";
 }
 
 }  // namespace
@@ -248,20 +246,6 @@ std::vector<int> PathThrough(const ctex::Asset& asset, const std::vector<int>& k
     }
   }
   return path;
-}
-
-std::vector<SequenceFrame> ResequencePath(const ctex::Asset& asset, const std::vector<int>& path,
-                                          const ResequenceOptions& options) {
-  std::vector<SequenceFrame> out(
-      std::size_t(std::max(1, ResequenceCapacity(int(path.size()), options))));
-  int count = 0;
-  const Status status = Resequence(asset, path, options, out, &count);
-  if (!status.IsOk()) {
-    throw Error(std::string("resequence: ") + StatusCodeName(status.Code()) + ": " +
-                status.Message());
-  }
-  out.resize(std::size_t(count));
-  return out;
 }
 
 }  // namespace ctex::bake

@@ -15,6 +15,7 @@
 
 #include "ctex/bake/error.h"
 #include "ctex/bake/file_util.h"
+#include "ctex/splitmix64.h"
 
 namespace ctex::bake {
 namespace fs = std::filesystem;
@@ -40,17 +41,11 @@ constexpr ClipSpec kClipSpecs[kSynthClipCount] = {
 };
 enum ClipId { kWalk = 0, kWave = 1, kJump = 2, kApproach = 3 };
 
-// splitmix64: tiny, and unlike <random>'s distributions the same on every standard library.
+// SplitMix64 (ctex/splitmix64.h): the same frames from a seed on every standard library.
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t Next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double Uniform() { return double(Next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  double Uniform() { return SplitMix64Uniform(state_); }  // [0, 1)
   double Jitter(double relative) { return 1.0 + relative * (2.0 * Uniform() - 1.0); }
 
  private:

@@ -16,12 +16,8 @@
 namespace ctex {
 
 /// The .ctex format version: the only one this runtime reads and the one ctex-bake writes
-/// (schemas/ctex.fbs, docs/FORMAT.md). Format 4 adds directed path costs (continuity), clip loop
-/// flags and draw scales, and per-frame anchors to format 3's Elias-Fano coded first-move rows
-/// (ctex/first_move_rows.h); format 5 adds the atlas pages and sprites a game draws, authored
-/// frame events, and source files relative to the asset. Assets of a newer version are refused
-/// with StatusCode::kNewerFormat, of an older one (1: raw N x N first moves, 2: fixed-width runs,
-/// 3: no continuity, 4: no atlas or events) with
+/// (schemas/ctex.fbs; what each version changed is docs/FORMAT.md, "Version policy"). Assets of a
+/// newer version are refused with StatusCode::kNewerFormat, of an older one with
 /// StatusCode::kOlderFormat: `ctex-bake upgrade` rewrites those.
 inline constexpr std::uint32_t kFormatVersion = 5;
 
@@ -31,6 +27,10 @@ enum class AnchorMode : std::uint8_t {
   kGround,    ///< the ground point: bottom centre of the coverage, for sets drawn on a baseline
   kPivot,     ///< a fixed point given at bake, the same in every frame's source pixels
 };
+
+/// The mode's name, as `ctex-bake bake --pivot` takes it and `info` prints it: "centroid",
+/// "ground" or "pivot" (the --pivot value is then X,Y); static, never null.
+CTEX_API const char* AnchorModeName(AnchorMode mode);
 
 /// How much Asset::Open checks. Both levels make every later query memory-safe and bounded; they
 /// differ in how much of the first-move table is vouched for at load.
@@ -310,10 +310,6 @@ class CTEX_API Asset {
         detail::RowEdge(rows_ + row_starts_[from], frame_count_, edge_bits_, target_rank_[to]);
     return edge >= edge_mask_ ? from : int(neighbours_[offsets_[from] + edge]);
   }
-  /// True when every first move is known to name a neighbour of its frame: for every open asset,
-  /// since Open checks every row at both levels. Kept for callers written when older formats were
-  /// only checked as they were walked.
-  bool FirstMovesChecked() const { return IsOpen(); }
   /// Bytes of the first-move tables as stored (ranks, row starts and the rows), and the number of
   /// runs in all rows.
   std::size_t FirstMoveBytes() const { return first_move_bytes_; }

@@ -34,6 +34,9 @@ CTEX_API glm::vec2 JumpCorrection(const Asset& asset, int a, int b);
 CTEX_API glm::vec2 JumpCorrection(const Asset& asset, int a, int b, glm::vec2 shift_a,
                                   glm::vec2 shift_b);
 
+/// The widest ResequenceOptions::fill_window, frames.
+inline constexpr int kMaxFillWindow = 1024;
+
 /// The post-processing of paper 3.5.1, each step switchable. Placement is by each frame's anchor
 /// (FrameRecord::anchor, the point held in place: the centroid in the paper, the ground point for
 /// sets drawn on a baseline; Asset::Anchor() says which).
@@ -42,7 +45,7 @@ struct ResequenceOptions {
   /// `fill_window` frames ahead, the frames in between are inserted ([20 24 60 70] becomes
   /// [20 21 22 23 24 60 70] with the default window of 8).
   bool fill_skipped = true;
-  int fill_window = 8;  ///< frames, [1, 1024]; 1 inserts nothing
+  int fill_window = 8;  ///< frames, [1, kMaxFillWindow]; 1 inserts nothing
   /// Step 2: velocity matching (the paper's, by the anchor). Frames are the original,
   /// unregistered images; where the sequence jumps (a frame that is not Asset::NextFrame of its
   /// predecessor: a looping clip's wrap from its last frame to its first is the drawn motion
@@ -88,6 +91,12 @@ struct SequenceFrame {
   float cost = 0.0f;
   TransitionQuality quality = TransitionQuality::kGood;  ///< Classify(cost, thresholds)
 };
+
+/// OK when Resequence accepts `options`: fill_window in [1, kMaxFillWindow], thresholds (when
+/// given) finite with good <= abrupt, start_offset finite, start_scale finite and >= 0; else
+/// kInvalidArgument saying which. The one check of these options: Resequence and the Player
+/// (which ignores start_offset and start_scale) make it.
+CTEX_API Status ValidateResequenceOptions(const ResequenceOptions& options);
 
 /// Output entries Resequence needs for a path of `path_length` frames under `options`, whatever
 /// the frames: path_length + (path_length - 1) * (fill_window - 1) with filling, path_length

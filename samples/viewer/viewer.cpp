@@ -22,8 +22,7 @@ ImU32 Col(Colour c, float alpha = 1.0f) {
 
 std::string FrameName(const bake::AssetContents& a, int frame) {
   if (frame < 0 || frame >= int(a.frames.size())) return "-";
-  const bake::FrameInfo& f = a.frames[frame];
-  return a.clips[f.clip].name + ":" + std::to_string(f.index_in_clip);
+  return bake::FrameName(a, frame);
 }
 
 std::string CostText(float cost) {

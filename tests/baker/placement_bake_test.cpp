@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Where the bake says a character stands: the anchor (centroid, ground point or a pivot) and the
-// draw scale of clips drawn at another scale than the rest (issue 13, parts 2 and 4).
+// draw scale of clips drawn at another scale than the rest.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 

@@ -31,6 +31,7 @@
 #include "ctex/path.h"
 #include "ctex/player.h"
 #include "ctex/resequence.h"
+#include "ctex/splitmix64.h"
 #include "ctex/status.h"
 
 namespace {
@@ -86,16 +87,11 @@ std::uint64_t Hash(const std::uint8_t* data, std::size_t size) {
   return h;
 }
 
-// SplitMix64.
+// Over the project's SplitMix64 (ctex/splitmix64.h).
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t Next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
+  std::uint64_t Next() { return ctex::SplitMix64(state_); }
   /// Uniform-ish in [0, n), n >= 1.
   int Below(int n) { return int(Next() % std::uint64_t(n)); }
   bool Bit() { return Next() & 1u; }
@@ -128,7 +124,6 @@ void CheckMetadata(const Asset& asset) {
   FUZZ_CHECK(asset.MaxPathFrames() >= 1 && asset.MaxPathFrames() <= n);
   FUZZ_CHECK(asset.ClipCount() >= 1 && asset.ClipCount() <= n);
   FUZZ_CHECK(asset.FormatVersion() == ctex::kFormatVersion);  // no other version opens
-  FUZZ_CHECK(asset.FirstMovesChecked());
   FUZZ_CHECK(asset.Bytes().size() % 4 == 0);
   const ctex::Thresholds thresholds = asset.DefaultThresholds();
   FUZZ_CHECK(std::isfinite(thresholds.good) && std::isfinite(thresholds.abrupt) &&
@@ -734,7 +729,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(full.IsOk() == vouched.IsOpen());
     if (!opened.IsOk()) FUZZ_CHECK(full.Code() == opened.Code());
     if (full.IsOk()) {
-      FUZZ_CHECK(vouched.FirstMovesChecked());
       FUZZ_CHECK(vouched.FrameCount() == asset.FrameCount() &&
                  vouched.MaxPathFrames() == asset.MaxPathFrames());
     }

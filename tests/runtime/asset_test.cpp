@@ -100,8 +100,7 @@ TEST(AssetTest, OpensAValidAssetWithoutCopying) {
         for (int to = 0; to < 5; ++to) EXPECT_EQ(asset.FirstMove(from, to), c.FirstMove(from, to));
       }
       EXPECT_EQ(asset.StepSlack(), 0.0f);
-      // Every row is checked at any level; the byte count is the baker's own.
-      EXPECT_TRUE(asset.FirstMovesChecked());
+      // The byte count is the baker's own.
       EXPECT_EQ(asset.FirstMoveRuns(), c.first_moves.runs.size());
       EXPECT_EQ(asset.FirstMoveBytes(), c.first_moves.Bytes());
       EXPECT_EQ(asset.EmbeddingDimension(), 2);
@@ -216,17 +215,6 @@ TEST(AssetTest, UncheckedBuilderMatchesTheBaker) {
       EXPECT_EQ(assets[1].FirstMove(from, to), assets[0].FirstMove(from, to));
     }
   }
-}
-
-TEST(AssetTest, FirstMovesCheckedAtBothLevels) {
-  const Bytes bytes(bake::BuildAssetBytes(test::RandomContents(4, {6, 3}, 5)));
-  Asset asset;
-  for (Verification v : kLevels) {
-    ASSERT_TRUE(asset.Open(bytes.span(), v).IsOk());
-    EXPECT_TRUE(asset.FirstMovesChecked());  // every row was checked at open
-  }
-  asset.Close();
-  EXPECT_FALSE(asset.FirstMovesChecked());
 }
 
 TEST(AssetTest, TruncatedAtEveryLength) {

@@ -63,7 +63,6 @@ TEST_F(BakedAsset, WalksStayWithinTheSlack) {
   AssetFile file;
   ASSERT_TRUE(file.Open(path_.c_str()).IsOk());
   const Asset& asset = file.Get();
-  EXPECT_TRUE(asset.FirstMovesChecked());  // every run checked at the default level
   EXPECT_GT(asset.StepSlack(), 0.0f);
   EXPECT_GT(asset.FirstMoveRuns(), 0u);
   // The baker's reading of the same bytes gives the graph, its embedding weights and the exact

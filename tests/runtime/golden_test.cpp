@@ -118,13 +118,11 @@ TEST_F(GoldenTest, NewestAndUpgradedOpenAtBothLevels) {
     EXPECT_EQ(a3.ContinuityWeight(), 0.0f);
     EXPECT_EQ(a3.FrameCount(), 48);
     EXPECT_EQ(a3.ClipCount(), 4);
-    EXPECT_TRUE(a3.FirstMovesChecked());
     EXPECT_EQ(a3.FirstMoveRuns(), 688u);
     EXPECT_GT(a3.StepSlack(), 0.0f);  // baked with the default slack
     for (const Asset* u : {&u1, &u2, &u3, &u4, &u5}) {
       EXPECT_EQ(u->FormatVersion(), kFormatVersion);
       EXPECT_EQ(u->FrameCount(), 48);
-      EXPECT_TRUE(u->FirstMovesChecked());
     }
     // Format 1's exact table, compressed on reading: no slack, more runs than the slack allows,
     // far fewer bytes than its N x N table.

@@ -164,7 +164,6 @@ TEST_P(SlackPathTest, WalksStayWithinTheSlack) {
     Asset asset;
     ASSERT_TRUE(asset.Open(bytes.span(), Verification::kFull).IsOk());
     EXPECT_EQ(asset.StepSlack(), a.first_moves.step_slack);
-    EXPECT_TRUE(asset.FirstMovesChecked());
     std::vector<int> path(std::size_t(asset.MaxPathFrames()));
     int longest = 0;
     for (int from = 0; from < n; ++from) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Placement a game can ship (issue 13): offsets that decay, the anchor, scale continuity, clip
+// Placement a game can ship: offsets that decay, the anchor, scale continuity, clip
 // draw scales and crossfade hints, first on hand-made assets whose numbers can be followed, then
 // 10000 random GoTos on the built-in set and on every real set in ../shared/data (each baked with
 // ctex-bake into the build directory, skipped when absent).

@@ -116,6 +116,17 @@ struct FrameInfo {
   glm::vec2 anchor{0.0f};
 };
 
+/// The name Asset::FindFrame reads back for `frame` (a frame of a set with `clips`): "clip:index",
+/// its clip's name and its 0-based index in the clip. The one place the baker spells it.
+std::string FrameName(const std::vector<ClipInfo>& clips, const FrameInfo& frame);
+
+/// FrameName of frame `frame` (in [0, frames.size())) of `set`: a FrameSet or an AssetContents,
+/// anything with `clips` and `frames`.
+template <typename Set>
+std::string FrameName(const Set& set, int frame) {
+  return FrameName(set.clips, set.frames[std::size_t(frame)]);
+}
+
 /// A frame's source pixels trimmed to its coverage: the bounding box of coverage > 0, at source
 /// resolution. Straight-alpha RGBA whose alpha is the coverage: a file's own alpha (colours as
 /// stored), or for key-colour segmentation the matte, with each rim pixel's colour un-mixed from

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// A small strict JSON reader (RFC 8259) for the baker's sidecar files (events.json).
+// A small strict JSON reader (RFC 8259) for the baker's sidecar files (events.json), and the
+// two writers every JSON the baker prints goes through (info --json, path --json, exports).
 #pragma once
 
 #include <string>
@@ -32,6 +33,14 @@ const char* JsonTypeName(JsonValue::Type type);
 /// value. A UTF-8 byte order mark at the start is skipped. Throws Error "<name>:<line>:<column>:
 /// <what is wrong>" (one line) at the first fault.
 JsonValue ParseJson(std::string_view text, const std::string& name);
+
+/// `text` as a JSON string literal, quotes included: '"' and '\\' escaped, control characters as
+/// \u00XX, every other byte (UTF-8) as it is.
+std::string JsonString(std::string_view text);
+
+/// `value` as a JSON number with 9 significant digits (a float reads back exactly); "null" when
+/// it is not finite, since JSON has no NaN or infinity (a reader sees the value is unknown).
+std::string JsonNumber(double value);
 
 /// The length (2 to 4) of the UTF-8 sequence starting at text[pos] (a byte >= 0x80), checked: no
 /// overlongs, no surrogates, at most U+10FFFF. 0 when it is not valid UTF-8, -1 when it is cut

@@ -28,9 +28,8 @@ const char* ExportFormatName(ExportFormat format);
 /// The format named `name` ("texturepacker" or "aseprite"); throws Error listing both otherwise.
 ExportFormat ParseExportFormat(std::string_view name);
 
-/// The name a frame has in a TexturePacker export: "<clip>:<index in clip>", which
-/// ctex::Asset::FindFrame resolves back to the frame.
-std::string ExportFrameName(const AssetContents& contents, int frame);
+// Frames are named in exports by FrameName (ctex/bake/frameset.h): "<clip>:<index in clip>",
+// which ctex::Asset::FindFrame resolves back to the frame.
 
 /// The JSON text of `contents`' atlas in `format`; `images[p]` is the file name meta.image gives
 /// page p (relative to the JSON's folder), one per page. Deterministic. Throws Error when the

@@ -12,7 +12,6 @@
 #include "ctex/bake/asset.h"
 #include "ctex/bake/image.h"
 #include "ctex/bake/tools/plot.h"
-#include "ctex/resequence.h"
 
 namespace ctex::bake {
 
@@ -92,10 +91,6 @@ std::unique_ptr<OpenedAsset> OpenAsset(const std::string& path);
 /// keyframes when there is no path.
 std::vector<int> PathThrough(const ctex::Asset& asset, const std::vector<int>& keyframes,
                              std::vector<PathTransition>* transitions = nullptr);
-
-/// Runs the runtime's Resequence over `path` with `options`; throws Error on a failure status.
-std::vector<SequenceFrame> ResequencePath(const ctex::Asset& asset, const std::vector<int>& path,
-                                          const ResequenceOptions& options);
 
 /// The colour the pictures and the viewer give a quality (green, amber, red).
 plot::Colour QualityColour(TransitionQuality quality);
