@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.20)
-project(ctex VERSION 0.1.0 LANGUAGES C CXX)
+project(ctex VERSION 0.2.0 LANGUAGES C CXX)
 
 option(CTEX_BUILD_BAKER "Build the ctex_bake library and the ctex-bake CLI" ON)
 option(CTEX_BUILD_SAMPLES "Build the samples" ON)

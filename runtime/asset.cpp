@@ -306,6 +306,8 @@ const char* StatusCodeName(StatusCode code) {
       return "not ready";
     case StatusCode::kOlderFormat:
       return "older asset format";
+    case StatusCode::kNoAtlas:
+      return "no atlas";
   }
   return "unknown status";
 }

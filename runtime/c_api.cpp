@@ -34,7 +34,8 @@ using ctex::StatusCode;
 static_assert(int(StatusCode::kOk) == CTEX_OK && int(StatusCode::kNotReady) == CTEX_NOT_READY &&
               int(StatusCode::kCorrupt) == CTEX_CORRUPT &&
               int(StatusCode::kNewerFormat) == CTEX_NEWER_FORMAT &&
-              int(StatusCode::kOlderFormat) == CTEX_OLDER_FORMAT);
+              int(StatusCode::kOlderFormat) == CTEX_OLDER_FORMAT &&
+              int(StatusCode::kNoAtlas) == CTEX_NO_ATLAS);
 static_assert(int(ctex::TransitionQuality::kAbrupt) == CTEX_QUALITY_ABRUPT);
 static_assert(int(ctex::PlayerEventType::kArrived) == CTEX_EVENT_ARRIVED &&
               int(ctex::PlayerEventType::kClipLooped) == CTEX_EVENT_CLIP_LOOPED &&
@@ -160,7 +161,7 @@ void Trampoline(const ctex::PlayerEvent& event, void* user) {
 extern "C" {
 
 const char* ctex_status_name(ctex_status status) {
-  if (int(status) < 0 || int(status) > CTEX_OLDER_FORMAT) return "unknown status";
+  if (int(status) < 0 || int(status) > CTEX_NO_ATLAS) return "unknown status";
   return ctex::StatusCodeName(StatusCode(int(status)));
 }
 
@@ -261,10 +262,10 @@ ctex_status ctex_asset_frame(const ctex_asset* a, int32_t frame, ctex_frame_info
     return kInvalid;
   }
   const ctex::FrameRecord f = a->asset.Frame(frame);
-  *out =
-      ctex_frame_info{f.clip,          f.index_in_clip, f.source_file, f.subimage,   f.source_width,
-                      f.source_height, f.centroid.x,    f.centroid.y,  f.velocity.x, f.velocity.y,
-                      f.pixel_volume,  f.bounds.x0,     f.bounds.y0,   f.bounds.x1,  f.bounds.y1};
+  *out = ctex_frame_info{
+      f.clip,       f.index_in_clip, f.source_file, f.subimage,   f.source_width, f.source_height,
+      f.centroid.x, f.centroid.y,    f.velocity.x,  f.velocity.y, f.pixel_volume, f.bounds.x0,
+      f.bounds.y0,  f.bounds.x1,     f.bounds.y1,   f.anchor.x,   f.anchor.y};
   return CTEX_OK;
 }
 
@@ -278,6 +279,7 @@ ctex_status ctex_asset_clip(const ctex_asset* a, int32_t clip, ctex_clip_info* o
   out->frame_count = c.frame_count;
   out->fps = c.fps;
   out->loops = c.loops ? 1 : 0;
+  out->draw_scale = c.draw_scale;
   return CTEX_OK;
 }
 
@@ -325,7 +327,7 @@ ctex_status ctex_asset_sprite(const ctex_asset* a, int32_t frame, ctex_sprite_re
   *out = ctex_sprite_rect{
       r.page,          r.x,     r.y,     r.width, r.height, r.trim_x,   r.trim_y,  r.source_width,
       r.source_height, r.uv0.x, r.uv0.y, r.uv1.x, r.uv1.y,  r.origin.x, r.origin.y};
-  return r.page < 0 ? CTEX_NOT_READY : CTEX_OK;
+  return r.page < 0 ? CTEX_NO_ATLAS : CTEX_OK;
 }
 
 ctex_status ctex_asset_neighbours(const ctex_asset* a, int32_t frame, int32_t* neighbours,

@@ -16,11 +16,14 @@
  * ctex_atlas_info, ctex_atlas_page, ctex_sprite_rect, ctex_resequence_options,
  * ctex_sequence_frame, ctex_event, ctex_player_options, ctex_sprite_state,
  * ctex_wander_options) are part of the ABI, for FFI users that mirror them (LuaJIT's ffi.cdef,
- * C#'s StructLayout.Sequential, GDExtension): fields are only ever appended in a new major
- * version, never reordered. tests/runtime/c_api_test.c pins them for 64-bit platforms
- * (sizeof and offsetof of every field); enum values are fixed too. Enums are passed as int32_t.
- * Keep in sync: samples/love/main.lua declares a subset of this header with ffi.cdef and checks
- * the struct sizes it mirrors. */
+ * C#'s StructLayout.Sequential, GDExtension): fields are only ever appended, never reordered,
+ * and an append is a new minor version while the major is 0 (0.2.0 appended anchor_x/y to
+ * ctex_frame_info and draw_scale to ctex_clip_info), a new major version after 1.0.
+ * tests/runtime/c_api_test.c pins them for 64-bit platforms (sizeof and offsetof of every
+ * field); enum values are fixed too. Enums are passed as int32_t. Keep in sync:
+ * samples/love/main.lua declares a subset of this header with ffi.cdef and checks the struct
+ * sizes it mirrors; runtime/web/src/ctex.js reads them at wasm32's offsets (checked against
+ * runtime/web/layout.c at start-up). */
 #ifndef CTEX_CTEX_H_
 #define CTEX_CTEX_H_
 
@@ -47,8 +50,10 @@ typedef enum ctex_status {
   CTEX_IO_ERROR = 8,         /* a file could not be opened or mapped */
   CTEX_OUT_OF_MEMORY = 9,    /* an allocation at initialisation failed */
   CTEX_NOT_READY = 10,       /* nothing to work on yet (e.g. GoTo before Play) */
-  CTEX_OLDER_FORMAT = 11     /* the asset's format is older than this runtime reads: rewrite it
+  CTEX_OLDER_FORMAT = 11,    /* the asset's format is older than this runtime reads: rewrite it
                                 with `ctex-bake upgrade old.ctex -o new.ctex` */
+  CTEX_NO_ATLAS = 12         /* the asset has no atlas to draw from (baked with --no-atlas, or
+                                upgraded without its frames): rebake it */
 } ctex_status;
 
 /* A short name for `status`, e.g. "corrupt asset"; static, never null. */
@@ -65,11 +70,19 @@ CTEX_API uint32_t ctex_format_version(void);
 
 typedef struct ctex_asset ctex_asset;
 
-/* How much opening checks (docs/FORMAT.md, "Verification"). Both make every later call
- * memory-safe and bounded. STRUCTURE: O(N + E) checks; bad first moves are reported by the path
- * functions as they walk them. FULL: also every first move, O(N^2). */
-#define CTEX_VERIFY_STRUCTURE 0
-#define CTEX_VERIFY_FULL 1
+/* How much opening checks (ctex::Verification; docs/FORMAT.md, "Verification"), passed as
+ * int32_t like every enum here. Both make every later call memory-safe and bounded. */
+typedef enum ctex_verification {
+  /* The identifier, the version, the FlatBuffers verifier and every check linear in the asset's
+   * size: indices in range, a consistent symmetric graph, contiguous clips, finite measures,
+   * table sizes, and every row of the compressed first moves (each run names an edge of its
+   * source): O(N + E + runs). A walk that would not reach its target is reported by the path
+   * functions as CTEX_CORRUPT, never a hang. */
+  CTEX_VERIFY_STRUCTURE = 0,
+  /* STRUCTURE plus every one of the N x N first moves walked: every walk reaches its target
+   * within max_path_frames. O(N^2) time. */
+  CTEX_VERIFY_FULL = 1
+} ctex_verification;
 
 /* Opens `size` bytes at `bytes` (4-byte aligned, caller-owned, not copied; they must outlive the
  * asset and every player made from it). On success `*out` is a new handle; on failure `*out` is
@@ -98,6 +111,9 @@ typedef struct ctex_frame_info {
   float velocity_x, velocity_y;                       /* source pixels per frame */
   float pixel_volume;                                 /* sum of coverage, source pixels */
   int32_t bounds_x0, bounds_y0, bounds_x1, bounds_y1; /* half-open */
+  /* The point held in place across jumps (ctex::FrameRecord::anchor: the centroid, the ground
+   * point or the pivot the asset was baked with), source pixels, y down. */
+  float anchor_x, anchor_y;
 } ctex_frame_info;
 
 typedef struct ctex_clip_info {
@@ -106,6 +122,9 @@ typedef struct ctex_clip_info {
   int32_t first_frame, frame_count;
   float fps;
   int32_t loops; /* 1: the clip is a cycle (its last frame leads back to its first) */
+  /* The scale the clip's frames are drawn at (ctex::ClipRecord::draw_scale), so that a clip
+   * drawn at another size matches the rest; 1 for most. */
+  float draw_scale;
 } ctex_clip_info;
 
 /* CTEX_INVALID_ARGUMENT for an index out of range (the output is then untouched). */
@@ -163,7 +182,7 @@ CTEX_API ctex_status ctex_asset_atlas(const ctex_asset* asset, ctex_atlas_info* 
 CTEX_API ctex_status ctex_asset_atlas_page(const ctex_asset* asset, int32_t page,
                                            ctex_atlas_page* out);
 /* Frame `frame`'s rect. CTEX_INVALID_ARGUMENT for a frame out of range (out untouched);
- * CTEX_NOT_READY when the asset has no atlas (out zeroed, page -1). O(1). */
+ * CTEX_NO_ATLAS when the asset has no atlas (out zeroed, page -1). O(1). */
 CTEX_API ctex_status ctex_asset_sprite(const ctex_asset* asset, int32_t frame,
                                        ctex_sprite_rect* out);
 
@@ -240,7 +259,7 @@ typedef enum ctex_quality {
 typedef struct ctex_resequence_options {
   int32_t fill_skipped;        /* nonzero: insert skipped frames of a forward jump in a clip */
   int32_t fill_window;         /* [1, 1024], default 8 */
-  int32_t match_velocity;      /* nonzero: centroid velocity matching */
+  int32_t match_velocity;      /* nonzero: velocity matching (the paper's, by the anchor) */
   int32_t correct_scale;       /* nonzero: s = sqrt(Vol_a / Vol_s) */
   int32_t override_thresholds; /* nonzero: use good/abrupt below instead of the asset's */
   float good_threshold, abrupt_threshold;
@@ -257,7 +276,7 @@ typedef struct ctex_sequence_frame {
   int32_t filled;             /* 1 when inserted by the skipped-frame step */
   int32_t starts_subsequence; /* 1 at the first frame and at every jump */
   float offset_x, offset_y;   /* source pixels */
-  float scale;                /* about the frame's centroid */
+  float scale;                /* about the frame's anchor */
   float cost;                 /* of the step into this frame; 0 first; NaN when not an edge */
   int32_t quality;            /* ctex_quality */
 } ctex_sequence_frame;

@@ -21,8 +21,12 @@ enum class StatusCode : std::uint8_t {
   kOutOfMemory,      ///< an allocation at initialisation failed
   kNotReady,         ///< the object was not opened / initialised successfully
   /// The asset's format version is older than this runtime reads: `ctex-bake upgrade` rewrites
-  /// it. Last, so that the earlier codes keep their values (the C API's are the same numbers).
+  /// it. New codes come last, so that the earlier ones keep their values (the C API's are the
+  /// same numbers).
   kOlderFormat,
+  /// The asset has no atlas to draw from (baked with --no-atlas, or upgraded without its source
+  /// frames): rebake it, or upgrade it with the frames beside it.
+  kNoAtlas,
 };
 
 /// A status code with a short human message. Trivially copyable; the message is a static string

@@ -18,6 +18,7 @@ static const int32_t kLayout[] = {
     CTEX_FIELD(ctex_frame_info, centroid_x),
     CTEX_FIELD(ctex_frame_info, pixel_volume),
     CTEX_FIELD(ctex_frame_info, bounds_y1),
+    CTEX_FIELD(ctex_frame_info, anchor_x),
     /* ctex_clip_info */
     (int32_t)sizeof(ctex_clip_info),
     CTEX_FIELD(ctex_clip_info, name),
@@ -26,6 +27,7 @@ static const int32_t kLayout[] = {
     CTEX_FIELD(ctex_clip_info, frame_count),
     CTEX_FIELD(ctex_clip_info, fps),
     CTEX_FIELD(ctex_clip_info, loops),
+    CTEX_FIELD(ctex_clip_info, draw_scale),
     /* ctex_atlas_info */
     (int32_t)sizeof(ctex_atlas_info),
     CTEX_FIELD(ctex_atlas_info, page_count),

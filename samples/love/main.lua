@@ -23,6 +23,7 @@ typedef struct ctex_clip_info {
   int32_t first_frame, frame_count;
   float fps;
   int32_t loops;
+  float draw_scale;
 } ctex_clip_info;
 
 typedef struct ctex_atlas_info {
@@ -117,7 +118,7 @@ end
 -- mismatch means this cdef no longer mirrors the header.
 local function CheckLayout()
   local sizes = {
-    ctex_clip_info = 32, ctex_atlas_info = 24, ctex_atlas_page = 32, ctex_sprite_rect = 60,
+    ctex_clip_info = 40, ctex_atlas_info = 24, ctex_atlas_page = 32, ctex_sprite_rect = 60,
     ctex_event = 48, ctex_sprite_state = 104, ctex_wander_options = 24,
   }
   if ffi.abi("64bit") then

@@ -18,7 +18,7 @@
 #define CTEX_LAYOUT_FIELD(type, field, offset) \
   _Static_assert(offsetof(type, field) == (offset), "offsetof " #type " " #field)
 
-CTEX_LAYOUT_SIZE(ctex_frame_info, 60);
+CTEX_LAYOUT_SIZE(ctex_frame_info, 68);
 CTEX_LAYOUT_FIELD(ctex_frame_info, clip, 0);
 CTEX_LAYOUT_FIELD(ctex_frame_info, index_in_clip, 4);
 CTEX_LAYOUT_FIELD(ctex_frame_info, source_file, 8);
@@ -34,6 +34,8 @@ CTEX_LAYOUT_FIELD(ctex_frame_info, bounds_x0, 44);
 CTEX_LAYOUT_FIELD(ctex_frame_info, bounds_y0, 48);
 CTEX_LAYOUT_FIELD(ctex_frame_info, bounds_x1, 52);
 CTEX_LAYOUT_FIELD(ctex_frame_info, bounds_y1, 56);
+CTEX_LAYOUT_FIELD(ctex_frame_info, anchor_x, 60);
+CTEX_LAYOUT_FIELD(ctex_frame_info, anchor_y, 64);
 
 CTEX_LAYOUT_SIZE(ctex_atlas_info, 24);
 CTEX_LAYOUT_FIELD(ctex_atlas_info, page_count, 0);
@@ -119,13 +121,14 @@ CTEX_LAYOUT_FIELD(ctex_wander_options, no_repeat, 16);
 CTEX_LAYOUT_FIELD(ctex_wander_options, min_jump, 20);
 
 #if UINTPTR_MAX == UINT64_MAX
-CTEX_LAYOUT_SIZE(ctex_clip_info, 32);
+CTEX_LAYOUT_SIZE(ctex_clip_info, 40);
 CTEX_LAYOUT_FIELD(ctex_clip_info, name, 0);
 CTEX_LAYOUT_FIELD(ctex_clip_info, origin, 8);
 CTEX_LAYOUT_FIELD(ctex_clip_info, first_frame, 16);
 CTEX_LAYOUT_FIELD(ctex_clip_info, frame_count, 20);
 CTEX_LAYOUT_FIELD(ctex_clip_info, fps, 24);
 CTEX_LAYOUT_FIELD(ctex_clip_info, loops, 28);
+CTEX_LAYOUT_FIELD(ctex_clip_info, draw_scale, 32);
 
 CTEX_LAYOUT_SIZE(ctex_atlas_page, 32);
 CTEX_LAYOUT_FIELD(ctex_atlas_page, name, 0);
@@ -225,11 +228,14 @@ static void TestAsset(ctex_asset* asset) {
   CHECK(ctex_asset_clip(asset, 1, &clip) == CTEX_OK);
   CHECK(strcmp(clip.name, "clip1") == 0);
   CHECK(clip.first_frame == 12 && clip.frame_count == 10 && clip.fps == 24.0f);
+  CHECK(clip.draw_scale == 0.5f);
+  CHECK(ctex_asset_clip(asset, 0, &clip) == CTEX_OK && clip.draw_scale == 1.0f);
   CHECK(ctex_asset_clip(asset, 3, &clip) == CTEX_INVALID_ARGUMENT);
   ctex_frame_info frame;
   CHECK(ctex_asset_frame(asset, 13, &frame) == CTEX_OK);
   CHECK(frame.clip == 1 && frame.index_in_clip == 1);
   CHECK(frame.centroid_x == 113.0f && frame.pixel_volume == 1000.0f);
+  CHECK(frame.anchor_x == 113.0f && frame.anchor_y == 140.5f);
   CHECK(strcmp(ctex_asset_source_file(asset, frame.source_file), "clip1/1.png") == 0);
   CHECK(ctex_asset_source_file(asset, 99) == NULL);
   CHECK(ctex_asset_frame(asset, -1, &frame) == CTEX_INVALID_ARGUMENT);
@@ -636,7 +642,7 @@ static void TestBindingQueries(ctex_asset* asset) {
   CHECK(ctex_asset_atlas_page(asset, 0, &page) == CTEX_INVALID_ARGUMENT);
   ctex_sprite_rect rect;
   rect.page = 7;
-  CHECK(ctex_asset_sprite(asset, 3, &rect) == CTEX_NOT_READY && rect.page == -1);
+  CHECK(ctex_asset_sprite(asset, 3, &rect) == CTEX_NO_ATLAS && rect.page == -1);
   CHECK(ctex_asset_sprite(asset, 36, &rect) == CTEX_INVALID_ARGUMENT);
 }
 
@@ -779,6 +785,8 @@ static void TestBadBytes(const unsigned char* data, size_t size) {
         CTEX_IO_ERROR);
   CHECK(strcmp(ctex_status_name(CTEX_NEWER_FORMAT), "newer asset format") == 0);
   CHECK(strcmp(ctex_status_name(CTEX_OLDER_FORMAT), "older asset format") == 0);
+  CHECK(strcmp(ctex_status_name(CTEX_NO_ATLAS), "no atlas") == 0);
+  CHECK(strcmp(ctex_status_name((ctex_status)13), "unknown status") == 0);
   free(copy);
 }
 

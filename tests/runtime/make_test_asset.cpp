@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
     }
     // Names and events for the C tests: clip 2 loops; authored events on frames 13 and 14.
     contents.clips[2].loops = true;
+    // A draw scale and an anchor the C tests read back (ctex_clip_info, ctex_frame_info).
+    contents.clips[1].draw_scale = 0.5f;
+    contents.frames[13].anchor = {113.0f, 140.5f};
     contents.event_names = {"footstep", "land"};
     contents.frame_events = {{13, 0}, {13, 1}, {14, 0}};
     const std::filesystem::path out(argv[1]);

@@ -10,6 +10,8 @@ import { join } from "node:path";
 import { PerformanceObserver } from "node:perf_hooks";
 import { test } from "node:test";
 import { pathToFileURL } from "node:url";
+import v8 from "node:v8";
+import { runInNewContext } from "node:vm";
 
 import { runScript } from "./script.mjs";
 
@@ -173,8 +175,17 @@ test("findPath is the native path", async () => {
 // Allocation: with a young generation of a few MiB, a tick that allocated even 16 bytes would
 // set off scavenges within 300000 ticks; the same loop that also polls events() (which makes an
 // array per call) is the control that shows the observer sees them.
+// A full collection on demand, so each measurement starts with an empty young generation: a
+// scavenge during it is then the loop's own doing, not garbage left by the tests before.
+v8.setFlagsFromString("--expose-gc");
+const collectGarbage = runInNewContext("gc");
+
 // `work` returns its sum, kept in a local: a double stored in a closure's variable would box.
+// `work` runs twice after the collection: once to have the JIT compile it again (a full
+// collection may drop compiled code, whose recompiling grows the heap), then measured.
 function collectionsDuring(work) {
+  collectGarbage();
+  work();
   let count = 0;
   const observer = new PerformanceObserver((list) => { count += list.getEntries().length; });
   observer.observe({ entryTypes: ["gc"] });
@@ -187,7 +198,7 @@ function collectionsDuring(work) {
   }, 50));
 }
 
-test("update allocates nothing on the JS side", async () => {
+test("update allocates nothing on the JS side", async (t) => {
   const asset = await ctex.load(assetBytes);
   const player = new ctex.Player(asset);
   player.play("wave:0");
@@ -215,6 +226,8 @@ test("update allocates nothing on the JS side", async () => {
     return count;
   });
   assert.equal(quiet.sum, ticks, "a state with a non-finite position or scale");
+  t.diagnostic(`${ticks} updates: ${quiet.count} collections, heap +${quiet.grown} bytes; ` +
+               `control: ${control.count} collections`);
   assert.ok(control.count > 0, "the control loop allocated but no collection was seen");
   assert.equal(quiet.count, 0, `${quiet.count} collections during ${ticks} updates`);
   // The JIT's own code and feedback may grow the heap a little; the smallest object a tick

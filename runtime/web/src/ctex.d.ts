@@ -11,7 +11,7 @@ export type ClipRef = number | string;
 export type StatusName =
   | "invalid argument" | "buffer too small" | "unreachable" | "not a ctex asset"
   | "newer asset format" | "malformed asset" | "corrupt asset" | "i/o error" | "out of memory"
-  | "not ready" | "older asset format";
+  | "not ready" | "older asset format" | "no atlas";
 
 /** What every failed call throws and a failed load rejects with. */
 export class CtexError extends Error {
@@ -54,6 +54,8 @@ export interface Clip {
   readonly fps: number;
   /** The clip is a cycle: its last frame leads back to its first. */
   readonly loops: boolean;
+  /** The scale its frames are drawn at, so a clip drawn at another size matches; usually 1. */
+  readonly drawScale: number;
 }
 
 export interface AtlasInfo {
@@ -115,6 +117,9 @@ export interface FrameInfo {
   velocityY: number;
   pixelVolume: number;
   bounds: { x0: number; y0: number; x1: number; y1: number };
+  /** The point held in place across jumps (centroid, ground point or pivot), source pixels. */
+  anchorX: number;
+  anchorY: number;
 }
 
 export class Asset {
@@ -136,7 +141,7 @@ export class Asset {
   frameName(frame: number): string;
   /** The clip index of a frame. */
   clipOf(frame: FrameRef): number;
-  /** Where a frame is drawn from (the same frozen object each call). CtexError "not ready" when
+  /** Where a frame is drawn from (the same frozen object each call). CtexError "no atlas" when
    *  the asset has no atlas, "invalid argument" for a frame not in it. */
   sprite(frame: FrameRef): SpriteRect;
   /** The frame's record (ctex_frame_info). */

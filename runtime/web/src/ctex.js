@@ -17,9 +17,10 @@ import createCtexWasm from "./ctex_wasm.mjs";
 
 // ---- struct layouts of ctex.h on wasm32 (pointers are 4 bytes). Checked at start-up against
 // ctex_web_layout (layout.c), which the compiler fills in: a drift fails init(), never misreads.
-const FRAME_INFO = 60; // clip 0, index_in_clip 4, source_file 8, subimage 12, source w/h 16/20,
-// centroid 24/28, velocity 32/36, pixel_volume 40, bounds 44..56
-const CLIP_INFO = 24; // name 0, origin 4, first_frame 8, frame_count 12, fps 16, loops 20
+const FRAME_INFO = 68; // clip 0, index_in_clip 4, source_file 8, subimage 12, source w/h 16/20,
+// centroid 24/28, velocity 32/36, pixel_volume 40, bounds 44..56, anchor 60/64
+const CLIP_INFO = 28; // name 0, origin 4, first_frame 8, frame_count 12, fps 16, loops 20,
+// draw_scale 24
 const ATLAS_INFO = 24; // page_count 0, padding 4, extrude 8, premultiplied 12, pot 16, max 20
 const ATLAS_PAGE = 24; // name 0, width 4, height 8, png 12, png_size 16 (uint64)
 const SPRITE_RECT = 60; // page, x, y, width, height, trim_x, trim_y, source w/h, u0..v1, origin
@@ -37,8 +38,8 @@ const RESEQUENCE_OPTIONS = 40; // fill_skipped 0, fill_window 4, match_velocity 
 
 // The order of layout.c's kLayout.
 const LAYOUT = [
-  FRAME_INFO, 0, 4, 24, 40, 56,
-  CLIP_INFO, 0, 4, 8, 12, 16, 20,
+  FRAME_INFO, 0, 4, 24, 40, 56, 60,
+  CLIP_INFO, 0, 4, 8, 12, 16, 20, 24,
   ATLAS_INFO, 0, 12, 20,
   ATLAS_PAGE, 0, 4, 8, 12, 16,
   SPRITE_RECT, 0, 32, 36, 56,
@@ -56,8 +57,11 @@ const CTEX_INVALID_ARGUMENT = 1;
 const CTEX_IO_ERROR = 8;
 const CTEX_OUT_OF_MEMORY = 9;
 const CTEX_NOT_READY = 10;
+const CTEX_NO_ATLAS = 12;
 // The runtime's name of a status (before init, when the table is still empty, ctex.h's).
-const FALLBACK_NAMES = { 1: "invalid argument", 8: "i/o error", 9: "out of memory", 10: "not ready" };
+const FALLBACK_NAMES = {
+  1: "invalid argument", 8: "i/o error", 9: "out of memory", 10: "not ready", 12: "no atlas",
+};
 function named(status) {
   return STATUS_NAMES[status] ?? FALLBACK_NAMES[status];
 }
@@ -349,6 +353,7 @@ export class Asset {
       this.clips.push(Object.freeze({
         index: clip, name: rt.string(u32[w]), origin: rt.string(u32[w + 1]),
         firstFrame: i32[w + 2], frameCount: i32[w + 3], fps: f32[w + 4], loops: i32[w + 5] !== 0,
+        drawScale: f32[w + 6],
       }));
     }
     Object.freeze(this.clips);
@@ -436,7 +441,7 @@ export class Asset {
     const h = this._live();
     const index = this._frame(frame, "sprite");
     if (this.atlas.pageCount === 0) {
-      throw new CtexError(named(CTEX_NOT_READY),
+      throw new CtexError(named(CTEX_NO_ATLAS),
                           `${this.label} has no atlas: bake it without --no-atlas`);
     }
     let rect = this._sprites[index];
@@ -459,6 +464,7 @@ export class Asset {
       centroidY: f32[w + 7], velocityX: f32[w + 8], velocityY: f32[w + 9],
       pixelVolume: f32[w + 10], bounds: { x0: i32[w + 11], y0: i32[w + 12], x1: i32[w + 13],
                                           y1: i32[w + 14] },
+      anchorX: f32[w + 15], anchorY: f32[w + 16],
     };
   }
 

@@ -165,7 +165,7 @@ function makeClasses(Phaser) {
       }
       try {
         if (asset.atlas.pageCount === 0) {
-          throw new ctex.CtexError("not ready", `${this.href} has no atlas pages: a CtexSprite ` +
+          throw new ctex.CtexError("no atlas", `${this.href} has no atlas pages: a CtexSprite ` +
                                    "draws from them (bake without --no-atlas)");
         }
         const textures = this.loader.textureManager;

@@ -164,7 +164,7 @@ async function loadPages(asset, url, loader, textureOptions) {
 }
 
 function noAtlas(label) {
-  return new CtexError("not ready", `${label}: the asset has no atlas pages (baked with ` +
+  return new CtexError("no atlas", `${label}: the asset has no atlas pages (baked with ` +
                                     "--no-atlas): rebake it with ctex-bake bake");
 }
 

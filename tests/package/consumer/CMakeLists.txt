@@ -4,7 +4,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(ctex_consumer LANGUAGES C CXX)
 
-find_package(ctex 0.1 REQUIRED COMPONENTS runtime bake)
+find_package(ctex 0.2 REQUIRED COMPONENTS runtime bake)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
