@@ -18,6 +18,47 @@ export function parseKeyScript(text) {
   return script;
 }
 
+/**
+ * The demo's URL parameters (samples/web/README.md): asset (default /asset/sprite.ctex), keys
+ * (a key script URL, or null), ticks (null when not given) and seed (default 1). Throws for a
+ * ticks or seed that is not a whole number >= 0.
+ */
+export function readDemoParams(search) {
+  const params = new URLSearchParams(search);
+  const number = (name, fallback) => {
+    if (!params.has(name)) return fallback;
+    const value = Number(params.get(name));
+    if (!Number.isInteger(value) || value < 0) {
+      throw new Error(`?${name}= must be a whole number >= 0, not "${params.get(name)}"`);
+    }
+    return value;
+  };
+  return {
+    asset: params.get("asset") ?? "/asset/sprite.ctex",
+    keys: params.get("keys"),
+    ticks: number("ticks", null),
+    seed: number("seed", 1),
+  };
+}
+
+/** Fetches and parses the key script at `url`; throws naming the URL and what went wrong. */
+export async function fetchKeyScript(url) {
+  let response;
+  try {
+    response = await fetch(url);
+  } catch (error) {
+    throw new Error(`cannot read the key script ${url}: ${error.message}`);
+  }
+  if (!response.ok) {
+    throw new Error(`cannot read the key script ${url}: HTTP ${response.status}`);
+  }
+  try {
+    return parseKeyScript(await response.text());
+  } catch (error) {
+    throw new Error(`${url}: ${error.message}`);
+  }
+}
+
 const ARRIVAL_LOOP_CLIP = "loop-clip";
 const ARRIVAL_PLAY_ON = "play-on";
 const PACE = { walk: 120, run: 260 }; // the game object's speed, pixels per second

@@ -6,7 +6,7 @@
 import * as Phaser from "phaser";
 import * as ctex from "ctex-web";
 import { CACHE_NAME, installCtex } from "ctex-web/phaser";
-import { Character, parseKeyScript } from "./character.js";
+import { Character, fetchKeyScript, readDemoParams } from "./character.js";
 
 const WIDTH = 800;
 const HEIGHT = 600;
@@ -39,37 +39,6 @@ window.addEventListener("error", (event) => fail(event.message || String(event.e
 window.addEventListener("unhandledrejection", (event) => {
   fail(event.reason instanceof Error ? event.reason.message : String(event.reason));
 });
-
-function readOptions() {
-  const params = new URLSearchParams(location.search);
-  const number = (name, fallback) => {
-    if (!params.has(name)) return fallback;
-    const value = Number(params.get(name));
-    if (!Number.isInteger(value) || value < 0) {
-      throw new Error(`?${name}= must be a whole number >= 0, not "${params.get(name)}"`);
-    }
-    return value;
-  };
-  return {
-    asset: params.get("asset") ?? "/asset/sprite.ctex",
-    keys: params.get("keys"),
-    ticks: number("ticks", null),
-    seed: number("seed", 1),
-  };
-}
-
-async function readKeys(url) {
-  let response;
-  try {
-    response = await fetch(url);
-  } catch (error) {
-    throw new Error(`cannot read the key script ${url}: ${error.message}`);
-  }
-  if (!response.ok) {
-    throw new Error(`cannot read the key script ${url}: HTTP ${response.status}`);
-  }
-  return parseKeyScript(await response.text());
-}
 
 class DemoScene extends Phaser.Scene {
   constructor(options, script) {
@@ -201,8 +170,8 @@ class DemoScene extends Phaser.Scene {
 
 async function main() {
   installCtex(Phaser);
-  const options = readOptions();
-  const script = options.keys ? await readKeys(options.keys) : null;
+  const options = readDemoParams(location.search);
+  const script = options.keys ? await fetchKeyScript(options.keys) : null;
   new Phaser.Game({
     type: Phaser.AUTO,
     width: WIDTH,

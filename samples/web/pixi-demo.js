@@ -6,7 +6,7 @@
 import * as ctex from "ctex-web";
 import { CtexSprite } from "ctex-web/pixi";
 import { Application, Assets, Graphics, Text } from "pixi.js";
-import { Character, parseKeyScript } from "./character.js";
+import { Character, fetchKeyScript, readDemoParams } from "./character.js";
 
 const WIDTH = 800, HEIGHT = 600;
 const GROUND = 0.8 * HEIGHT;
@@ -39,36 +39,8 @@ function fail(error) {
 window.addEventListener("error", (event) => fail(event.error ?? event.message));
 window.addEventListener("unhandledrejection", (event) => fail(event.reason));
 
-function readParams() {
-  const params = new URLSearchParams(location.search);
-  const number = (name, fallback) => {
-    if (!params.has(name)) return fallback;
-    const value = Number(params.get(name));
-    if (!Number.isInteger(value) || value < 0) {
-      throw new Error(`?${name}=${params.get(name)}: expected a whole number`);
-    }
-    return value;
-  };
-  return {
-    asset: params.get("asset") ?? "/asset/sprite.ctex",
-    keys: params.get("keys"),
-    ticks: number("ticks", null),
-    seed: number("seed", 1),
-  };
-}
-
-async function readKeys(url) {
-  const response = await fetch(url);
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status} ${response.statusText}`);
-  try {
-    return parseKeyScript(await response.text());
-  } catch (error) {
-    throw new Error(`${url}: ${error.message}`);
-  }
-}
-
 async function main() {
-  const options = readParams();
+  const options = readDemoParams(location.search);
   const scripted = options.keys !== null || options.ticks !== null;
   const app = new Application();
   // WebGL first; the canvas renderer when the browser has none (headless, no GPU).
@@ -79,7 +51,7 @@ async function main() {
   document.getElementById("stage").append(app.canvas);
   demo.renderer = app.renderer.name; // which one the browser gave ("webgl", "canvas")
 
-  const keys = options.keys !== null ? await readKeys(options.keys) : null;
+  const keys = options.keys !== null ? await fetchKeyScript(options.keys) : null;
   // The parser named: a URL not ending in .ctex is still read (and refused) as an asset.
   const loaded = await Assets.load({ alias: options.asset, src: options.asset, parser: "ctex" });
   if (!loaded?.asset) throw new Error(`${options.asset}: did not load as a ctex asset`);
