@@ -19,14 +19,11 @@ function(ctex_add_tests dir lib)
   endforeach()
 endfunction()
 
-# Runtime tests also link the baker (when built) so they can bake fixture assets with
-# ctex::bake::BuildAssetBytes, and the generated schema to craft malformed ones.
+# Runtime tests link the baker to bake their fixture assets (ctex::bake::BuildAssetBytes) and the
+# generated schema to craft malformed ones, so without the baker only the runtime's fuzz replay,
+# the packaging checks and the samples' tests are built.
 if(CTEX_BUILD_BAKER)
   ctex_add_tests(runtime "ctex_runtime;ctex_bake_tools;ctex_schema")
-else()
-  ctex_add_tests(runtime "ctex_runtime;ctex_schema")
-endif()
-if(CTEX_BUILD_BAKER)
   ctex_add_tests(baker ctex_bake_tools)
 endif()
 
