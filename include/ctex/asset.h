@@ -291,7 +291,7 @@ class CTEX_API Asset {
   /// Clip alignment, source pixels: R - O(clip), where O(clip) is the mean anchor over the
   /// clip's frames and R the frame-count-weighted mean of all clips' O (the mean anchor over
   /// every frame, computed at Open). Clips whose frames sit at different places in their canvases
-  /// (cute-girl's 157x171 Idle against 416x454 for the rest) are drawn with their anchors moved
+  /// (a clip drawn on a smaller canvas than the rest, say) are drawn with their anchors moved
   /// by this, so at rest every clip's typical anchor lands on the same point R (for ground anchors
   /// the feet of every clip on one ground line), each clip keeping its own drawn motion around it.
   /// Zero for a one-clip asset, a clip out of range or a closed asset. O(frames of the clip), no

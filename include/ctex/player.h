@@ -128,9 +128,9 @@ struct PlayerOptions {
   /// transition_budget) counts), it is planned as GoTo(target, transition_budget) instead: the
   /// cheapest path that fits, or the one with the fewest frames, with SpriteState::deadline_missed
   /// set, when none does. Queue (several targets) keeps the table paths. Off by default: the
-  /// bake's time cost already keeps the median table path within 0.5 s on every measured set,
-  /// and squeezing the longer ones into the budget plays slow clips in reverse (Fox: 14.7 % of
-  /// steps backward against 3.1 %; docs/benchmarks.md, "Transition quality").
+  /// bake's time cost already keeps the median table path within the default budget, and
+  /// squeezing the longer ones into it plays slow clips in reverse (the figures:
+  /// docs/benchmarks.md, "Transition quality").
   bool goto_within_budget = false;
   /// Targets pending at once (one GoTo plus queued ones), [1, 4096]. The plan buffers are sized
   /// from this and the asset's MaxPathFrames().
