@@ -164,6 +164,24 @@ test("findFrame and findClip: every frame's name, and names that are not frames"
   asset.close();
 });
 
+test("referencePoint is the mean anchor, the sprites' trim plus origin", async () => {
+  const asset = await ctex.load(assetBytes);
+  let x = 0, y = 0, sx = 0, sy = 0;
+  for (let f = 0; f < asset.frameCount; f++) {
+    const info = asset.frame(f), r = asset.sprite(f);
+    x += info.anchorX;
+    y += info.anchorY;
+    sx += r.trimX + r.originX;
+    sy += r.trimY + r.originY;
+  }
+  const n = asset.frameCount, ref = asset.referencePoint;
+  assert.equal(ref.x, x / n);
+  assert.equal(ref.y, y / n);
+  assert.ok(Math.abs(ref.x - sx / n) < 1e-3 && Math.abs(ref.y - sy / n) < 1e-3);
+  assert.equal(asset.referencePoint, ref); // computed once
+  asset.close();
+});
+
 test("findPath is the native path", async () => {
   const asset = await ctex.load(assetBytes);
   const path = asset.findPath("walk:0", "jump:20");

@@ -146,6 +146,9 @@ export class Asset {
   sprite(frame: FrameRef): SpriteRect;
   /** The frame's record (ctex_frame_info). */
   frame(frame: FrameRef): FrameInfo;
+  /** The mean anchor over every frame, source pixels: where every clip's aligned anchors rest
+   *  (Asset::ClipShift's reference), the point to place at the game object's position. */
+  readonly referencePoint: { readonly x: number; readonly y: number };
   /** The frame drawn after `frame` in its clip; -1 at the end of a clip that does not loop. */
   nextFrame(frame: FrameRef): number;
   /** The graph edge's cost; NaN when the frames are not joined. */

@@ -468,6 +468,27 @@ export class Asset {
     };
   }
 
+  /**
+   * The mean anchor over every frame, source pixels {x, y}: the point every clip's aligned
+   * anchors rest on (Asset::ClipShift's reference), so the one to place at the game object's
+   * position. Computed once.
+   */
+  get referencePoint() {
+    if (this._reference === undefined) {
+      const h = this._live(), rt = this._rt, buffer = rt.scratch + 64;
+      let x = 0, y = 0;
+      for (let frame = 0; frame < this.frameCount; frame++) {
+        rt.check(rt.c.ctex_asset_frame(h, frame, buffer), "ctex_asset_frame");
+        const f32 = rt.views().f32, w = buffer >> 2;
+        x += f32[w + 15];
+        y += f32[w + 16];
+      }
+      const n = Math.max(this.frameCount, 1);
+      this._reference = Object.freeze({ x: x / n, y: y / n });
+    }
+    return this._reference;
+  }
+
   /** The frame drawn after `frame` in its clip; -1 at the end of a clip that does not loop. */
   nextFrame(frame) {
     return this._rt.c.ctex_asset_next_frame(this._live(), this._frame(frame, "nextFrame"));

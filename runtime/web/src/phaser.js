@@ -46,17 +46,8 @@ function isCtexError(error) {
 function info(asset) {
   let entry = assetInfo.get(asset);
   if (entry === undefined) {
-    // The mean anchor over all frames, where each clip's aligned anchors rest: the point of the
-    // source-pixel space placed at the game object's position.
-    let x = 0, y = 0;
-    for (let f = 0; f < asset.frameCount; f++) {
-      const r = asset.sprite(f);
-      x += r.trimX + r.originX;
-      y += r.trimY + r.originY;
-    }
-    const n = Math.max(asset.frameCount, 1);
     entry = {
-      reference: Object.freeze({ x: x / n, y: y / n }),
+      reference: asset.referencePoint, // placed at the game object's position
       frameNames: Array.from({ length: asset.frameCount }, (_, f) => String(f)),
       sprites: new Set(), // the live CtexSprites, told when the asset goes
     };

@@ -55,7 +55,6 @@ export class CtexAsset {
     const frames = new Array(n);
     // Anchors as Sprite.anchor takes them (fractions of the rect), so a tick reads no rect.
     const anchors = new Float32Array(2 * n);
-    let rx = 0, ry = 0;
     for (let f = 0; f < n; f++) {
       const r = asset.sprite(f);
       frames[f] = new Texture({
@@ -65,13 +64,11 @@ export class CtexAsset {
       });
       anchors[2 * f] = r.width > 0 ? r.originX / r.width : 0;
       anchors[2 * f + 1] = r.height > 0 ? r.originY / r.height : 0;
-      rx += r.trimX + r.originX;
-      ry += r.trimY + r.originY;
     }
     this.frames = Object.freeze(frames);
     this.anchors = anchors;
     // Where each clip's aligned anchors rest (Asset::ClipShift): the point placed at 0,0.
-    this.reference = Object.freeze({ x: n > 0 ? rx / n : 0, y: n > 0 ? ry / n : 0 });
+    this.reference = asset.referencePoint;
     this._release = null;
     this._destroyed = false;
   }
