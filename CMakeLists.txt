@@ -35,6 +35,13 @@ if(CTEX_BUILD_TESTS)
   enable_testing()
 endif()
 
+# A test that cannot run here: registered anyway, so ctest reports it as skipped with `reason`
+# (never silently absent).
+function(ctex_add_skipped_test name reason)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${reason}")
+  set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+endfunction()
+
 add_subdirectory(schemas)
 add_subdirectory(runtime)
 

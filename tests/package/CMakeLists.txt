@@ -49,10 +49,8 @@ gtest_discover_tests(mapped_file_fallback_test DISCOVERY_TIMEOUT 60 PROPERTIES T
 # the installed libraries are instrumented, and consumers built like a user's (no -fsanitize)
 # cannot load them; the release build runs it.
 if(CTEX_SANITIZE)
-  add_test(NAME ctex_package_install
-           COMMAND ${CMAKE_COMMAND} -E echo
-                   "skipped: the sanitizer build's libraries are instrumented; the release build runs it")
-  set_tests_properties(ctex_package_install PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+  ctex_add_skipped_test(ctex_package_install
+                        "the sanitizer build's libraries are instrumented; the release build runs it")
 else()
   add_test(NAME ctex_package_install
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR}

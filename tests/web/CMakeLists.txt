@@ -11,8 +11,7 @@ if(NOT web_skip AND NOT TARGET ctex-bake)
   set(web_skip "the web tests bake their asset: CTEX_BUILD_BAKER is OFF")
 endif()
 if(web_skip)
-  add_test(NAME ctex_web_node COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${web_skip}")
-  set_tests_properties(ctex_web_node PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+  ctex_add_skipped_test(ctex_web_node "${web_skip}")
   return()
 endif()
 
@@ -23,9 +22,8 @@ if(EXISTS ${web_tsc})
   add_test(NAME ctex_web_typings
            COMMAND ${CTEX_NODE} ${web_tsc} -p ${PROJECT_SOURCE_DIR}/runtime/web/tsconfig.json)
 else()
-  add_test(NAME ctex_web_typings COMMAND ${CMAKE_COMMAND} -E echo
-           "skipped: runtime/web/node_modules is missing: run scripts/setup (npm ci)")
-  set_tests_properties(ctex_web_typings PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+  ctex_add_skipped_test(ctex_web_typings
+                        "runtime/web/node_modules is missing: run scripts/setup (npm ci)")
 endif()
 
 add_executable(script_native script_native.c)
