@@ -286,8 +286,8 @@ Status VerifyEnvelope(const std::uint8_t* data, std::size_t size, std::uint32_t*
   if (reinterpret_cast<std::uintptr_t>(data) % 4 != 0) {
     return Status(StatusCode::kInvalidArgument, "asset bytes must be 4-byte aligned");
   }
-  std::uint32_t& version = *out_version;
-  if (Status s = ReadFormatVersion(data, size, &version); !s.IsOk()) return s;
+  if (Status s = ReadFormatVersion(data, size, out_version); !s.IsOk()) return s;
+  const std::uint32_t version = *out_version;
   static_assert(kFormatVersion == 5, "the messages below name the version");
   if (version > kFormatVersion) {
     return Status(StatusCode::kNewerFormat,
