@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "ctex/ctex.h"
+#include "read_file.h"
 
 /* ---- ABI: the size and every field offset of each public struct (ctex.h, "ABI") ----
  * FFI users mirror these structs by hand (samples/love/main.lua, C# StructLayout.Sequential): a
@@ -175,23 +176,6 @@ static int failures = 0;
       ++failures;                                                              \
     }                                                                          \
   } while (0)
-
-static unsigned char* ReadAll(const char* path, size_t* size) {
-  FILE* f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  /* malloc'd memory is suitably aligned for the 4-byte alignment the asset needs. */
-  unsigned char* data = (unsigned char*)malloc((size_t)n);
-  if (data && fread(data, 1, (size_t)n, f) != (size_t)n) {
-    free(data);
-    data = NULL;
-  }
-  fclose(f);
-  *size = (size_t)n;
-  return data;
-}
 
 typedef struct Tally {
   int frame_changed, transitions, abrupt, arrived;
@@ -796,7 +780,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   size_t size = 0;
-  unsigned char* data = ReadAll(argv[1], &size);
+  unsigned char* data = ReadFile(argv[1], &size);
   if (!data) {
     fprintf(stderr, "cannot read %s\n", argv[1]);
     return 1;

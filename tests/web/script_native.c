@@ -15,29 +15,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../runtime/read_file.h"
 #include "ctex/ctex.h"
 
 static unsigned Bits(float value) {
   uint32_t bits;
   memcpy(&bits, &value, sizeof bits);
   return (unsigned)bits;
-}
-
-static unsigned char* ReadFile(const char* path, size_t* size) {
-  FILE* f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  /* malloc's alignment is at least the 4 bytes ctex_asset_open needs. */
-  unsigned char* bytes = malloc(n > 0 ? (size_t)n : 1);
-  if (bytes && n > 0 && fread(bytes, 1, (size_t)n, f) != (size_t)n) {
-    free(bytes);
-    bytes = NULL;
-  }
-  fclose(f);
-  *size = n > 0 ? (size_t)n : 0;
-  return bytes;
 }
 
 static void PrintState(int tick, const ctex_sprite_state* s) {
