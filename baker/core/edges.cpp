@@ -440,4 +440,37 @@ double SymmetricMeanDistance(const std::uint8_t* edges_a, const float* distance_
                   DirectedMeanDistance(edges_b, distance_a, pixel_count));
 }
 
+double DirectedPartialDistance(const std::uint8_t* edges_a, const float* distance_b,
+                               int pixel_count, double rank) {
+  if (!(rank > 0.0 && rank <= 1.0)) {
+    throw Error("DirectedPartialDistance: rank must be in (0, 1], got " + std::to_string(rank));
+  }
+  if (pixel_count < 0) {
+    throw Error("DirectedPartialDistance: pixel_count must be >= 0, got " +
+                std::to_string(pixel_count));
+  }
+  if (pixel_count > 0 && (!edges_a || !distance_b)) {
+    throw Error("DirectedPartialDistance: null edges_a or distance_b");
+  }
+  std::vector<float> values;
+  for (int i = 0; i < pixel_count; ++i) {
+    if (edges_a[i]) values.push_back(distance_b[i]);
+  }
+  if (values.empty()) return 0.0;
+  const std::size_t k =
+      std::min(values.size() - 1, std::size_t(std::ceil(rank * double(values.size()))) - 1);
+  std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(k), values.end());
+  return values[k];
+}
+
+double SymmetricPartialDistance(const std::uint8_t* edges_a, const float* distance_a,
+                                const std::uint8_t* edges_b, const float* distance_b,
+                                int pixel_count, double rank) {
+  if (pixel_count > 0 && (!distance_a || !edges_b)) {
+    throw Error("SymmetricPartialDistance: null edges or distance pointer");
+  }
+  return std::max(DirectedPartialDistance(edges_a, distance_b, pixel_count, rank),
+                  DirectedPartialDistance(edges_b, distance_a, pixel_count, rank));
+}
+
 }  // namespace ctex::bake

@@ -120,4 +120,19 @@ double DirectedMeanDistance(const std::uint8_t* edges_a, const float* distance_b
 double SymmetricMeanDistance(const std::uint8_t* edges_a, const float* distance_a,
                              const std::uint8_t* edges_b, const float* distance_b, int pixel_count);
 
+/// Directed partial Hausdorff distance h_rank(a, b) (Huttenlocher, Klanderman and Rucklidge
+/// 1993): the `rank` quantile of distance_b over the pixels where edges_a is non-zero, in pixels
+/// (the smallest distance that at least ceil(rank * count) of a's edge pixels are within). Unlike
+/// the mean, a cross-dissolve cannot halve it: half of a dissolve's edge pixels lie on the far
+/// drawing's outline, so its 0.9 quantile stays near the full distance. Returns 0 when edges_a has
+/// no edge pixels. rank in (0, 1]; throws Error otherwise, and as DirectedMeanDistance.
+double DirectedPartialDistance(const std::uint8_t* edges_a, const float* distance_b,
+                               int pixel_count, double rank = 0.9);
+
+/// Symmetric partial Hausdorff distance max(h_rank(a, b), h_rank(b, a)); as
+/// DirectedPartialDistance.
+double SymmetricPartialDistance(const std::uint8_t* edges_a, const float* distance_a,
+                                const std::uint8_t* edges_b, const float* distance_b,
+                                int pixel_count, double rank = 0.9);
+
 }  // namespace ctex::bake

@@ -1,0 +1,702 @@
+// SPDX-License-Identifier: MIT
+// ARAP registration: a lattice pushed square by square to its best block match, regularised to
+// rigid squares with shared corners averaged, coarse to fine; and its ARAP interpolation.
+#include "ctex/bake/registration.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include "ctex/bake/edges.h"
+#include "ctex/bake/error.h"
+
+namespace ctex::bake {
+
+void RegistrationOptions::Validate() const {
+  auto check = [](bool ok, const char* what) {
+    if (!ok) throw Error(std::string("registration options: ") + what);
+  };
+  check(cell >= 4 && cell <= 64, "cell must be in [4, 64] pixels");
+  check(search_radius >= 1 && search_radius <= 8, "search_radius must be in [1, 8] pixels");
+  check(iterations >= 1 && iterations <= 200, "iterations must be in [1, 200]");
+  check(levels >= -1 && levels <= 8, "levels must be -1 (automatic) or in [0, 8]");
+  check(std::isfinite(edge_weight) && edge_weight >= 0.0f && edge_weight <= 16.0f,
+        "edge_weight must be in [0, 16]");
+}
+
+namespace {
+
+constexpr int kChannels = 3;  // coverage, ink, soft outline
+constexpr int kMaxSide = 8192;
+
+// One pyramid level of a drawing's features, interleaved per pixel.
+struct FeatureImage {
+  int width = 0, height = 0;
+  std::vector<float> values;  // width * height * kChannels
+
+  const float* At(int x, int y) const { return &values[(std::size_t(y) * width + x) * kChannels]; }
+};
+
+float Luma(const std::uint8_t* px) {
+  return (0.299f * px[0] + 0.587f * px[1] + 0.114f * px[2]) / 255.0f;
+}
+
+// Coverage, ink (as the loader defines it: 1 - luminance over white) and the soft outline
+// exp(-d / 2), weighted, at the finest level.
+FeatureImage Features(const RgbaImage& image, float edge_weight) {
+  const int w = image.width, h = image.height;
+  const std::size_t n = std::size_t(w) * h;
+  FeatureImage f;
+  f.width = w;
+  f.height = h;
+  f.values.assign(n * kChannels, 0.0f);
+  GrayImage luminance(w, h);
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::uint8_t* px = &image.pixels[p * 4];
+    const float a = px[3] / 255.0f;
+    const float ink = a * (1.0f - Luma(px));
+    f.values[p * kChannels + 0] = a;
+    f.values[p * kChannels + 1] = ink;
+    luminance.pixels[p] = 1.0f - ink;
+  }
+  if (edge_weight > 0.0f && w >= 3 && h >= 3) {
+    std::vector<std::uint8_t> edges;
+    CannyEdges(luminance, CannyOptions{}, edges);
+    // Coverage edges too, so a drawing without ink lines (a flat silhouette) still has outlines.
+    GrayImage coverage(w, h);
+    for (std::size_t p = 0; p < n; ++p) coverage.pixels[p] = f.values[p * kChannels];
+    std::vector<std::uint8_t> coverage_edges;
+    CannyEdges(coverage, CannyOptions{}, coverage_edges);
+    for (std::size_t p = 0; p < n; ++p) edges[p] |= coverage_edges[p];
+    std::vector<float> distance(n);
+    DistanceTransform(edges.data(), w, h, distance.data());
+    for (std::size_t p = 0; p < n; ++p) {
+      f.values[p * kChannels + 2] = edge_weight * std::exp(-0.5f * distance[p]);
+    }
+  }
+  return f;
+}
+
+// Half size, each pixel the mean of the (up to four) pixels it covers.
+FeatureImage Downsample(const FeatureImage& in) {
+  FeatureImage out;
+  out.width = (in.width + 1) / 2;
+  out.height = (in.height + 1) / 2;
+  out.values.assign(std::size_t(out.width) * out.height * kChannels, 0.0f);
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      float sum[kChannels] = {};
+      int count = 0;
+      for (int dy = 0; dy < 2; ++dy) {
+        for (int dx = 0; dx < 2; ++dx) {
+          const int sx = 2 * x + dx, sy = 2 * y + dy;
+          if (sx >= in.width || sy >= in.height) continue;
+          const float* v = in.At(sx, sy);
+          for (int c = 0; c < kChannels; ++c) sum[c] += v[c];
+          ++count;
+        }
+      }
+      float* o = &out.values[(std::size_t(y) * out.width + x) * kChannels];
+      for (int c = 0; c < kChannels; ++c) o[c] = sum[c] / float(count);
+    }
+  }
+  return out;
+}
+
+// Bilinear sample at continuous level coordinates (pixel centres at k + 0.5); outside the image
+// the features are those of empty canvas (all zero), so a block may leave the canvas.
+void Sample(const FeatureImage& f, float u, float v, float* out) {
+  const float x = u - 0.5f, y = v - 0.5f;
+  const float fx = std::floor(x), fy = std::floor(y);
+  const int x0 = int(fx), y0 = int(fy);
+  const float ax = x - fx, ay = y - fy;
+  for (int c = 0; c < kChannels; ++c) out[c] = 0.0f;
+  const float weights[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+  const int xs[4] = {x0, x0 + 1, x0, x0 + 1};
+  const int ys[4] = {y0, y0, y0 + 1, y0 + 1};
+  for (int k = 0; k < 4; ++k) {
+    if (xs[k] < 0 || ys[k] < 0 || xs[k] >= f.width || ys[k] >= f.height) continue;
+    const float* p = f.At(xs[k], ys[k]);
+    for (int c = 0; c < kChannels; ++c) out[c] += weights[k] * p[c];
+  }
+}
+
+// A lattice in canvas (finest) pixels at one level.
+struct Lattice {
+  int cell = 8;  // finest pixels per square side
+  int columns = 0, rows = 0;
+  std::vector<glm::vec2> points;
+  std::vector<std::uint8_t> active;
+
+  int Point(int i, int j) const { return j * (columns + 1) + i; }
+  glm::vec2 Rest(int i, int j) const { return glm::vec2(float(i * cell), float(j * cell)); }
+};
+
+Lattice RestLattice(int width, int height, int cell) {
+  Lattice l;
+  l.cell = cell;
+  l.columns = (width + cell - 1) / cell;
+  l.rows = (height + cell - 1) / cell;
+  l.points.resize(std::size_t(l.columns + 1) * (l.rows + 1));
+  for (int j = 0; j <= l.rows; ++j) {
+    for (int i = 0; i <= l.columns; ++i) l.points[l.Point(i, j)] = l.Rest(i, j);
+  }
+  l.active.assign(std::size_t(l.columns) * l.rows, 0);
+  return l;
+}
+
+glm::vec2 MapThrough(const Lattice& l, glm::vec2 p) {
+  const float gx = p.x / float(l.cell), gy = p.y / float(l.cell);
+  const int i = std::clamp(int(std::floor(gx)), 0, l.columns - 1);
+  const int j = std::clamp(int(std::floor(gy)), 0, l.rows - 1);
+  const float ax = gx - float(i), ay = gy - float(j);
+  const glm::vec2 p00 = l.points[l.Point(i, j)], p10 = l.points[l.Point(i + 1, j)];
+  const glm::vec2 p01 = l.points[l.Point(i, j + 1)], p11 = l.points[l.Point(i + 1, j + 1)];
+  return (1 - ax) * (1 - ay) * p00 + ax * (1 - ay) * p10 + (1 - ax) * ay * p01 + ax * ay * p11;
+}
+
+// Corners of square (i, j) in the order 00, 10, 11, 01.
+std::array<int, 4> Corners(const Lattice& l, int i, int j) {
+  return {l.Point(i, j), l.Point(i + 1, j), l.Point(i + 1, j + 1), l.Point(i, j + 1)};
+}
+
+// The closest rigid motion (weighted least squares) taking the rest square's corner offsets to
+// `current`: returns the rotation angle, and the weighted means of the rest offsets and of the
+// current corners (the motion is p -> R(angle) (p - rest_mean) + centre).
+void FitRigid(const std::array<glm::vec2, 4>& rest_offsets, const std::array<glm::vec2, 4>& current,
+              const std::array<float, 4>& weights, float* angle, glm::vec2* rest_mean,
+              glm::vec2* centre) {
+  glm::vec2 mean(0.0f), rest(0.0f);
+  float total = 0;
+  for (int k = 0; k < 4; ++k) {
+    mean += weights[k] * current[k];
+    rest += weights[k] * rest_offsets[k];
+    total += weights[k];
+  }
+  mean /= total;
+  rest /= total;
+  double cross = 0, dot = 0;
+  for (int k = 0; k < 4; ++k) {
+    const glm::vec2 c = current[k] - mean, r = rest_offsets[k] - rest;
+    cross += weights[k] * (double(r.x) * c.y - double(r.y) * c.x);
+    dot += weights[k] * (double(r.x) * c.x + double(r.y) * c.y);
+  }
+  *angle = float(std::atan2(cross, dot));
+  *rest_mean = rest;
+  *centre = mean;
+}
+
+constexpr std::array<float, 4> kEqualWeights = {1.0f, 1.0f, 1.0f, 1.0f};
+
+glm::vec2 Rotate(glm::vec2 v, float c, float s) {
+  return glm::vec2(c * v.x - s * v.y, s * v.x + c * v.y);
+}
+
+// Points not touched by an active square take the mean displacement of their already-set
+// 4-neighbours, ring by ring outward, so the map is defined on the whole canvas.
+void FillUntouched(Lattice& l, const std::vector<std::uint8_t>& touched_in) {
+  std::vector<std::uint8_t> set = touched_in;
+  bool any = false;
+  for (std::uint8_t s : set) any = any || s;
+  if (!any) return;
+  std::vector<int> ring;
+  for (;;) {
+    ring.clear();
+    for (int j = 0; j <= l.rows; ++j) {
+      for (int i = 0; i <= l.columns; ++i) {
+        const int p = l.Point(i, j);
+        if (set[p]) continue;
+        glm::vec2 sum(0.0f);
+        int count = 0;
+        const int di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1};
+        for (int k = 0; k < 4; ++k) {
+          const int ni = i + di[k], nj = j + dj[k];
+          if (ni < 0 || nj < 0 || ni > l.columns || nj > l.rows) continue;
+          const int q = l.Point(ni, nj);
+          if (!set[q]) continue;
+          sum += l.points[q] - l.Rest(ni, nj);
+          ++count;
+        }
+        if (count == 0) continue;
+        l.points[p] = l.Rest(i, j) + sum / float(count);
+        ring.push_back(p);
+      }
+    }
+    if (ring.empty()) break;
+    for (int p : ring) set[p] = 1;
+  }
+}
+
+struct LevelContext {
+  const FeatureImage* source = nullptr;
+  const FeatureImage* target = nullptr;
+  float scale = 1.0f;  // finest pixels per level pixel
+  int block = 8;       // level pixels per square side
+};
+
+// Sum of squared feature differences of the block around lattice point (i, j) (cell x cell
+// level pixels centred on its rest position) rotated by (c, s) about that position and moved to
+// `centre` (finest pixels). `has_content` gets whether the source block holds anything to match.
+double BlockCost(const LevelContext& ctx, const Lattice& l, int i, int j, float c, float s,
+                 glm::vec2 centre, bool* has_content) {
+  const FeatureImage& src = *ctx.source;
+  const glm::vec2 rest_point = l.Rest(i, j);
+  const int half = ctx.block / 2;
+  const int x0 = std::max(0, i * ctx.block - half), y0 = std::max(0, j * ctx.block - half);
+  const int x1 = std::min(i * ctx.block + ctx.block - half, src.width);
+  const int y1 = std::min(j * ctx.block + ctx.block - half, src.height);
+  double cost = 0, content = 0;
+  float t[kChannels];
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const glm::vec2 rest((float(x) + 0.5f) * ctx.scale, (float(y) + 0.5f) * ctx.scale);
+      const glm::vec2 q = Rotate(rest - rest_point, c, s) + centre;
+      Sample(*ctx.target, q.x / ctx.scale, q.y / ctx.scale, t);
+      const float* v = src.At(x, y);
+      for (int k = 0; k < kChannels; ++k) {
+        const float d = t[k] - v[k];
+        cost += double(d) * d;
+        content += v[k];
+      }
+    }
+  }
+  if (has_content) *has_content = content > 1e-3;
+  return cost;
+}
+
+// A point's push: its move (finest pixels) and how distinct its best match was.
+struct Push {
+  glm::vec2 move{0.0f};
+  float confidence = 0.0f;
+};
+
+// A push is charged this fraction of its window's cost range for moving the search radius (and
+// in proportion to the squared move): along an outline, where every place matches alike (the
+// aperture problem), a point then stays instead of sliding at random, while a real match, which
+// differs from the current place by much of the range, still wins.
+constexpr double kDamping = 0.05;
+
+// One-pixel push rounds at the finest level whose lattices are averaged into the result.
+constexpr int kSettleRounds = 16;
+
+// A push whose confidence is below this fraction of the level's median is not taken.
+constexpr float kWeakMatch = 0.25f;
+
+// The best sub-pixel move of lattice point (i, j), its block turned by `angle`. Its confidence is
+// how much better the best candidate is than the mean one, per block pixel: a flat fill or an
+// empty block has none, an outline or a spot much.
+Push PushPoint(const LevelContext& ctx, const Lattice& l, int i, int j, float angle, int radius) {
+  const float c = std::cos(angle), s = std::sin(angle);
+  const glm::vec2 centre = l.points[l.Point(i, j)];
+  bool has_content = false;
+  const double here = BlockCost(ctx, l, i, j, c, s, centre, &has_content);
+  if (!has_content) return Push{};  // nothing to match: the neighbours carry it
+  const int side = 2 * radius + 1;
+  std::vector<double> costs(std::size_t(side) * side);
+  for (int dy = -radius; dy <= radius; ++dy) {
+    for (int dx = -radius; dx <= radius; ++dx) {
+      const glm::vec2 moved = centre + glm::vec2(float(dx), float(dy)) * ctx.scale;
+      costs[std::size_t(dy + radius) * side + (dx + radius)] =
+          dx == 0 && dy == 0 ? here : BlockCost(ctx, l, i, j, c, s, moved, nullptr);
+    }
+  }
+  const auto [low, high] = std::minmax_element(costs.begin(), costs.end());
+  const double charge = kDamping * (*high - *low) / double(radius * radius);
+  for (int dy = -radius; dy <= radius; ++dy) {
+    for (int dx = -radius; dx <= radius; ++dx) {
+      costs[std::size_t(dy + radius) * side + (dx + radius)] += charge * double(dx * dx + dy * dy);
+    }
+  }
+  // Ties keep the point where it is: the centre first, then strictly better candidates.
+  double best = here;
+  int best_dx = 0, best_dy = 0;
+  for (int dy = -radius; dy <= radius; ++dy) {
+    for (int dx = -radius; dx <= radius; ++dx) {
+      const double cost = costs[std::size_t(dy + radius) * side + (dx + radius)];
+      if (cost < best) {
+        best = cost;
+        best_dx = dx;
+        best_dy = dy;
+      }
+    }
+  }
+  double mean = 0;
+  for (double cost : costs) mean += cost;
+  mean /= double(costs.size());
+  const float confidence = float((mean - best) / double(ctx.block * ctx.block));
+  auto at = [&](int dx, int dy) { return costs[std::size_t(dy + radius) * side + (dx + radius)]; };
+  auto parabola = [](double minus, double mid, double plus) {
+    const double curvature = minus - 2 * mid + plus;
+    if (!(curvature > 1e-12)) return 0.0;
+    return std::clamp(0.5 * (minus - plus) / curvature, -0.5, 0.5);
+  };
+  const glm::vec2 whole{float(best_dx), float(best_dy)};
+  if (!(best > 0.0)) return Push{whole * ctx.scale, confidence};  // exact: nothing to refine
+  double fx = 0, fy = 0;
+  if (best_dx > -radius && best_dx < radius) {
+    fx = parabola(at(best_dx - 1, best_dy), best, at(best_dx + 1, best_dy));
+  }
+  if (best_dy > -radius && best_dy < radius) {
+    fy = parabola(at(best_dx, best_dy - 1), best, at(best_dx, best_dy + 1));
+  }
+  // The parabola is a model of the cost, not the cost: keep the refinement only if it is better.
+  const glm::vec2 refined = whole + glm::vec2(float(fx), float(fy));
+  if (fx != 0 || fy != 0) {
+    const double cost = BlockCost(ctx, l, i, j, c, s, centre + refined * ctx.scale, nullptr) +
+                        charge * double(glm::dot(refined, refined));
+    if (cost < best) return Push{refined * ctx.scale, confidence};
+  }
+  return Push{whole * ctx.scale, confidence};
+}
+
+std::array<glm::vec2, 4> RestOffsets(int cell) {
+  const float half = 0.5f * float(cell);
+  return {glm::vec2(-half, -half), glm::vec2(half, -half), glm::vec2(half, half),
+          glm::vec2(-half, half)};
+}
+
+// One push and regularise; returns the largest point move, level pixels. `touched` marks the
+// corners of active squares.
+float Iterate(const LevelContext& ctx, Lattice& l, int radius,
+              const std::vector<std::uint8_t>& touched, std::vector<glm::vec2>& sums,
+              std::vector<float>& totals) {
+  const int squares = l.columns * l.rows;
+  const std::array<glm::vec2, 4> rest_offsets = RestOffsets(l.cell);
+  // Each square's current rotation; a point's block turns by the mean of its squares'.
+  std::vector<glm::vec2> turn(l.points.size(), glm::vec2(0.0f));
+  for (int q = 0; q < squares; ++q) {
+    if (!l.active[std::size_t(q)]) continue;
+    const std::array<int, 4> corners = Corners(l, q % l.columns, q / l.columns);
+    std::array<glm::vec2, 4> current;
+    for (int k = 0; k < 4; ++k) current[k] = l.points[corners[k]];
+    float angle = 0;
+    glm::vec2 rest_mean, centre;
+    FitRigid(rest_offsets, current, kEqualWeights, &angle, &rest_mean, &centre);
+    for (int p : corners) turn[p] += glm::vec2(std::cos(angle), std::sin(angle));
+  }
+  const int point_count = int(l.points.size());
+  std::vector<glm::vec2> pushed(l.points);
+  std::vector<Push> pushes(l.points.size());
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int p = 0; p < point_count; ++p) {
+    if (!touched[std::size_t(p)]) continue;
+    const float angle = std::atan2(turn[p].y, turn[p].x);
+    pushes[p] = PushPoint(ctx, l, p % (l.columns + 1), p / (l.columns + 1), angle, radius);
+  }
+  // Points whose best match is not distinct (a flat fill, a faint rim) are not pushed: their
+  // squares' other corners carry them, instead of noise.
+  std::vector<float> confidences;
+  for (int p = 0; p < point_count; ++p) {
+    if (touched[std::size_t(p)] && pushes[p].confidence > 0)
+      confidences.push_back(pushes[p].confidence);
+  }
+  float floor = 0;
+  if (!confidences.empty()) {
+    std::nth_element(confidences.begin(), confidences.begin() + confidences.size() / 2,
+                     confidences.end());
+    floor = kWeakMatch * confidences[confidences.size() / 2];
+  }
+  for (int p = 0; p < point_count; ++p) {
+    if (pushes[p].confidence > floor) pushed[p] += pushes[p].move;
+  }
+  std::fill(sums.begin(), sums.end(), glm::vec2(0.0f));
+  std::fill(totals.begin(), totals.end(), 0.0f);
+  for (int q = 0; q < squares; ++q) {
+    if (!l.active[std::size_t(q)]) continue;
+    const std::array<int, 4> corners = Corners(l, q % l.columns, q / l.columns);
+    std::array<glm::vec2, 4> current;
+    for (int k = 0; k < 4; ++k) current[k] = pushed[corners[k]];
+    float angle = 0;
+    glm::vec2 rest_mean, centre;
+    FitRigid(rest_offsets, current, kEqualWeights, &angle, &rest_mean, &centre);
+    const float c = std::cos(angle), s = std::sin(angle);
+    for (int k = 0; k < 4; ++k) {
+      sums[corners[k]] += Rotate(rest_offsets[k] - rest_mean, c, s) + centre;
+      totals[corners[k]] += 1.0f;
+    }
+  }
+  float largest = 0;
+  for (std::size_t p = 0; p < l.points.size(); ++p) {
+    if (!(totals[p] > 0)) continue;
+    const glm::vec2 next = sums[p] / totals[p];
+    const glm::vec2 d = next - l.points[p];
+    largest = std::max(largest, std::max(std::abs(d.x), std::abs(d.y)));
+    l.points[p] = next;
+  }
+  return largest / ctx.scale;
+}
+
+void MarkActive(const FeatureImage& source, int block, Lattice& l) {
+  for (int j = 0; j < l.rows; ++j) {
+    for (int i = 0; i < l.columns; ++i) {
+      bool covered = false;
+      const int x1 = std::min((i + 1) * block, source.width);
+      const int y1 = std::min((j + 1) * block, source.height);
+      for (int y = j * block; y < y1 && !covered; ++y) {
+        for (int x = i * block; x < x1; ++x) {
+          if (source.At(x, y)[0] > 1.0f / 255.0f) {
+            covered = true;
+            break;
+          }
+        }
+      }
+      l.active[std::size_t(j) * l.columns + i] = covered ? 1 : 0;
+    }
+  }
+}
+
+std::vector<std::uint8_t> TouchedPoints(const Lattice& l) {
+  std::vector<std::uint8_t> touched(l.points.size(), 0);
+  for (int j = 0; j < l.rows; ++j) {
+    for (int i = 0; i < l.columns; ++i) {
+      if (!l.active[std::size_t(j) * l.columns + i]) continue;
+      for (int p : Corners(l, i, j)) touched[p] = 1;
+    }
+  }
+  return touched;
+}
+
+}  // namespace
+
+Registration RegisterDrawings(const RgbaImage& source, const RgbaImage& target,
+                              const RegistrationOptions& options) {
+  options.Validate();
+  if (source.width != target.width || source.height != target.height) {
+    throw Error("registration: the drawings differ in size (" + std::to_string(source.width) + "x" +
+                std::to_string(source.height) + " and " + std::to_string(target.width) + "x" +
+                std::to_string(target.height) + ")");
+  }
+  if (source.width < 1 || source.height < 1 || source.width > kMaxSide ||
+      source.height > kMaxSide) {
+    throw Error("registration: a drawing must be 1 to " + std::to_string(kMaxSide) +
+                " pixels on each side (got " + std::to_string(source.width) + "x" +
+                std::to_string(source.height) + ")");
+  }
+  const std::size_t bytes = std::size_t(source.width) * source.height * 4;
+  if (source.pixels.size() != bytes || target.pixels.size() != bytes) {
+    throw Error("registration: a drawing's pixel buffer does not hold width * height * 4 bytes");
+  }
+
+  int levels = options.levels;
+  if (levels < 0) {
+    levels = 0;
+    while (levels < 5 && (std::min(source.width, source.height) >> (levels + 1)) >= 32) ++levels;
+  }
+  std::vector<FeatureImage> source_pyramid{Features(source, options.edge_weight)};
+  std::vector<FeatureImage> target_pyramid{Features(target, options.edge_weight)};
+  for (int l = 1; l <= levels; ++l) {
+    source_pyramid.push_back(Downsample(source_pyramid.back()));
+    target_pyramid.push_back(Downsample(target_pyramid.back()));
+  }
+
+  Lattice lattice;
+  for (int level = levels; level >= 0; --level) {
+    const int cell = options.cell << level;
+    Lattice next = RestLattice(source.width, source.height, cell);
+    if (level < levels) {
+      for (int j = 0; j <= next.rows; ++j) {
+        for (int i = 0; i <= next.columns; ++i) {
+          next.points[next.Point(i, j)] = MapThrough(lattice, next.Rest(i, j));
+        }
+      }
+    }
+    lattice = std::move(next);
+    LevelContext ctx{&source_pyramid[level], &target_pyramid[level], float(1 << level),
+                     options.cell};
+    MarkActive(*ctx.source, ctx.block, lattice);
+    const std::vector<std::uint8_t> touched = TouchedPoints(lattice);
+    std::vector<glm::vec2> sums(lattice.points.size());
+    std::vector<float> totals(lattice.points.size());
+    for (int iteration = 0; iteration < options.iterations; ++iteration) {
+      const float moved = Iterate(ctx, lattice, options.search_radius, touched, sums, totals);
+      if (moved < 0.05f) break;
+    }
+    if (level == 0) {
+      // Matching moves points by whole pixels plus a clamped parabola, so a converged lattice
+      // still jitters by a few tenths of a pixel; its mean over a few one-pixel rounds does not.
+      std::vector<glm::vec2> mean(lattice.points.size(), glm::vec2(0.0f));
+      for (int round = 0; round < kSettleRounds; ++round) {
+        Iterate(ctx, lattice, 1, touched, sums, totals);
+        for (std::size_t p = 0; p < mean.size(); ++p) mean[p] += lattice.points[p];
+      }
+      for (std::size_t p = 0; p < mean.size(); ++p) {
+        if (touched[p]) lattice.points[p] = mean[p] / float(kSettleRounds);
+      }
+    }
+    FillUntouched(lattice, touched);
+  }
+
+  Registration r;
+  r.width = source.width;
+  r.height = source.height;
+  r.cell = options.cell;
+  r.columns = lattice.columns;
+  r.rows = lattice.rows;
+  r.points = lattice.points;
+  r.active = lattice.active;
+  r.residual.assign(r.active.size(), 0.0f);
+
+  // The fit, before and after, of every active square's block under the bilinear map that warps.
+  const FeatureImage& fs = source_pyramid[0];
+  const FeatureImage& ft = target_pyramid[0];
+  double before = 0, after = 0;
+  const int squares = r.columns * r.rows;
+  std::vector<double> before_of(std::size_t(squares), 0.0);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int q = 0; q < squares; ++q) {
+    if (!r.active[std::size_t(q)]) continue;
+    const int i = q % r.columns, j = q / r.columns;
+    const int x1 = std::min((i + 1) * r.cell, r.width), y1 = std::min((j + 1) * r.cell, r.height);
+    double cost_here = 0, cost_rest = 0;
+    float t[kChannels];
+    int count = 0;
+    for (int y = j * r.cell; y < y1; ++y) {
+      for (int x = i * r.cell; x < x1; ++x) {
+        const glm::vec2 p(float(x) + 0.5f, float(y) + 0.5f);
+        const glm::vec2 q_here = MapThrough(lattice, p);
+        const float* v = fs.At(x, y);
+        Sample(ft, q_here.x, q_here.y, t);
+        for (int k = 0; k < kChannels; ++k) cost_here += double(t[k] - v[k]) * (t[k] - v[k]);
+        const float* u = ft.At(x, y);
+        for (int k = 0; k < kChannels; ++k) cost_rest += double(u[k] - v[k]) * (u[k] - v[k]);
+        ++count;
+      }
+    }
+    r.residual[std::size_t(q)] = float(cost_here / count);
+    before_of[std::size_t(q)] = cost_rest / count;
+  }
+  for (int q = 0; q < squares; ++q) {
+    if (!r.active[std::size_t(q)]) continue;
+    ++r.active_count;
+    before += before_of[std::size_t(q)];
+    after += r.residual[std::size_t(q)];
+  }
+  if (r.active_count > 0) {
+    r.cost_before = before / r.active_count;
+    r.cost_after = after / r.active_count;
+  }
+  return r;
+}
+
+glm::vec2 MapPoint(const Registration& registration, glm::vec2 p) {
+  if (registration.columns < 1 || registration.rows < 1) return p;
+  Lattice l;
+  l.cell = registration.cell;
+  l.columns = registration.columns;
+  l.rows = registration.rows;
+  // MapThrough reads only the points; share them without a copy of the rest.
+  const float gx = p.x / float(l.cell), gy = p.y / float(l.cell);
+  const int i = std::clamp(int(std::floor(gx)), 0, l.columns - 1);
+  const int j = std::clamp(int(std::floor(gy)), 0, l.rows - 1);
+  const float ax = gx - float(i), ay = gy - float(j);
+  const auto& pts = registration.points;
+  const glm::vec2 p00 = pts[l.Point(i, j)], p10 = pts[l.Point(i + 1, j)];
+  const glm::vec2 p01 = pts[l.Point(i, j + 1)], p11 = pts[l.Point(i + 1, j + 1)];
+  return (1 - ax) * (1 - ay) * p00 + ax * (1 - ay) * p10 + (1 - ax) * ay * p01 + ax * ay * p11;
+}
+
+std::vector<glm::vec2> InterpolateLattice(const Registration& r, float t) {
+  t = std::clamp(std::isfinite(t) ? t : 0.0f, 0.0f, 1.0f);
+  const int point_count = int(r.points.size());
+  std::vector<glm::vec2> out(r.points.size());
+  for (int j = 0; j <= r.rows; ++j) {
+    for (int i = 0; i <= r.columns; ++i) {
+      const int p = r.Point(i, j);
+      out[p] = (1 - t) * r.Rest(i, j) + t * r.points[p];
+    }
+  }
+  if (r.active_count == 0 || t == 0.0f || t == 1.0f) {
+    if (t == 1.0f) out = r.points;
+    return out;
+  }
+  // Unknowns: the corners of active squares.
+  std::vector<int> unknown(std::size_t(point_count), -1);
+  int n = 0;
+  for (int j = 0; j < r.rows; ++j) {
+    for (int i = 0; i < r.columns; ++i) {
+      if (!r.active[std::size_t(j) * r.columns + i]) continue;
+      for (int p : {r.Point(i, j), r.Point(i + 1, j), r.Point(i + 1, j + 1), r.Point(i, j + 1)}) {
+        if (unknown[p] < 0) unknown[p] = n++;
+      }
+    }
+  }
+  // Energy: sum over squares of |P v - B r~|^2 (P centres the square's four corners) plus
+  // eps |v - linear|^2, which fixes each part's translation on the straight line.
+  constexpr double kPull = 1e-5;
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::VectorXd rhs_x = Eigen::VectorXd::Zero(n), rhs_y = Eigen::VectorXd::Zero(n);
+  const double half = 0.5 * r.cell;
+  const double offsets[4][2] = {{-half, -half}, {half, -half}, {half, half}, {-half, half}};
+  for (int j = 0; j < r.rows; ++j) {
+    for (int i = 0; i < r.columns; ++i) {
+      if (!r.active[std::size_t(j) * r.columns + i]) continue;
+      const int ids[4] = {r.Point(i, j), r.Point(i + 1, j), r.Point(i + 1, j + 1),
+                          r.Point(i, j + 1)};
+      // Least-squares affine map rest -> registered; the rest offsets' scatter is 4 half^2 I.
+      double mx = 0, my = 0;
+      for (int id : ids) {
+        mx += r.points[id].x;
+        my += r.points[id].y;
+      }
+      mx *= 0.25;
+      my *= 0.25;
+      double a00 = 0, a01 = 0, a10 = 0, a11 = 0;
+      for (int k = 0; k < 4; ++k) {
+        const double cx = r.points[ids[k]].x - mx, cy = r.points[ids[k]].y - my;
+        a00 += cx * offsets[k][0];
+        a01 += cx * offsets[k][1];
+        a10 += cy * offsets[k][0];
+        a11 += cy * offsets[k][1];
+      }
+      const double norm = 1.0 / (4 * half * half);
+      a00 *= norm;
+      a01 *= norm;
+      a10 *= norm;
+      a11 *= norm;
+      // Polar decomposition A = R(theta) S.
+      const double theta = std::atan2(a10 - a01, a00 + a11);
+      const double c = std::cos(theta), s = std::sin(theta);
+      const double s00 = c * a00 + s * a10, s01 = c * a01 + s * a11;
+      const double s10 = -s * a00 + c * a10, s11 = -s * a01 + c * a11;
+      const double ct = std::cos(t * theta), st = std::sin(t * theta);
+      const double m00 = (1 - t) + t * s00, m01 = t * s01, m10 = t * s10, m11 = (1 - t) + t * s11;
+      const double b00 = ct * m00 - st * m10, b01 = ct * m01 - st * m11;
+      const double b10 = st * m00 + ct * m10, b11 = st * m01 + ct * m11;
+      for (int k = 0; k < 4; ++k) {
+        for (int m = 0; m < 4; ++m) {
+          const double pkm = (k == m ? 1.0 : 0.0) - 0.25;
+          triplets.emplace_back(unknown[ids[k]], unknown[ids[m]], pkm);
+        }
+        const double bx = b00 * offsets[k][0] + b01 * offsets[k][1];
+        const double by = b10 * offsets[k][0] + b11 * offsets[k][1];
+        // P^T b = b because the offsets sum to zero.
+        rhs_x[unknown[ids[k]]] += bx;
+        rhs_y[unknown[ids[k]]] += by;
+      }
+    }
+  }
+  for (int p = 0; p < point_count; ++p) {
+    if (unknown[p] < 0) continue;
+    triplets.emplace_back(unknown[p], unknown[p], kPull);
+    rhs_x[unknown[p]] += kPull * out[p].x;
+    rhs_y[unknown[p]] += kPull * out[p].y;
+  }
+  Eigen::SparseMatrix<double> system(n, n);
+  system.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(system);
+  if (solver.info() != Eigen::Success) return out;  // linear interpolation, never a failure
+  const Eigen::VectorXd x = solver.solve(rhs_x), y = solver.solve(rhs_y);
+  for (int p = 0; p < point_count; ++p) {
+    if (unknown[p] < 0) continue;
+    out[p] = glm::vec2(float(x[unknown[p]]), float(y[unknown[p]]));
+  }
+  return out;
+}
+
+}  // namespace ctex::bake

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// Made inbetweens: a drawing warped along its as-rigid-as-possible registration (registration.h)
+// towards the next one, composited with the next one warped back, so that no region shows two
+// outlines; and the measures that tell a made inbetween from a cross-dissolve.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "ctex/bake/image.h"
+#include "ctex/bake/registration.h"
+
+namespace ctex::bake {
+
+/// `source` (straight-alpha RGBA on the registration's canvas) drawn with its lattice moved to
+/// `lattice` (one position per lattice point, e.g. InterpolateLattice(registration, t)): each
+/// active square is two triangles, mapped affinely, sampled bilinearly in premultiplied colour.
+/// Where folded triangles overlap, the more opaque sample is kept. Pixels no square reaches are
+/// transparent. Throws Error if the sizes do not match.
+RgbaImage WarpDrawing(const RgbaImage& source, const Registration& registration,
+                      const std::vector<glm::vec2>& lattice);
+
+/// Parameters of MakeInbetween.
+struct InbetweenOptions {
+  /// Two warped drawings agree at a pixel when their 3 x 3 box-filtered premultiplied colours
+  /// (and coverage) differ by at most this, per channel in [0, 1]; (0, 1].
+  float agreement = 0.2f;
+
+  /// Throws Error naming the field if out of range.
+  void Validate() const;
+};
+
+/// The drawing a fraction t (in (0, 1)) of the way from `from` to `to`, both straight-alpha RGBA
+/// on one canvas: `from` warped forward by t along `forward` (from registered onto to) and `to`
+/// warped back by 1 - t along `backward` (to registered onto from), each interpolated as rigidly
+/// as possible. Where the two warps agree (InbetweenOptions::agreement) they are blended
+/// (1 - t) : t, which only smooths colour, since both put the outline in the same place. Each
+/// connected region where they disagree, one warp did not fit there (a part that appears, an
+/// occlusion), takes one side whole: the one whose squares fit better there (lower mean
+/// registration residual over the region, each side's whole-drawing fit where it draws nothing
+/// in it; ties go to the nearer drawing). Blending there would draw both outlines, the double
+/// image of a cross-dissolve. Deterministic. Throws Error if sizes differ or t is outside (0, 1).
+RgbaImage MakeInbetween(const RgbaImage& from, const RgbaImage& to, const Registration& forward,
+                        const Registration& backward, float t,
+                        const InbetweenOptions& options = {});
+
+/// The cross-dissolve (1 - t) from + t to in premultiplied colour, straight alpha out: the
+/// baseline a made inbetween is measured against (and what a runtime crossfade shows).
+RgbaImage CrossDissolve(const RgbaImage& from, const RgbaImage& to, float t);
+
+/// A drawing's outline as the Hausdorff metric sees it: Canny edges (CannyOptions{}) of its
+/// luminance over white (1 - ink, as the loader computes it), the edge pixel count and the exact
+/// distance transform of the edges.
+struct DrawingOutline {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> edges;  ///< width * height, 1 on an edge pixel
+  std::vector<float> distance;      ///< width * height, pixels to the nearest edge pixel
+  int edge_pixels = 0;
+};
+
+/// The outline of `drawing` (straight-alpha RGBA, at least 1 x 1).
+DrawingOutline OutlineOf(const RgbaImage& drawing);
+
+/// Symmetric partial Hausdorff distance at rank 0.9 between two outlines of one size
+/// (SymmetricPartialDistance), pixels. Throws Error if the sizes differ.
+double PartialHausdorff(const DrawingOutline& a, const DrawingOutline& b, double rank = 0.9);
+
+/// The outline count of a made drawing: its edge pixels against the mean of its two sources'
+/// (1 for an inbetween that draws one outline; near 2 for a cross-dissolve of two drawings that
+/// do not overlap). 0 when the sources have no edges.
+double OutlineCount(const DrawingOutline& made, const DrawingOutline& a, const DrawingOutline& b);
+
+}  // namespace ctex::bake

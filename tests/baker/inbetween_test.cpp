@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: MIT
+// ARAP registration and made inbetweens on hand-made drawings whose exact inbetween is known: a
+// disc moved, a bar rotated, an arm bent at its elbow; and the measures a cross-dissolve fails.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "ctex/bake/edges.h"
+#include "ctex/bake/error.h"
+#include "ctex/bake/inbetween.h"
+
+#include "test_drawings.h"
+
+namespace ctex::bake {
+namespace {
+
+using namespace test_drawings;
+
+struct Judged {
+  double made = 0, dissolve = 0;              // partial Hausdorff to the exact inbetween
+  double made_count = 0, dissolve_count = 0;  // outline counts
+};
+
+// a, the made inbetween, the exact one, the dissolve and b side by side, over white, for a person
+// to look at (CTEX_TEST_TMP/inbetween_<name>.png).
+void WriteStrip(const std::string& name, const std::vector<const RgbaImage*>& images) {
+  const int w = images[0]->width, h = images[0]->height;
+  RgbaImage strip(w * int(images.size()), h);
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::uint8_t* px = images[k]->At(x, y);
+        std::uint8_t* out = strip.At(int(k) * w + x, y);
+        for (int c = 0; c < 3; ++c)
+          out[c] = std::uint8_t((px[c] * px[3] + 255 * (255 - px[3])) / 255);
+        out[3] = 255;
+      }
+    }
+  }
+  std::filesystem::create_directories(CTEX_TEST_TMP);
+  WriteImage(std::string(CTEX_TEST_TMP) + "/inbetween_" + name + ".png", strip, false);
+}
+
+Judged Judge(const std::string& name, const RgbaImage& a, const RgbaImage& b,
+             const RgbaImage& exact) {
+  const Registration forward = RegisterDrawings(a, b);
+  const Registration backward = RegisterDrawings(b, a);
+  EXPECT_LT(forward.cost_after, 0.25 * forward.cost_before);
+  EXPECT_LT(backward.cost_after, 0.25 * backward.cost_before);
+  const RgbaImage made = MakeInbetween(a, b, forward, backward, 0.5f);
+  const RgbaImage dissolve = CrossDissolve(a, b, 0.5f);
+  const DrawingOutline oa = OutlineOf(a), ob = OutlineOf(b), oe = OutlineOf(exact);
+  const DrawingOutline om = OutlineOf(made), od = OutlineOf(dissolve);
+  Judged j;
+  j.made = PartialHausdorff(om, oe);
+  j.dissolve = PartialHausdorff(od, oe);
+  j.made_count = OutlineCount(om, oa, ob);
+  j.dissolve_count = OutlineCount(od, oa, ob);
+  WriteStrip(name, {&a, &made, &exact, &dissolve, &b});
+  std::printf(
+      "%s: partial Hausdorff to the exact inbetween: made %.2f, dissolve %.2f; outline "
+      "count: made %.2f, dissolve %.2f\n",
+      name.c_str(), j.made, j.dissolve, j.made_count, j.dissolve_count);
+  return j;
+}
+
+TEST(Inbetween, DiscMovedTwentyPixels) {
+  const Judged j = Judge("disc", Disc({44, 48}), Disc({64, 48}), Disc({54, 48}));
+  EXPECT_LE(j.made, 1.0);
+  EXPECT_GT(j.dissolve, 1.0);
+  EXPECT_GE(j.made_count, 0.75);
+  EXPECT_LE(j.made_count, 1.3);
+  EXPECT_GT(j.dissolve_count, 1.3);
+}
+
+TEST(Inbetween, BarRotatedThirtyDegrees) {
+  const Judged j = Judge("bar", Bar(0), Bar(30), Bar(15));
+  EXPECT_LE(j.made, 1.0);
+  EXPECT_GT(j.dissolve, 1.0);
+  EXPECT_GE(j.made_count, 0.75);
+  EXPECT_LE(j.made_count, 1.3);
+  EXPECT_GT(j.dissolve_count, 1.3);
+}
+
+TEST(Inbetween, ArmBentAtTheElbow) {
+  const Judged j = Judge("arm", Arm(0), Arm(50), Arm(25));
+  EXPECT_LE(j.made, 1.0);
+  EXPECT_GT(j.dissolve, 1.0);
+  EXPECT_GE(j.made_count, 0.75);
+  EXPECT_LE(j.made_count, 1.3);
+  EXPECT_GT(j.dissolve_count, 1.3);
+}
+
+TEST(Inbetween, EndsAreTheDrawingsThemselves) {
+  const RgbaImage a = Disc({44, 48}), b = Disc({64, 48});
+  const Registration forward = RegisterDrawings(a, b);
+  // At t = 0 the lattice is at rest, and every pixel is sampled at its own centre.
+  const RgbaImage same = WarpDrawing(a, forward, InterpolateLattice(forward, 0.0f));
+  EXPECT_EQ(same.pixels, a.pixels);
+  EXPECT_THROW(MakeInbetween(a, b, forward, forward, 0.0f), Error);
+  EXPECT_THROW(MakeInbetween(a, b, forward, forward, 1.0f), Error);
+}
+
+TEST(PartialHausdorff, IsTheRankQuantileOfTheEdgeDistances) {
+  // Ten edge pixels of a at distances 1..10 from b's edges.
+  std::vector<std::uint8_t> edges(10, 1), none(10, 0);
+  std::vector<float> distance = {3, 1, 2, 10, 4, 5, 9, 6, 8, 7};
+  EXPECT_EQ(DirectedPartialDistance(edges.data(), distance.data(), 10, 0.9), 9.0);
+  EXPECT_EQ(DirectedPartialDistance(edges.data(), distance.data(), 10, 1.0), 10.0);
+  EXPECT_EQ(DirectedPartialDistance(edges.data(), distance.data(), 10, 0.5), 5.0);
+  EXPECT_EQ(DirectedPartialDistance(none.data(), distance.data(), 10, 0.9), 0.0);
+  EXPECT_THROW(DirectedPartialDistance(edges.data(), distance.data(), 10, 0.0), Error);
+  EXPECT_THROW(DirectedPartialDistance(edges.data(), distance.data(), 10, 1.5), Error);
+}
+
+// The reason for the measure: the mean edge distance of a dissolve to either drawing is about
+// half the pair's, the partial Hausdorff one stays near the pair's.
+TEST(PartialHausdorff, ADissolveDoesNotHalveIt) {
+  const RgbaImage a = Disc({40, 48}), b = Disc({80, 48});
+  const DrawingOutline oa = OutlineOf(a), ob = OutlineOf(b),
+                       od = OutlineOf(CrossDissolve(a, b, 0.5f));
+  const int n = a.width * a.height;
+  const double pair_mean = SymmetricMeanDistance(oa.edges.data(), oa.distance.data(),
+                                                 ob.edges.data(), ob.distance.data(), n);
+  const double dissolve_mean = DirectedMeanDistance(od.edges.data(), oa.distance.data(), n);
+  EXPECT_LT(dissolve_mean, 0.6 * pair_mean);
+  EXPECT_GT(DirectedPartialDistance(od.edges.data(), oa.distance.data(), n),
+            0.8 * PartialHausdorff(oa, ob));
+}
+
+}  // namespace
+}  // namespace ctex::bake
