@@ -19,7 +19,7 @@ struct RegistrationOptions {
   /// Side of a lattice square at the finest level, in pixels; [4, 64]. Smaller squares follow
   /// smaller parts (a hand, an eye) and cost more.
   int cell = 8;
-  /// Block-matching search radius per push, in pixels of the current level; [1, 8]. A square
+  /// Block-matching search radius per push, in pixels of the current level; [1, 8]. A point
   /// moves at most this far per iteration; coarse levels move it 2^level times as far.
   int search_radius = 3;
   /// Push/regularise iterations per level at most; [1, 200]. A level stops early once no lattice
@@ -68,16 +68,21 @@ struct Registration {
 /// Registers `source` onto `target` as rigidly as possible. Both are straight-alpha RGBA on the
 /// same canvas (the same width and height), already placed so that the drawings roughly coincide
 /// (registered by centroid or anchor). Each level of a pyramid (coarse to fine) alternates:
-/// push, each active square's block (its source pixels, under the square's current rigid
-/// motion) moves to its best block match within options.search_radius in the target (sum of
-/// squared differences of coverage, ink = coverage * (1 - luma) and the soft-outline channel;
-/// sub-pixel by a parabola through the best cost and its neighbours; ties keep the square in
-/// place); then regularise, each square's pushed corners are fitted with their closest rigid
-/// transform (least squares) and each lattice point becomes the mean of its squares' fitted
-/// corners. The lattice of a level is the coarser one's, subdivided. Deterministic (the same
-/// inputs give the same points on every run and thread count); squares are pushed in parallel.
-/// Throws Error if the images differ in size, are empty or larger than 8192 pixels on a side, or
-/// the options are invalid. A source without coverage gives a registration with no active square.
+/// push, each corner of an active square moves to the best match, within options.search_radius,
+/// of its block (cell x cell source pixels around it, turned by its squares' mean rotation) in
+/// the target: the sum of squared differences of coverage, ink = coverage * (1 - luma) and the
+/// soft-outline channel, plus a charge for moving (5 % of the window's cost range at the search
+/// radius) so that a point on a straight outline, where every place along it matches alike, stays
+/// instead of sliding; sub-pixel by a parabola through the best cost and its neighbours, kept only
+/// if it lowers the cost; ties and points whose best match is not distinct (below a quarter of the
+/// level's median distinctness: a flat fill, an empty block) stay; then regularise, each active
+/// square's pushed corners are fitted with their closest rigid transform (least squares) and each
+/// point becomes the mean of its squares' fitted corners. The lattice of a level is the coarser
+/// one's, subdivided; the finest level ends with one-pixel rounds whose lattices are averaged.
+/// Deterministic (the same inputs give the same points on every run and thread count); points
+/// are pushed in parallel. Throws Error if the images differ in size, are empty or larger than
+/// 8192 pixels on a side, or the options are invalid. A source without coverage gives a
+/// registration with no active square.
 Registration RegisterDrawings(const RgbaImage& source, const RgbaImage& target,
                               const RegistrationOptions& options = {});
 
