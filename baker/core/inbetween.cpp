@@ -19,6 +19,10 @@ void InbetweenOptions::Validate() const {
 
 namespace {
 
+constexpr int kMaxInbetweens = 64;
+// A registration "fits" when it lowers the block-matching cost by at least a fifth.
+constexpr double kRegistered = 0.8;
+
 // Premultiplied float RGBA with, per pixel, the registration residual of the square drawn there.
 struct Canvas {
   int width = 0, height = 0;
@@ -258,6 +262,53 @@ RgbaImage MakeInbetween(const RgbaImage& from, const RgbaImage& to, const Regist
     }
   }
   return Straight(out);
+}
+
+StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, int max_inbetweens,
+                                  double good, const StepCost& step_cost,
+                                  const RegistrationOptions& registration,
+                                  const InbetweenOptions& options) {
+  if (max_inbetweens < 0 || max_inbetweens > kMaxInbetweens) {
+    throw Error("inbetweens: the most per step must be in [0, " + std::to_string(kMaxInbetweens) +
+                "], got " + std::to_string(max_inbetweens));
+  }
+  if (!std::isfinite(good)) throw Error("inbetweens: the good threshold must be finite");
+  options.Validate();
+  StepInbetweens result;
+  const double direct = step_cost(from, to);
+  result.step_costs = {direct};
+  if (direct <= good || max_inbetweens == 0) return result;
+  const Registration forward = RegisterDrawings(from, to, registration);
+  const Registration backward = RegisterDrawings(to, from, registration);
+  result.registered = forward.active_count > 0 && backward.active_count > 0 &&
+                      forward.cost_after < kRegistered * forward.cost_before &&
+                      backward.cost_after < kRegistered * backward.cost_before;
+  if (!result.registered) return result;
+  std::vector<RgbaImage> frames;
+  std::vector<double> costs;
+  for (int n = 1; n <= max_inbetweens; ++n) {
+    frames.clear();
+    costs.clear();
+    for (int k = 1; k <= n; ++k) {
+      frames.push_back(
+          MakeInbetween(from, to, forward, backward, float(k) / float(n + 1), options));
+    }
+    double worst = 0;
+    const RgbaImage* shown = &from;
+    for (const RgbaImage& frame : frames) {
+      costs.push_back(step_cost(*shown, frame));
+      worst = std::max(worst, costs.back());
+      shown = &frame;
+    }
+    costs.push_back(step_cost(*shown, to));
+    worst = std::max(worst, costs.back());
+    if (worst <= good || (n == max_inbetweens && worst < direct)) {
+      result.frames = std::move(frames);
+      result.step_costs = std::move(costs);
+      return result;
+    }
+  }
+  return result;
 }
 
 RgbaImage CrossDissolve(const RgbaImage& from, const RgbaImage& to, float t) {

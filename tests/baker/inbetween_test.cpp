@@ -132,5 +132,49 @@ TEST(PartialHausdorff, ADissolveDoesNotHalveIt) {
             0.8 * PartialHausdorff(oa, ob));
 }
 
+// The partial Hausdorff distance of two drawings' outlines: the judge a dissolve cannot fool.
+double OutlineStep(const RgbaImage& a, const RgbaImage& b) {
+  return PartialHausdorff(OutlineOf(a), OutlineOf(b));
+}
+
+TEST(StepInbetweens, TheFewestThatBringEveryStepUnderGood) {
+  const RgbaImage a = Disc({34, 48}), b = Disc({94, 48});
+  const double good = 16;
+  const StepInbetweens step = MakeStepInbetweens(a, b, 8, good, OutlineStep);
+  ASSERT_TRUE(step.registered);
+  ASSERT_FALSE(step.frames.empty());
+  ASSERT_EQ(step.step_costs.size(), step.frames.size() + 1);
+  for (double cost : step.step_costs) EXPECT_LE(cost, good);
+  // One fewer does not: the last step of n - 1 evenly spaced frames is above good, or the
+  // direct step is (n = 1).
+  const int n = int(step.frames.size());
+  const StepInbetweens fewer = MakeStepInbetweens(a, b, n - 1, good, OutlineStep);
+  double worst = 0;
+  for (double cost : fewer.step_costs) worst = std::max(worst, cost);
+  EXPECT_GT(worst, good) << n << " made";
+  // The made frames march evenly across: each outline is within a pixel of the disc it stands for.
+  for (int k = 1; k <= n; ++k) {
+    const float x = 34 + 60.0f * float(k) / float(n + 1);
+    EXPECT_LE(OutlineStep(step.frames[std::size_t(k - 1)], Disc({x, 48})), 1.0) << k;
+  }
+}
+
+TEST(StepInbetweens, NoneWhenTheStepIsAlreadyGoodOrOff) {
+  const RgbaImage a = Disc({44, 48}), b = Disc({50, 48});
+  EXPECT_TRUE(MakeStepInbetweens(a, b, 4, 20, OutlineStep).frames.empty());
+  EXPECT_TRUE(MakeStepInbetweens(a, Disc({90, 48}), 0, 1, OutlineStep).frames.empty());
+  EXPECT_THROW(MakeStepInbetweens(a, b, -1, 1, OutlineStep), Error);
+  EXPECT_THROW(MakeStepInbetweens(a, b, 4, std::nan(""), OutlineStep), Error);
+}
+
+// A drawing onto nothing: no lattice motion explains it, so the step stays a cut.
+TEST(StepInbetweens, NoneWhereTheRegistrationFails) {
+  const RgbaImage a = Disc({44, 48}), empty(128, 96);
+  const StepInbetweens step = MakeStepInbetweens(a, empty, 4, 0.5, OutlineStep);
+  EXPECT_FALSE(step.registered);
+  EXPECT_TRUE(step.frames.empty());
+  ASSERT_EQ(step.step_costs.size(), 1u);
+}
+
 }  // namespace
 }  // namespace ctex::bake

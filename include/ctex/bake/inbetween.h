@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -45,6 +46,34 @@ struct InbetweenOptions {
 RgbaImage MakeInbetween(const RgbaImage& from, const RgbaImage& to, const Registration& forward,
                         const Registration& backward, float t,
                         const InbetweenOptions& options = {});
+
+/// The inbetweens made for one step from -> to, and what they cost.
+struct StepInbetweens {
+  std::vector<RgbaImage> frames;  ///< m_1 .. m_n, evenly spaced (t = k / (n + 1)); empty: a cut
+  /// The cost of each shown step: from -> m_1, ..., m_n -> to (one entry, from -> to, when no
+  /// frame is made).
+  std::vector<double> step_costs;
+  /// Both registrations fit at least a fifth better than the drawings in place; when false no
+  /// frame is made (the change is not a motion the lattice can follow: a part appears, a pose
+  /// sheet jumps to an unrelated pose).
+  bool registered = false;
+};
+
+/// The cost of showing `next` right after `shown`, by some measure (the set's own metric, the
+/// partial Hausdorff distance of their outlines, or the larger of several).
+using StepCost = std::function<double(const RgbaImage& shown, const RgbaImage& next)>;
+
+/// Inbetweens for the step from -> to: registers each onto the other, then makes n = 1, 2, ...
+/// up to max_inbetweens evenly spaced inbetweens (MakeInbetween) and returns the first n whose
+/// every step costs at most `good` by `step_cost`. When even max_inbetweens do not get there,
+/// those are returned if their worst step is below the direct step's (fewer, larger steps are
+/// still better than a cut), else none. No frame is made when the direct step already costs at
+/// most `good`, when max_inbetweens is 0, or when the registration fails (`registered`). Throws
+/// Error if max_inbetweens is outside [0, 64], `good` is not finite, or as MakeInbetween.
+StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, int max_inbetweens,
+                                  double good, const StepCost& step_cost,
+                                  const RegistrationOptions& registration = {},
+                                  const InbetweenOptions& options = {});
 
 /// The cross-dissolve (1 - t) from + t to in premultiplied colour, straight alpha out: the
 /// baseline a made inbetween is measured against (and what a runtime crossfade shows).
