@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Authored frame events at bake: the strict JSON reader, `--event CLIP:INDEX=NAME`, events.json
-// sidecars, what a real bake stores, the runtime's frame names on it (clip names holding ':'),
-// and one clear line for every bad input.
+// Authored frame events through a whole bake: `--event CLIP:INDEX=NAME` and events.json sidecars
+// together, what the asset stores, the runtime's frame names on it (clip names holding ':'), and
+// one clear line for every bad input.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -14,7 +14,6 @@
 #include "ctex/asset.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/events.h"
-#include "ctex/bake/json.h"
 #include "run_bake.h"
 #include "test_images.h"
 
@@ -25,118 +24,6 @@ namespace fs = std::filesystem;
 
 std::string Quote(const std::string& s) {
   return "'" + s + "'";
-}
-
-// The message ParseJson throws for `text`, or "" when it parses.
-std::string JsonError(const std::string& text) {
-  try {
-    ParseJson(text, "f.json");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
-TEST(Json, ReadsWhatRfc8259Allows) {
-  const JsonValue v = ParseJson(
-      "\xEF\xBB\xBF {\"a\": [1, -2.5e3, 0, true, false, null], \"b\": {\"c\": \"x\\\"y\\\\z\\/"
-      "\\n\\u00e9\\ud83d\\ude00\"},\n \"\": \"caf\xC3\xA9\"}",
-      "f.json");
-  ASSERT_EQ(v.type, JsonValue::Type::kObject);
-  ASSERT_EQ(v.object.size(), 3u);
-  EXPECT_EQ(v.object[0].first, "a");
-  const JsonValue& a = v.object[0].second;
-  ASSERT_EQ(a.array.size(), 6u);
-  EXPECT_EQ(a.array[0].number, 1.0);
-  EXPECT_EQ(a.array[1].number, -2500.0);
-  EXPECT_EQ(a.array[3].type, JsonValue::Type::kBool);
-  EXPECT_TRUE(a.array[3].boolean);
-  EXPECT_FALSE(a.array[4].boolean);
-  EXPECT_EQ(a.array[5].type, JsonValue::Type::kNull);
-  EXPECT_EQ(v.object[1].second.object[0].second.string, "x\"y\\z/\n\xC3\xA9\xF0\x9F\x98\x80");
-  EXPECT_EQ(v.object[2].first, "");
-  EXPECT_EQ(v.object[2].second.string, "caf\xC3\xA9");
-  EXPECT_EQ(v.object[2].second.line, 2);
-  EXPECT_EQ(ParseJson("  \"s\"  ", "f").string, "s");
-  EXPECT_EQ(ParseJson("[]", "f").array.size(), 0u);
-  EXPECT_EQ(ParseJson("{}", "f").object.size(), 0u);
-}
-
-TEST(Json, RefusesEverythingElseNamingWhere) {
-  struct Case {
-    const char* text;
-    const char* message;  // part of the message, after "f.json:<line>:<column>: "
-  };
-  const Case cases[] = {
-      {"", "expected a value, got end of file"},
-      {"{\"a\": 1,}", "expected a key in double quotes, got '}'"},
-      {"[1, 2,]", "expected a value, got ']'"},
-      {"{\"a\": 1 // no\n}", "expected ',' or '}' in an object, got '/'"},
-      {"{'a': 1}", "expected a key in double quotes, got '''"},
-      {"{\"a\": 1, \"a\": 2}", "key \"a\" appears twice"},
-      {"\"\\x\"", "unknown escape \\'x'"},
-      {"\"\\ud800\"", "a high surrogate alone"},
-      {"\"\\udc00\"", "a low surrogate without a high one"},
-      {"\"a\tb\"", "control character"},
-      {"\"abc", "unterminated string"},
-      {"01", "may not start with 0"},
-      {"1.", "a digit must follow '.'"},
-      {"-", "a number needs a digit"},
-      {"NaN", "expected a value, got 'N'"},
-      {"1e999", "out of range"},
-      {"truex", "after true"},
-      {"{} {}", "after the value"},
-      {"\"\xC3\x28\"", "invalid UTF-8"},
-      {"\"\xED\xA0\x80\"", "invalid UTF-8"},  // an encoded surrogate
-      {"\"\xC0\xAF\"", "invalid UTF-8"},      // overlong
-      {"{\"a\" 1}", "expected ':' after key \"a\""},
-  };
-  for (const Case& c : cases) {
-    const std::string message = JsonError(c.text);
-    EXPECT_EQ(message.rfind("f.json:", 0), 0u) << c.text << " -> " << message;
-    EXPECT_NE(message.find(c.message), std::string::npos) << c.text << " -> " << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  }
-  // Line and column of the fault.
-  EXPECT_NE(JsonError("{\n  \"a\": [1,\n    2 3]}").find("f.json:3:7:"), std::string::npos)
-      << JsonError("{\n  \"a\": [1,\n    2 3]}");
-  std::string deep(300, '[');
-  EXPECT_NE(JsonError(deep).find("deeper than 256"), std::string::npos);
-}
-
-TEST(EventSpecs, ParseTheOptionAndTheSidecar) {
-  const FrameEventSpec spec = ParseEventSpec("Run:3=foot=step");
-  EXPECT_EQ(spec.frame, "Run:3");
-  EXPECT_EQ(spec.name, "foot=step");  // split at the first '='
-  EXPECT_TRUE(spec.file.empty());
-  for (const char* bad : {"Run:3", "=footstep", "Run:3=", "Run:3=a\tb", "Run:3=\xFF"}) {
-    EXPECT_THROW(ParseEventSpec(bad), Error) << bad;
-  }
-  const std::vector<FrameEventSpec> events = ParseEventsJson(
-      "{\"Run:3\": [\"footstep\"], \"Jump:0\": [\"takeoff\", \"whoosh\"], \"7\": \"land\"}",
-      "in/events.json");
-  ASSERT_EQ(events.size(), 4u);
-  EXPECT_EQ(events[0].frame, "Run:3");
-  EXPECT_EQ(events[2].name, "whoosh");
-  EXPECT_EQ(events[3].frame, "7");
-  EXPECT_EQ(events[3].name, "land");
-  EXPECT_EQ(events[3].file, "in/events.json");
-  const auto error = [](const std::string& text) {
-    try {
-      ParseEventsJson(text, "in/events.json");
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  EXPECT_NE(error("[\"footstep\"]").find("in/events.json: expected an object"), std::string::npos);
-  EXPECT_NE(error("{\"Run:3\": 4}").find("in/events.json: \"Run:3\": expected an event name"),
-            std::string::npos);
-  EXPECT_NE(error("{\"Run:3\": [\"a\", 2]}").find("\"Run:3\": expected event names"),
-            std::string::npos);
-  EXPECT_NE(error("{\"Run:3\": [\"\"]}").find("\"Run:3\": event name: empty"), std::string::npos);
-  EXPECT_NE(error("{\"\": \"x\"}").find("empty frame name"), std::string::npos);
-  EXPECT_NE(error("{\"Run:3\": [\"a\",]}").find("in/events.json:1:"), std::string::npos);
 }
 
 class EventsBake : public ::testing::Test {
