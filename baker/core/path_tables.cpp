@@ -9,8 +9,11 @@
 
 #include "ctex/bake/error.h"
 #include "ctex/resequence.h"
+#include "helpers.h"
 
 namespace ctex::bake {
+
+using internal::Median;
 
 std::vector<float> EmbeddingEdgeWeights(const NeighbourGraph& graph, const Embedding& embedding,
                                         int dims) {
@@ -302,16 +305,6 @@ std::vector<int> WalkPath(const PathTables& tables, int source, int target) {
   }
   return path;
 }
-
-namespace {
-
-float Median(std::vector<float> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t m = values.size() / 2;
-  return values.size() % 2 ? values[m] : 0.5f * (values[m - 1] + values[m]);
-}
-
-}  // namespace
 
 DerivedThresholds DeriveThresholds(const Eigen::MatrixXf& distances,
                                    const std::vector<std::pair<int, int>>& clip_ranges) {

@@ -5,13 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <filesystem>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <set>
 
+#include "../core/helpers.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/tools/gltf_pose.h"
 #include "ctex/bake/tools/rasterise.h"
@@ -40,25 +39,11 @@ bool PosesEqual(const Pose& a, const Pose& b) {
   return true;
 }
 
-// Runs body(job, thread) for jobs [0, count) in parallel; rethrows the first exception.
+// Runs body(job, thread) for jobs [0, count) in parallel (ParallelFor: the error of the lowest
+// failing job is rethrown); `thread` is the OpenMP thread running the job, for per-thread state.
 template <typename Body>
 void ParallelJobs(int count, Body body) {
-  std::exception_ptr failure;
-  std::mutex mutex;
-#pragma omp parallel for schedule(dynamic)
-  for (int job = 0; job < count; ++job) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (failure) continue;
-    }
-    try {
-      body(job, omp_get_thread_num());
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!failure) failure = std::current_exception();
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
+  internal::ParallelFor(count, [&](int job) { body(job, omp_get_thread_num()); });
 }
 
 struct Job {

@@ -6,13 +6,12 @@
 #include "ctex/bake/tools/synth.h"
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <cmath>
-#include <exception>
 #include <filesystem>
 #include <numbers>
 
+#include "../core/helpers.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/file_util.h"
 #include "ctex/splitmix64.h"
@@ -744,23 +743,12 @@ void WriteSynthetic(const std::string& out_dir, const SynthOptions& options,
   const int n = options.frames;
   std::vector<std::string> rows(n);  // truth.csv lines; the images are not kept
   StageTimer timer(progress, "synth", n);
-  std::exception_ptr first_error;
-  std::atomic<bool> failed{false};
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int i = 0; i < n; ++i) {
-    if (failed.load(std::memory_order_relaxed)) continue;
-    try {
-      SynthFrame frame = RenderFrame(plan, i);
-      WriteImage((dir / frame.file).string(), frame.image, options.transparent);
-      rows[i] = TruthRow(frame);
-      timer.Add();
-    } catch (...) {
-#pragma omp critical(ctex_synth_first_error)
-      if (!first_error) first_error = std::current_exception();
-      failed.store(true, std::memory_order_relaxed);
-    }
-  }
-  if (first_error) std::rethrow_exception(first_error);
+  internal::ParallelFor(n, [&](int i) {
+    SynthFrame frame = RenderFrame(plan, i);
+    WriteImage((dir / frame.file).string(), frame.image, options.transparent);
+    rows[i] = TruthRow(frame);
+    timer.Add();
+  });
   std::string csv = kTruthHeader;
   for (const std::string& row : rows) csv += row;
   WriteFileAtomically((dir / "truth.csv").string(), csv);
