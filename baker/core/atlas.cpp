@@ -19,6 +19,7 @@
 #include <unordered_map>
 
 #include "ctex/bake/error.h"
+#include "helpers.h"
 
 namespace ctex::bake {
 namespace fs = std::filesystem;
@@ -376,19 +377,10 @@ AtlasContents PackAtlas(const std::vector<TrimmedFrame>& frames,
                              frames[i].y});
   }
   // Pages are independent: encode them in parallel (the costliest step on large sets).
-  std::vector<std::string> errors(pages.size());
-#pragma omp parallel for schedule(dynamic)
-  for (int p = 0; p < int(pages.size()); ++p) {
-    try {
-      atlas.pages[std::size_t(p)].png =
-          EncodePng(pages[std::size_t(p)], atlas.pages[std::size_t(p)].name);
-    } catch (const Error& error) {
-      errors[std::size_t(p)] = error.what();
-    }
-  }
-  for (const std::string& error : errors) {
-    if (!error.empty()) throw Error(error);
-  }
+  internal::ParallelFor(int(pages.size()), [&](int p) {
+    atlas.pages[std::size_t(p)].png =
+        EncodePng(pages[std::size_t(p)], atlas.pages[std::size_t(p)].name);
+  });
   return atlas;
 }
 
@@ -461,40 +453,6 @@ std::string EncodePng(const RgbaImage& image, const std::string& name) {
   return std::string(buffer.begin(), buffer.end());
 }
 
-RgbaImage DecodePng(const std::string& bytes, const std::string& name) {
-  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  void* pointer = &proxy;
-  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &pointer);
-  std::unique_lock<std::mutex> lock = LockImageOpen();
-  auto in = OIIO::ImageInput::open("page.png", &config);
-  if (!in) throw Error(name + ": cannot decode PNG: " + OIIO::geterror());
-  lock.unlock();
-  const OIIO::ImageSpec spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
-    throw Error(name + ": image has no pixels");
-  }
-  const int channels = spec.nchannels;
-  std::vector<std::uint8_t> raw(std::size_t(spec.width) * spec.height * channels);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, raw.data())) {
-    throw Error(name + ": cannot decode PNG: " + in->geterror());
-  }
-  in->close();
-  RgbaImage image(spec.width, spec.height);
-  for (std::size_t p = 0, n = std::size_t(spec.width) * spec.height; p < n; ++p) {
-    const std::uint8_t* s = &raw[p * channels];
-    std::uint8_t* d = &image.pixels[p * 4];
-    if (channels >= 3) {
-      d[0] = s[0], d[1] = s[1], d[2] = s[2];
-    } else {
-      d[0] = d[1] = d[2] = s[0];
-    }
-    d[3] = channels == 4 ? s[3] : channels == 2 ? s[1] : 255;
-  }
-  return image;
-}
-
 RgbaImage LoadAtlasPage(const AtlasContents& atlas, int page, const std::string& asset_path) {
   if (page < 0 || page >= int(atlas.pages.size())) {
     throw Error(asset_path + ": atlas page " + std::to_string(page) + " out of range");
@@ -509,7 +467,7 @@ RgbaImage LoadAtlasPage(const AtlasContents& atlas, int page, const std::string&
     if (!in) throw Error(name + ": atlas page not found beside the asset");
     bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  RgbaImage image = DecodePng(bytes, name);
+  RgbaImage image = ReadRgbaFromBytes(bytes, name);
   if (image.width != data.width || image.height != data.height) {
     throw Error(name + ": is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
                 ", the asset records " + std::to_string(data.width) + "x" +

@@ -8,6 +8,7 @@
 #include "ctex/bake/error.h"
 #include "ctex/bake/file_util.h"
 #include "ctex/bake/image.h"
+#include "image_input.h"
 
 namespace ctex::bake {
 
@@ -60,6 +61,18 @@ void WriteImage(const std::string& path, const GrayImage& image) {
     return std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
   });
   WritePixels(path, image.width, image.height, 1, bytes.data());
+}
+
+RgbaImage ReadRgba(const std::string& path, int subimage) {
+  const std::string where = internal::SubimageName(path, subimage);
+  const auto in = internal::OpenImageFile(path, subimage, where);
+  return internal::ReadOpenedRgba(*in, subimage, where);
+}
+
+RgbaImage ReadRgbaFromBytes(const std::string& bytes, const std::string& name) {
+  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+  const auto in = internal::OpenImageBytes(bytes, proxy, name);
+  return internal::ReadOpenedRgba(*in, 0, name);
 }
 
 std::uint64_t HashBytes(const void* data, std::size_t size) {

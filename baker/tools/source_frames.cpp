@@ -1,7 +1,5 @@
 // SPDX-License-Identifier: MIT
 // Source frames, paths and re-sequencing for the pictures (source_frames.h).
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +8,7 @@
 
 #include "ctex/bake/atlas.h"
 #include "ctex/bake/error.h"
+#include "ctex/bake/image.h"
 #include "ctex/bake/tools/source_frames.h"
 #include "ctex/path.h"
 
@@ -116,40 +115,15 @@ const RgbaImage& SourceFrames::Load(int frame) {
   }
   const std::string file = Resolve(frame);
   const FrameInfo& info = contents_->frames[frame];
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  std::unique_lock<std::mutex> lock = LockImageOpen();
-  auto in = OIIO::ImageInput::open(file, &config);
-  if (!in) throw Error(file + ": cannot read image: " + OIIO::geterror());
-  if (info.subimage > 0 && !in->seek_subimage(info.subimage, 0)) {
-    throw Error(file + ": has no subimage " + std::to_string(info.subimage));
-  }
-  lock.unlock();
-  const OIIO::ImageSpec spec = in->spec();
-  if (spec.width != info.source_width || spec.height != info.source_height) {
-    throw Error(file + ": is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+  RgbaImage image = ReadRgba(file, info.subimage);
+  if (image.width != info.source_width || image.height != info.source_height) {
+    throw Error(file + ": is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
                 ", the asset recorded " + std::to_string(info.source_width) + "x" +
                 std::to_string(info.source_height) + " for " + FrameLabel(*contents_, frame));
   }
-  const int channels = std::clamp(spec.nchannels, 1, 4);
-  std::vector<std::uint8_t> raw(std::size_t(spec.width) * spec.height * channels);
-  if (!in->read_image(info.subimage, 0, 0, channels, OIIO::TypeDesc::UINT8, raw.data())) {
-    throw Error(file + ": cannot decode: " + in->geterror());
-  }
-  in->close();
-  RgbaImage image(spec.width, spec.height);
-  const bool has_alpha = channels == 2 || channels == 4;
   bool real_alpha = false;
-  for (std::size_t i = 0, n = std::size_t(spec.width) * spec.height; i < n; ++i) {
-    const std::uint8_t* s = &raw[i * channels];
-    std::uint8_t* d = &image.pixels[i * 4];
-    if (channels >= 3) {
-      d[0] = s[0], d[1] = s[1], d[2] = s[2];
-    } else {
-      d[0] = d[1] = d[2] = s[0];
-    }
-    d[3] = has_alpha ? s[channels - 1] : 255;
-    real_alpha = real_alpha || d[3] != 255;
+  for (std::size_t i = 3; i < image.pixels.size() && !real_alpha; i += 4) {
+    real_alpha = image.pixels[i] != 255;
   }
   if (real_alpha) {
     entry.background = {0, 0, 0, 0};

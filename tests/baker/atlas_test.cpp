@@ -73,7 +73,7 @@ std::vector<std::string> Names(std::size_t n) {
 std::vector<RgbaImage> DecodePages(const AtlasContents& atlas) {
   std::vector<RgbaImage> pages;
   for (const AtlasPageData& page : atlas.pages) {
-    pages.push_back(DecodePng(page.png, page.name));
+    pages.push_back(ReadRgbaFromBytes(page.png, page.name));
     EXPECT_EQ(pages.back().width, page.width);
     EXPECT_EQ(pages.back().height, page.height);
   }

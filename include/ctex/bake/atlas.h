@@ -66,11 +66,6 @@ std::string DescribeAtlas(const AtlasContents& atlas);
 /// OpenImageIO. Throws Error naming `name` on failure.
 std::string EncodePng(const RgbaImage& image, const std::string& name);
 
-/// Decodes PNG (or any OpenImageIO-readable) bytes to 8-bit RGBA, values as stored (no
-/// premultiplication applied or undone; grey and RGB expanded, missing alpha 255). Throws Error
-/// naming `name` when the bytes do not decode.
-RgbaImage DecodePng(const std::string& bytes, const std::string& name);
-
 /// The pixels of page `page` of `atlas`: its embedded PNG when present, else the file of its name
 /// in the folder of `asset_path`. Throws Error naming the page file when it is missing, does not
 /// decode or has another size than the asset records.

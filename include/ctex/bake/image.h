@@ -44,6 +44,19 @@ void WriteImage(const std::string& path, const RgbaImage& image, bool with_alpha
 /// Writes a grey image (values clamped to [0, 1]) as an 8-bit single-channel file, as WriteImage.
 void WriteImage(const std::string& path, const GrayImage& image);
 
+/// Reads subimage `subimage` (a GIF's or video's frame; 0 for a still) of the image file `path`
+/// (any format OpenImageIO reads) as 8-bit RGBA, by one rule: straight alpha, values as stored (no
+/// premultiplication applied or undone; other depths converted by OpenImageIO); grey (one
+/// channel) and grey + alpha replicated to R, G and B; an image without alpha gets alpha 255. The
+/// alpha is the channel the file names, else the last of grey + alpha or the fourth of four or
+/// more. Throws Error naming the file (and the subimage) when it does not open, lacks the
+/// subimage, has no pixels or does not decode, or is a PNG that does not end with its IEND chunk
+/// (truncated).
+RgbaImage ReadRgba(const std::string& path, int subimage = 0);
+
+/// ReadRgba for the image file held in `bytes` (a PNG embedded in an asset); errors name `name`.
+RgbaImage ReadRgbaFromBytes(const std::string& bytes, const std::string& name);
+
 /// The lock every OpenImageIO ImageInput::open and seek_subimage in the baker and its tools holds.
 /// OpenImageIO 2.4 (Debian's 2.4.7) decodes a file's ICC profile while opening it (PNG, JPEG,
 /// TIFF) through state that is not thread-safe, and two threads opening such files at once crash
