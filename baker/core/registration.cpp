@@ -282,6 +282,14 @@ struct Push {
 // differs from the current place by much of the range, still wins.
 constexpr double kDamping = 0.05;
 
+// Below this many lattice points a level is pushed on one thread: a push round of a small
+// drawing takes well under a millisecond, less than waking a team of threads.
+constexpr int kParallelPoints = 512;
+
+// A level has converged when its points moved by less than this in one iteration, on average
+// (level pixels); single points keep jittering by a few tenths (the settle rounds average that).
+constexpr float kConverged = 0.05f;
+
 // One-pixel push rounds at the finest level whose lattices are averaged into the result.
 constexpr int kSettleRounds = 16;
 
@@ -361,7 +369,7 @@ std::array<glm::vec2, 4> RestOffsets(int cell) {
           glm::vec2(-half, half)};
 }
 
-// One push and regularise; returns the largest point move, level pixels. `touched` marks the
+// One push and regularise; returns the mean point move, level pixels. `touched` marks the
 // corners of active squares.
 float Iterate(const LevelContext& ctx, Lattice& l, int radius,
               const std::vector<std::uint8_t>& touched, std::vector<glm::vec2>& sums,
@@ -383,7 +391,7 @@ float Iterate(const LevelContext& ctx, Lattice& l, int radius,
   const int point_count = int(l.points.size());
   std::vector<glm::vec2> pushed(l.points);
   std::vector<Push> pushes(l.points.size());
-#pragma omp parallel for schedule(dynamic, 8)
+#pragma omp parallel for schedule(dynamic, 8) if (point_count >= kParallelPoints)
   for (int p = 0; p < point_count; ++p) {
     if (!touched[std::size_t(p)]) continue;
     const float angle = std::atan2(turn[p].y, turn[p].x);
@@ -421,15 +429,16 @@ float Iterate(const LevelContext& ctx, Lattice& l, int radius,
       totals[corners[k]] += 1.0f;
     }
   }
-  float largest = 0;
+  double moved = 0;
+  int count = 0;
   for (std::size_t p = 0; p < l.points.size(); ++p) {
     if (!(totals[p] > 0)) continue;
     const glm::vec2 next = sums[p] / totals[p];
-    const glm::vec2 d = next - l.points[p];
-    largest = std::max(largest, std::max(std::abs(d.x), std::abs(d.y)));
+    moved += double(glm::length(next - l.points[p]));
+    ++count;
     l.points[p] = next;
   }
-  return largest / ctx.scale;
+  return count ? float(moved / count) / ctx.scale : 0.0f;
 }
 
 void MarkActive(const FeatureImage& source, int block, Lattice& l) {
@@ -515,7 +524,7 @@ Registration RegisterDrawings(const RgbaImage& source, const RgbaImage& target,
     std::vector<float> totals(lattice.points.size());
     for (int iteration = 0; iteration < options.iterations; ++iteration) {
       const float moved = Iterate(ctx, lattice, options.search_radius, touched, sums, totals);
-      if (moved < 0.05f) break;
+      if (moved < kConverged) break;
     }
     if (level == 0) {
       // Matching moves points by whole pixels plus a clamped parabola, so a converged lattice
@@ -548,7 +557,7 @@ Registration RegisterDrawings(const RgbaImage& source, const RgbaImage& target,
   double before = 0, after = 0;
   const int squares = r.columns * r.rows;
   std::vector<double> before_of(std::size_t(squares), 0.0);
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) if (squares >= kParallelPoints)
   for (int q = 0; q < squares; ++q) {
     if (!r.active[std::size_t(q)]) continue;
     const int i = q % r.columns, j = q / r.columns;

@@ -22,8 +22,8 @@ struct RegistrationOptions {
   /// Block-matching search radius per push, in pixels of the current level; [1, 8]. A point
   /// moves at most this far per iteration; coarse levels move it 2^level times as far.
   int search_radius = 3;
-  /// Push/regularise iterations per level at most; [1, 200]. A level stops early once no lattice
-  /// point moves more than a twentieth of a pixel.
+  /// Push/regularise iterations per level at most; [1, 200]. A level stops early once its points
+  /// move by less than a twentieth of a pixel on average.
   int iterations = 24;
   /// Pyramid levels above the finest; -1 chooses as many as keep the coarsest image at least 32
   /// pixels on its shorter side (at most 5). [-1, 8].
