@@ -15,4 +15,10 @@ std::unique_ptr<T[]> AllocateArray(std::size_t count) {
   return std::unique_ptr<T[]>(new (std::nothrow) T[count]);
 }
 
+/// A value-initialised T, or null when the allocation fails.
+template <typename T>
+std::unique_ptr<T> AllocateObject() {
+  return std::unique_ptr<T>(new (std::nothrow) T());
+}
+
 }  // namespace ctex::internal

@@ -10,7 +10,7 @@
 
 #include "allocate.h"
 #include "ctex/path.h"
-#include "ctex/splitmix64.h"
+#include "wander.h"
 
 namespace ctex {
 
@@ -39,25 +39,6 @@ void Damp(double& x, double& u, double rate, double t) {
   const double e = std::exp(-rate * t);
   x = (x + j * t) * e;
   u = (u - rate * j * t) * e;
-}
-
-constexpr int kMaxWanderOption = 1 << 20;
-constexpr int kMaxFutureSweeps = 256;
-constexpr std::int64_t kNeverShown = std::numeric_limits<std::int64_t>::min() / 4;
-
-Status ValidateWander(const WanderOptions& w) {
-  if (!std::isfinite(w.sigma_scale) || !(w.sigma_scale > 0.0f)) {
-    return Status(StatusCode::kInvalidArgument, "wander sigma_scale must be finite and > 0");
-  }
-  if (!std::isfinite(w.future_discount) || w.future_discount < 0.0f || w.future_discount >= 1.0f) {
-    return Status(StatusCode::kInvalidArgument, "wander future_discount outside [0, 1)");
-  }
-  if (w.no_repeat < 0 || w.no_repeat > kMaxWanderOption || w.min_jump < 1 ||
-      w.min_jump > kMaxWanderOption) {
-    return Status(StatusCode::kInvalidArgument,
-                  "wander no_repeat outside [0, 2^20] or min_jump outside [1, 2^20]");
-  }
-  return Status();
 }
 
 // Resequence's check, without the start offset and scale the player sets itself.
@@ -115,28 +96,10 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
   p.targets_scratch_ = internal::AllocateArray<Target>(std::size_t(options.max_targets));
   p.events_ = internal::AllocateArray<PlayerEvent>(std::size_t(options.event_capacity));
   p.clip_shift_ = internal::AllocateArray<glm::vec2>(std::size_t(std::max(asset.ClipCount(), 1)));
-  // Wander: a few arrays of N, and the candidates of one frame (its neighbours and its next).
-  const int n = asset.FrameCount();
-  int degree = 0;
-  for (int f = 0; f < n; ++f) degree = std::max(degree, int(asset.Neighbours(f).size()));
-  p.wander_degree_ = degree + 1;
-  p.wander_in_ = internal::AllocateArray<std::uint8_t>(std::size_t(n));
-  p.wander_in_scratch_ = internal::AllocateArray<std::uint8_t>(std::size_t(n));
-  p.wander_list_ = internal::AllocateArray<int>(std::size_t(n));
-  p.wander_list_scratch_ = internal::AllocateArray<int>(std::size_t(n));
-  p.wander_future_ = internal::AllocateArray<float>(std::size_t(n));
-  p.wander_future_scratch_ = internal::AllocateArray<float>(std::size_t(n));
-  p.wander_count_ = internal::AllocateArray<int>(std::size_t(n));
-  p.wander_queue_ = internal::AllocateArray<int>(std::size_t(n));
-  p.wander_shown_ = internal::AllocateArray<std::int64_t>(std::size_t(n));
-  p.wander_next_ = internal::AllocateArray<int>(std::size_t(p.wander_degree_));
-  p.wander_cost_ = internal::AllocateArray<float>(std::size_t(p.wander_degree_));
-  p.wander_weight_ = internal::AllocateArray<double>(std::size_t(p.wander_degree_));
+  p.wander_ = internal::AllocateObject<internal::Wander>();
   if (!p.path_ || !p.keyframes_ || !p.leg_ends_ || !p.plan_ || !p.plan_scratch_ || !p.targets_ ||
-      !p.targets_scratch_ || !p.events_ || !p.clip_shift_ || !p.wander_in_ ||
-      !p.wander_in_scratch_ || !p.wander_list_ || !p.wander_list_scratch_ || !p.wander_future_ ||
-      !p.wander_future_scratch_ || !p.wander_count_ || !p.wander_queue_ || !p.wander_shown_ ||
-      !p.wander_next_ || !p.wander_cost_ || !p.wander_weight_) {
+      !p.targets_scratch_ || !p.events_ || !p.clip_shift_ || !p.wander_ ||
+      !p.wander_->Init(asset)) {
     return Status(StatusCode::kOutOfMemory, "out of memory sizing the player");
   }
   // Clip alignment, once: Asset::ClipShift is O(frames of the clip).
@@ -170,7 +133,7 @@ Status Player::Play(int frame) {
   clip_arrival_ = -1;
   arrived_request_ = 0;
   end_reported_ = false;
-  wander_ = false;
+  wandering_ = false;
   RefreshState();
   return Status();
 }
@@ -178,7 +141,7 @@ Status Player::Play(int frame) {
 Status Player::GoTo(int target, std::uint32_t* request) {
   if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
   if (Status s = Replan(target, next_request_, false, 0.0f); !s.IsOk()) return s;
-  wander_ = false;
+  wandering_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -193,7 +156,7 @@ Status Player::GoTo(int target, float max_seconds, std::uint32_t* request) {
     return Status(StatusCode::kInvalidArgument, "max_seconds must be finite and > 0");
   }
   if (Status s = Replan(target, next_request_, false, max_seconds); !s.IsOk()) return s;
-  wander_ = false;
+  wandering_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -202,7 +165,7 @@ Status Player::GoTo(int target, float max_seconds, std::uint32_t* request) {
 Status Player::Queue(int target, std::uint32_t* request) {
   if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
   if (Status s = Replan(target, next_request_, travelling_, 0.0f); !s.IsOk()) return s;
-  wander_ = false;
+  wandering_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -224,7 +187,7 @@ Status Player::GoToClip(int clip, std::uint32_t* request) {
   }
   const int rule = int(asset_.Clip(clip).loops ? ArrivalMode::kLoopClip : ArrivalMode::kPlayOn);
   if (Status s = Replan(entry, next_request_, false, 0.0f, rule); !s.IsOk()) return s;
-  wander_ = false;
+  wandering_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -263,15 +226,10 @@ Status Player::Wander(int clip, const WanderOptions& options, std::uint32_t* req
   if (clip < 0 || clip >= asset_.ClipCount()) {
     return Status(StatusCode::kInvalidArgument, "clip out of range");
   }
-  if (Status s = ValidateWander(options); !s.IsOk()) return s;
+  if (Status s = internal::ValidateWanderOptions(options); !s.IsOk()) return s;
   if (frame_ < 0) return Status(StatusCode::kNotReady, "no frame on screen; call Play first");
-  const ClipRecord c = asset_.Clip(clip);
-  std::fill_n(wander_in_scratch_.get(), asset_.FrameCount(), std::uint8_t(0));
-  for (int k = 0; k < c.frame_count; ++k) {
-    wander_in_scratch_[std::size_t(c.first_frame + k)] = 1;
-    wander_list_scratch_[std::size_t(k)] = c.first_frame + k;
-  }
-  return StartWander(c.frame_count, options, request);
+  wander_->StageClip(asset_, clip);
+  return StartWander(options, request);
 }
 
 Status Player::Wander(std::span<const int> frames, const WanderOptions& options,
@@ -283,220 +241,27 @@ Status Player::Wander(std::span<const int> frames, const WanderOptions& options,
       return Status(StatusCode::kInvalidArgument, "a wander frame is out of range");
     }
   }
-  if (Status s = ValidateWander(options); !s.IsOk()) return s;
+  if (Status s = internal::ValidateWanderOptions(options); !s.IsOk()) return s;
   if (frame_ < 0) return Status(StatusCode::kNotReady, "no frame on screen; call Play first");
-  const int n = asset_.FrameCount();
-  std::fill_n(wander_in_scratch_.get(), n, std::uint8_t(0));
-  for (const int f : frames) wander_in_scratch_[std::size_t(f)] = 1;
-  int size = 0;  // ascending, so the entry's ties go to the lower frame
-  for (int f = 0; f < n; ++f) {
-    if (wander_in_scratch_[std::size_t(f)]) wander_list_scratch_[std::size_t(size++)] = f;
-  }
-  return StartWander(size, options, request);
+  wander_->StageFrames(asset_, frames);
+  return StartWander(options, request);
 }
 
-bool Player::TrivialJump(int from, int to, int min_jump) const {
-  const FrameRecord a = asset_.Frame(from), b = asset_.Frame(to);
-  if (a.clip != b.clip) return false;
-  const ClipRecord c = asset_.Clip(a.clip);
-  // Distance from the frame drawn next (one past the clip's end when it does not loop).
-  const int next = a.index_in_clip + 1;
-  int d = 0;
-  if (c.loops) {
-    const int len = c.frame_count;
-    d = ((b.index_in_clip - next) % len + len) % len;
-    d = std::min(d, len - d);
-  } else {
-    d = std::abs(b.index_in_clip - next);
-  }
-  return d < min_jump;
-}
-
-// Calls f(j, cost) for every candidate step of `frame` into frames with in[j] >= level: the frame
-// drawn next (cost 0), then each neighbour that is not a trivial jump, with its continuity error
-// (the transition cost where that is unknown).
-template <typename F>
-void Player::ForEachCandidate(int frame, const std::uint8_t* in, std::uint8_t level, int min_jump,
-                              F&& f) const {
-  const int next = asset_.NextFrame(frame);
-  if (next >= 0 && in[next] >= level) f(next, 0.0f);
-  const std::span<const std::uint32_t> neighbours = asset_.Neighbours(frame);
-  const std::span<const float> continuity = asset_.NeighbourContinuity(frame);
-  const std::span<const float> costs = asset_.NeighbourCosts(frame);
-  for (std::size_t e = 0; e < neighbours.size(); ++e) {
-    const int j = int(neighbours[e]);
-    if (j == next || in[j] < level || TrivialJump(frame, j, min_jump)) continue;
-    const float c = e < continuity.size() && !std::isnan(continuity[e]) ? continuity[e] : costs[e];
-    f(j, std::isfinite(c) && c > 0.0f ? c : 0.0f);
-  }
-}
-
-float Player::ComputeWander(int set_size, const WanderOptions& options) {
-  std::uint8_t* in = wander_in_scratch_.get();
-  const int* list = wander_list_scratch_.get();
-  int* count = wander_count_.get();
-  int* queue = wander_queue_.get();
-  float* future = wander_future_scratch_.get();
-  const int min_jump = options.min_jump;
-  // Live frames: those with an endless walk inside the set. Prune frames without a candidate,
-  // then their predecessors that have none left, each once (O(candidate steps)). The graph is
-  // symmetric, so a frame's predecessors are its neighbours and the frame drawn before it.
-  int dead = 0;
-  for (int k = 0; k < set_size; ++k) {
-    const int i = list[k];
-    in[i] = 2;
-  }
-  for (int k = 0; k < set_size; ++k) {
-    const int i = list[k];
-    int c = 0;
-    ForEachCandidate(i, in, 1, min_jump, [&](int, float) { ++c; });
-    count[i] = c;
-    if (c == 0) {
-      in[i] = 1;
-      queue[dead++] = i;
-    }
-  }
-  auto lose = [&](int p) {  // p lost a live candidate
-    if (in[p] == 2 && --count[p] == 0) {
-      in[p] = 1;
-      queue[dead++] = p;
-    }
-  };
-  for (int q = 0; q < dead; ++q) {
-    const int f = queue[q];
-    const FrameRecord r = asset_.Frame(f);
-    const ClipRecord c = asset_.Clip(r.clip);
-    int before = -1;  // the frame whose next is f
-    if (r.index_in_clip > 0) {
-      before = f - 1;
-    } else if (c.loops && c.frame_count > 1) {
-      before = c.first_frame + c.frame_count - 1;
-    }
-    if (before >= 0 && asset_.NextFrame(before) == f) lose(before);
-    for (const std::uint32_t p : asset_.Neighbours(f)) {
-      if (asset_.NextFrame(int(p)) != f && !TrivialJump(int(p), f, min_jump)) lose(int(p));
-    }
-  }
-  if (dead == set_size) return -1.0f;
-
-  // sigma from the mean nonzero candidate cost between live frames.
-  double sum = 0.0;
-  long nonzero = 0;
-  for (int k = 0; k < set_size; ++k) {
-    const int i = list[k];
-    future[i] = 0.0f;
-    if (in[i] != 2) continue;
-    ForEachCandidate(i, in, 2, min_jump, [&](int, float c) {
-      if (c > 0.0f) {
-        sum += double(c);
-        ++nonzero;
-      }
-    });
-  }
-  const double mean = nonzero ? sum / double(nonzero) : 1.0;
-  // Future cost by value iteration from 0 (Gauss-Seidel, backward: a clip's end reaches its
-  // start in one sweep); a contraction by future_discount, stopped when settled or after
-  // kMaxFutureSweeps sweeps.
-  const double alpha = options.future_discount;
-  if (alpha > 0.0) {
-    const double tolerance = 1e-6 * mean;
-    for (int sweep = 0; sweep < kMaxFutureSweeps; ++sweep) {
-      double change = 0.0;
-      for (int k = set_size - 1; k >= 0; --k) {
-        const int i = list[k];
-        if (in[i] != 2) continue;
-        double best = std::numeric_limits<double>::infinity();
-        ForEachCandidate(i, in, 2, min_jump, [&](int j, float c) {
-          best = std::min(best, double(c) + alpha * double(future[j]));
-        });
-        change = std::max(change, std::fabs(best - double(future[i])));
-        future[i] = float(best);
-      }
-      if (change <= tolerance) break;
-    }
-  }
-  return float(double(options.sigma_scale) * mean);
-}
-
-Status Player::StartWander(int set_size, const WanderOptions& options, std::uint32_t* request) {
-  const float sigma = ComputeWander(set_size, options);
-  if (!(sigma > 0.0f)) {
+Status Player::StartWander(const WanderOptions& options, std::uint32_t* request) {
+  if (!wander_->PrepareStaged(asset_, options)) {
     return Status(StatusCode::kUnreachable, "no frame of the set has an endless walk inside it");
   }
-  const std::uint8_t* in = wander_in_scratch_.get();
   int entry = frame_;
-  if (in[frame_] != 2) {
-    // The live frames, listed after the set in the queue buffer (its pruning is done).
-    int* live = wander_queue_.get();
-    int count = 0;
-    for (int k = 0; k < set_size; ++k) {
-      const int f = wander_list_scratch_[std::size_t(k)];
-      if (in[f] == 2) live[count++] = f;
-    }
-    if (Status s = CheapestEntry(0, count, live, &entry); !s.IsOk()) return s;
+  if (!wander_->StagedLive(frame_)) {
+    const std::span<const int> live = wander_->StagedLiveFrames();
+    if (Status s = CheapestEntry(0, int(live.size()), live.data(), &entry); !s.IsOk()) return s;
   }
   if (Status s = Replan(entry, next_request_, false, 0.0f); !s.IsOk()) return s;
-  std::swap(wander_in_, wander_in_scratch_);
-  std::swap(wander_list_, wander_list_scratch_);
-  std::swap(wander_future_, wander_future_scratch_);
-  wander_size_ = set_size;
-  wander_sigma_ = sigma;
-  wander_options_ = options;
-  wander_rng_ = options.seed;
-  wander_step_ = 0;
-  std::fill_n(wander_shown_.get(), asset_.FrameCount(), kNeverShown);
-  wander_shown_[std::size_t(frame_)] = 0;
-  wander_ = true;
+  wander_->Start(asset_, options, frame_);
+  wandering_ = true;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
-}
-
-int Player::WanderStep() {
-  const std::uint8_t* in = wander_in_.get();
-  if (in[frame_] != 2) return -1;  // not live (cannot happen: the walk only enters live frames)
-  const int next = asset_.NextFrame(frame_);
-  const float* future = wander_future_.get();
-  const double alpha = wander_options_.future_discount;
-  int n = 0;
-  ForEachCandidate(frame_, in, 2, wander_options_.min_jump, [&](int j, float c) {
-    if (n < wander_degree_) {
-      wander_next_[std::size_t(n)] = j;
-      wander_cost_[std::size_t(n)] = float(double(c) + alpha * double(future[j]));
-      ++n;
-    }
-  });
-  if (n == 0) return -1;
-  // No jump onto a frame shown within the last no_repeat steps, unless nothing else is left.
-  const std::int64_t recent = std::min(wander_options_.no_repeat, wander_size_ / 2);
-  auto allowed = [&](int k) {
-    const int j = wander_next_[std::size_t(k)];
-    return j == next || wander_step_ - wander_shown_[std::size_t(j)] > recent;
-  };
-  bool any = false;
-  for (int k = 0; k < n && !any; ++k) any = allowed(k);
-  double lowest = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < n; ++k) {
-    if (!any || allowed(k)) lowest = std::min(lowest, double(wander_cost_[std::size_t(k)]));
-  }
-  double total = 0.0;
-  for (int k = 0; k < n; ++k) {
-    double w = 0.0;
-    if (!any || allowed(k)) {
-      w = std::exp(-(double(wander_cost_[std::size_t(k)]) - lowest) / double(wander_sigma_));
-    }
-    wander_weight_[std::size_t(k)] = w;
-    total += w;
-  }
-  double u = SplitMix64Uniform(wander_rng_) * total;
-  int pick = -1;
-  for (int k = 0; k < n; ++k) {
-    if (wander_weight_[std::size_t(k)] <= 0.0) continue;
-    pick = k;
-    u -= wander_weight_[std::size_t(k)];
-    if (u < 0.0) break;
-  }
-  return pick < 0 ? -1 : wander_next_[std::size_t(pick)];
 }
 
 int Player::PlanFramesLeft() const {
@@ -717,8 +482,8 @@ bool Player::Advance() {
     jump = s.starts_subsequence;
     // A looping clip's drawn wrap on the plan (a planned jump to the first frame stays a jump).
     wrapped = !jump && at_last && next == clip.first_frame;
-  } else if (wander_) {
-    next = WanderStep();
+  } else if (wandering_) {
+    next = wander_->Step(asset_, frame_);
     if (next < 0) return false;
     jump = next != asset_.NextFrame(frame_);
     wrapped = !jump && at_last;
@@ -781,7 +546,7 @@ void Player::Show(int frame, float cost, TransitionQuality quality, bool jump, b
                   int previous) {
   frame_ = frame;
   end_reported_ = false;
-  if (wander_) wander_shown_[std::size_t(frame)] = ++wander_step_;
+  if (wandering_) wander_->Shown(frame);
   RefreshState();
   PlayerEvent e;
   e.frame = frame;
@@ -813,7 +578,7 @@ void Player::EmitFrameEvents(PlayerEvent e) {
 }
 
 void Player::EmitClipEnd() {
-  if (end_reported_ || travelling_ || play_pending_ || frame_ < 0 || wander_) return;
+  if (end_reported_ || travelling_ || play_pending_ || frame_ < 0 || wandering_) return;
   if (ArrivalRule() != ArrivalMode::kPlayOn) return;
   const FrameRecord f = asset_.Frame(frame_);
   if (f.index_in_clip != asset_.Clip(f.clip).frame_count - 1) return;

@@ -16,6 +16,10 @@
 
 namespace ctex {
 
+namespace internal {
+class Wander;
+}  // namespace internal
+
 /// What the player does once the last target is on screen (and after Play).
 enum class ArrivalMode : std::uint8_t {
   kHold,      ///< keep showing the target
@@ -312,7 +316,7 @@ class CTEX_API Player {
   Status Wander(std::span<const int> frames, const WanderOptions& options = {},
                 std::uint32_t* request = nullptr);
   /// Whether a Wander is on (planned to its start or walking).
-  bool Wandering() const { return wander_; }
+  bool Wandering() const { return wandering_; }
 
   /// Advances `seconds` (finite, >= 0; otherwise kInvalidArgument and nothing happens) at the
   /// on-screen clip's fps times the speed, emits the events of every step, and writes what to
@@ -380,15 +384,9 @@ class CTEX_API Player {
   // The frame of [first, first + count) (or of list[0, count) when `list` is not null) whose
   // table path from the frame on screen costs least; kUnreachable when none is reachable.
   Status CheapestEntry(int first, int count, const int* list, int* entry);
-  Status StartWander(int set_size, const WanderOptions& options, std::uint32_t* request);
-  // Live frames and the future cost of the scratch set (wander_*_scratch_); returns sigma, or a
-  // negative value when no frame of the set is live.
-  float ComputeWander(int set_size, const WanderOptions& options);
-  template <typename F>
-  void ForEachCandidate(int frame, const std::uint8_t* in, std::uint8_t level, int min_jump,
-                        F&& f) const;
-  int WanderStep();  // the next frame of the walk, -1 when none
-  bool TrivialJump(int from, int to, int min_jump) const;
+  // Starts the walk over the set staged in wander_: from the frame on screen when it is live,
+  // else after a path to the cheapest live frame.
+  Status StartWander(const WanderOptions& options, std::uint32_t* request);
   ArrivalMode ArrivalRule() const {
     return clip_arrival_ >= 0 ? ArrivalMode(clip_arrival_) : options_.arrival;
   }
@@ -416,7 +414,8 @@ class CTEX_API Player {
   std::unique_ptr<Target[]> targets_;
   std::unique_ptr<Target[]> targets_scratch_;
   std::unique_ptr<PlayerEvent[]> events_;
-  std::unique_ptr<glm::vec2[]> clip_shift_;  // Asset::ClipShift per clip
+  std::unique_ptr<glm::vec2[]> clip_shift_;   // Asset::ClipShift per clip
+  std::unique_ptr<internal::Wander> wander_;  // Wander's sampler (wander.h)
   int path_capacity_ = 0;
   int plan_capacity_ = 0;
   int plan_count_ = 0;
@@ -429,6 +428,7 @@ class CTEX_API Player {
   std::uint32_t next_request_ = 1;
   bool travelling_ = false;
   bool deadline_missed_ = false;
+  bool wandering_ = false;  // a Wander is on
   bool in_update_ = false;
   bool play_pending_ = false;
   int play_previous_ = -1;
@@ -449,24 +449,6 @@ class CTEX_API Player {
   double blend_x_ = 0.0, blend_y_ = 0.0, blend_u_ = 0.0, blend_v_ = 0.0;
   double blend_time_ = 0.0;
   SpriteState state_;
-  // Wander: buffers sized at Init (frames N, degree D = the largest neighbour count + 1).
-  // The set of the running Wander and of the one being computed (swapped in on success).
-  std::unique_ptr<std::uint8_t[]> wander_in_, wander_in_scratch_;   // N: 1 in the set, 2 live too
-  std::unique_ptr<int[]> wander_list_, wander_list_scratch_;        // N: the set's frames
-  std::unique_ptr<float[]> wander_future_, wander_future_scratch_;  // N: F
-  std::unique_ptr<int[]> wander_count_;           // N: live candidates per frame (pruning)
-  std::unique_ptr<int[]> wander_queue_;           // N: frames found dead (pruning)
-  std::unique_ptr<std::int64_t[]> wander_shown_;  // N: the step each frame was last shown at
-  std::unique_ptr<int[]> wander_next_;            // D: candidates of the frame on screen
-  std::unique_ptr<float[]> wander_cost_;          // D: their costs
-  std::unique_ptr<double[]> wander_weight_;       // D: their weights
-  int wander_degree_ = 0;
-  int wander_size_ = 0;  // frames in the set
-  bool wander_ = false;  // a Wander is on
-  std::uint64_t wander_rng_ = 0;
-  std::int64_t wander_step_ = 0;
-  float wander_sigma_ = 1.0f;
-  WanderOptions wander_options_;
 };
 
 }  // namespace ctex
