@@ -10,6 +10,7 @@
 
 #include "allocate.h"
 #include "ctex/path.h"
+#include "placement.h"
 #include "wander.h"
 
 namespace ctex {
@@ -26,19 +27,6 @@ bool ValidSpeed(float speed) {
 
 bool ValidNonNegative(float v) {
   return std::isfinite(v) && v >= 0.0f;
-}
-
-// (1 + x) e^-x = 1/2 at x = kHalfLifeRate: a critically damped spring with this rate per
-// half-life halves a fresh offset (no rate of its own) in one half-life.
-constexpr double kHalfLifeRate = 1.6783469900166608;
-
-// Advances a critically damped spring toward 0 by `t` seconds: position x, rate u (per second),
-// stiffness rate `rate` (1 / seconds). Exact, so the result does not depend on the tick length.
-void Damp(double& x, double& u, double rate, double t) {
-  const double j = u + rate * x;
-  const double e = std::exp(-rate * t);
-  x = (x + j * t) * e;
-  u = (u - rate * j * t) * e;
 }
 
 // Resequence's check, without the start offset and scale the player sets itself.
@@ -95,15 +83,13 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
   p.targets_ = internal::AllocateArray<Target>(std::size_t(options.max_targets));
   p.targets_scratch_ = internal::AllocateArray<Target>(std::size_t(options.max_targets));
   p.events_ = internal::AllocateArray<PlayerEvent>(std::size_t(options.event_capacity));
-  p.clip_shift_ = internal::AllocateArray<glm::vec2>(std::size_t(std::max(asset.ClipCount(), 1)));
+  p.placement_ = internal::AllocateObject<internal::Placement>();
   p.wander_ = internal::AllocateObject<internal::Wander>();
   if (!p.path_ || !p.keyframes_ || !p.leg_ends_ || !p.plan_ || !p.plan_scratch_ || !p.targets_ ||
-      !p.targets_scratch_ || !p.events_ || !p.clip_shift_ || !p.wander_ ||
-      !p.wander_->Init(asset)) {
+      !p.targets_scratch_ || !p.events_ || !p.placement_ || !p.wander_ ||
+      !p.placement_->Init(asset) || !p.wander_->Init(asset)) {
     return Status(StatusCode::kOutOfMemory, "out of memory sizing the player");
   }
-  // Clip alignment, once: Asset::ClipShift is O(frames of the clip).
-  for (int c = 0; c < asset.ClipCount(); ++c) p.clip_shift_[std::size_t(c)] = asset.ClipShift(c);
   if (options.transition_budget > 0.0f) {
     float fps = 0.0f;
     for (int c = 0; c < asset.ClipCount(); ++c) fps = std::max(fps, asset.Clip(c).fps);
@@ -122,9 +108,7 @@ Status Player::Play(int frame) {
   if (!play_pending_) play_previous_ = frame_;
   play_pending_ = true;
   frame_ = frame;
-  off_x_ = off_y_ = off_u_ = off_v_ = 0.0;
-  correction_ = 1.0f;
-  blend_frame_ = -1;
+  placement_->Cut();
   travelling_ = false;
   deadline_missed_ = false;
   plan_count_ = plan_pos_ = 0;
@@ -341,7 +325,7 @@ Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending
   // correction on screen.
   ResequenceOptions r = options_.resequence;
   r.start_offset = glm::vec2(0.0f);
-  r.start_scale = options_.scale_step > 0.0f ? 0.0f : correction_;
+  r.start_scale = options_.scale_step > 0.0f ? 0.0f : placement_->Correction();
   int plan_count = 0;
   if (Status s = Resequence(
           asset_, std::span<const int>(path_.get(), std::size_t(path_count)), r,
@@ -386,7 +370,7 @@ Status Player::Update(float seconds, SpriteState* state) {
     return Status(StatusCode::kInvalidArgument, "Update called from an event callback");
   }
   in_update_ = true;
-  delta_x_ = delta_y_ = 0.0;
+  placement_->ClearRootDelta();
   EmitArrivals();
   EmitClipEnd();
   if (frame_ >= 0) {
@@ -403,7 +387,7 @@ Status Player::Update(float seconds, SpriteState* state) {
       }
       // The step happens when the frame's time runs out: dt minus what is left past it.
       const double at = std::fmin(dt, std::fmax(done, dt - (time_ - duration)));
-      Evolve(at - done);
+      placement_->Evolve(at - done, options_);
       done = at;
       if (!Advance()) {
         // Holding (or at the end of the clip when playing on): time does not pile up; after a
@@ -416,51 +400,24 @@ Status Player::Update(float seconds, SpriteState* state) {
       EmitArrivals();
       EmitClipEnd();
     }
-    Evolve(dt - done);
+    placement_->Evolve(dt - done, options_);
     if (dt > 0.0) StepScale();
   }
   RefreshState();
-  state_.root_delta = glm::vec2(float(delta_x_), float(delta_y_));
+  state_.root_delta = placement_->RootDelta();
   if (state) *state = state_;
   in_update_ = false;
   return Status();
 }
 
-glm::vec2 Player::ShiftOf(int clip) const {
-  return clip >= 0 && clip < asset_.ClipCount() ? clip_shift_[std::size_t(clip)] : glm::vec2(0.0f);
-}
-
-float Player::CorrectionOf(const SequenceFrame& s) const {
-  const float d = asset_.Clip(asset_.Frame(s.frame).clip).draw_scale;
-  return d > 0.0f ? s.scale / d : 1.0f;
-}
-
-void Player::Evolve(double seconds) {
-  if (!(seconds > 0.0)) return;
-  if (blend_frame_ >= 0) {
-    blend_time_ += seconds;
-    if (!(blend_time_ < double(options_.mix_time))) blend_frame_ = -1;
-  }
-  const double half_life = options_.offset_half_life;
-  if (half_life <= 0.0 || options_.root_motion != RootMotion::kInPlace) return;
-  const double rate = kHalfLifeRate / half_life;
-  Damp(off_x_, off_u_, rate, seconds);
-  Damp(off_y_, off_v_, rate, seconds);
-  if (blend_frame_ >= 0) {
-    Damp(blend_x_, blend_u_, rate, seconds);
-    Damp(blend_y_, blend_v_, rate, seconds);
-  }
-}
-
 void Player::StepScale() {
   if (options_.scale_step == 0.0f) return;  // the paper: set at each subsequence, kept
+  // Toward the planned subsequence's scale while travelling, back to the drawn size at rest.
   float target = 1.0f;
   if (travelling_ && options_.resequence.correct_scale && plan_pos_ < plan_count_) {
-    target = CorrectionOf(plan_[plan_pos_]);
+    target = internal::ScaleCorrection(asset_, plan_[plan_pos_]);
   }
-  const float up = correction_ * (1.0f + options_.scale_step);
-  const float down = correction_ / (1.0f + options_.scale_step);
-  correction_ = target > up ? up : (target < down ? down : target);
+  placement_->StepScale(target, options_.scale_step);
 }
 
 bool Player::Advance() {
@@ -476,7 +433,9 @@ bool Player::Advance() {
   if (travelling_ && plan_pos_ + 1 < plan_count_) {
     const SequenceFrame& s = plan_[++plan_pos_];
     next = s.frame;
-    if (options_.scale_step == 0.0f) correction_ = CorrectionOf(s);
+    if (options_.scale_step == 0.0f) {
+      placement_->SetCorrection(internal::ScaleCorrection(asset_, s));
+    }
     cost = s.cost;
     quality = s.quality;
     jump = s.starts_subsequence;
@@ -504,40 +463,7 @@ bool Player::Advance() {
     cost = next == frame_ ? 0.0f : asset_.TransitionCost(frame_, next);
     quality = Classify(cost, options_.resequence.thresholds.value_or(asset_.DefaultThresholds()));
   }
-  const FrameRecord after = asset_.Frame(next);
-  const glm::vec2 shift_before = ShiftOf(before.clip), shift_after = ShiftOf(after.clip);
-  // The paper's correction at a jump: the new (aligned) anchor where the old one was going.
-  double kick_x = 0.0, kick_y = 0.0;
-  if (jump && options_.resequence.match_velocity) {
-    const glm::vec2 k = JumpCorrection(asset_, frame_, next, shift_before, shift_after);
-    kick_x = k.x;
-    kick_y = k.y;
-  }
-  if (jump && quality != TransitionQuality::kGood && options_.mix_time > 0.0f) {
-    // The from-frame stays where it is on screen at the step and decays as it would have.
-    blend_frame_ = frame_;
-    blend_x_ = off_x_, blend_y_ = off_y_, blend_u_ = off_u_, blend_v_ = off_v_;
-    blend_time_ = 0.0;
-  }
-  if (options_.root_motion == RootMotion::kExtract) {
-    // The aligned anchor's stage motion goes to the object; the anchor stays pinned to it.
-    const double drawn_x =
-        (double(after.anchor.x) + shift_after.x) - (double(before.anchor.x) + shift_before.x);
-    const double drawn_y =
-        (double(after.anchor.y) + shift_after.y) - (double(before.anchor.y) + shift_before.y);
-    delta_x_ += drawn_x + kick_x;
-    delta_y_ += drawn_y + kick_y;
-    off_x_ -= drawn_x;
-    off_y_ -= drawn_y;
-    if (blend_frame_ >= 0) {
-      // The from-frame rides with the object: undo this step's motion so it stays put now.
-      blend_x_ -= drawn_x + kick_x;
-      blend_y_ -= drawn_y + kick_y;
-    }
-  } else {
-    off_x_ += kick_x;
-    off_y_ += kick_y;
-  }
+  placement_->Step(asset_, frame_, next, jump, quality, options_);
   Show(next, cost, quality, jump, wrapped, previous);
   return true;
 }
@@ -713,31 +639,9 @@ void Player::RefreshState() {
   state_.source_file = f.source_file;
   state_.subimage = f.subimage;
   state_.anchor = f.anchor;
-  state_.offset = glm::vec2(float(off_x_), float(off_y_));
-  state_.position = f.anchor + ShiftOf(f.clip) + state_.offset;
-  state_.scale = clip.draw_scale * correction_;
   state_.travelling = travelling_;
   state_.deadline_missed = deadline_missed_;
-  if (blend_frame_ >= 0) {
-    const FrameRecord b = asset_.Frame(blend_frame_);
-    state_.blend_from_frame = blend_frame_;
-    state_.blend_from_source_file = b.source_file;
-    state_.blend_from_subimage = b.subimage;
-    state_.blend_from_anchor = b.anchor;
-    state_.blend_from_offset = glm::vec2(float(blend_x_), float(blend_y_));
-    state_.blend_from_position = b.anchor + ShiftOf(b.clip) + state_.blend_from_offset;
-    state_.blend_from_scale = asset_.Clip(b.clip).draw_scale * correction_;
-    state_.blend_weight = float(1.0 - blend_time_ / double(options_.mix_time));
-  } else {
-    state_.blend_from_frame = -1;
-    state_.blend_from_source_file = -1;
-    state_.blend_from_subimage = 0;
-    state_.blend_from_anchor = glm::vec2(0.0f);
-    state_.blend_from_offset = glm::vec2(0.0f);
-    state_.blend_from_position = glm::vec2(0.0f);
-    state_.blend_from_scale = 1.0f;
-    state_.blend_weight = 0.0f;
-  }
+  placement_->Write(asset_, f, options_, &state_);
 }
 
 }  // namespace ctex

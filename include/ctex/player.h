@@ -17,6 +17,7 @@
 namespace ctex {
 
 namespace internal {
+class Placement;
 class Wander;
 }  // namespace internal
 
@@ -398,9 +399,6 @@ class CTEX_API Player {
   void Show(int frame, float cost, TransitionQuality quality, bool jump, bool wrapped,
             int previous);
   void RefreshState();
-  void Evolve(double seconds);
-  float CorrectionOf(const SequenceFrame& s) const;
-  glm::vec2 ShiftOf(int clip) const;
   void StepScale();
 
   Asset asset_;
@@ -414,8 +412,8 @@ class CTEX_API Player {
   std::unique_ptr<Target[]> targets_;
   std::unique_ptr<Target[]> targets_scratch_;
   std::unique_ptr<PlayerEvent[]> events_;
-  std::unique_ptr<glm::vec2[]> clip_shift_;   // Asset::ClipShift per clip
-  std::unique_ptr<internal::Wander> wander_;  // Wander's sampler (wander.h)
+  std::unique_ptr<internal::Placement> placement_;  // offsets, scale, hint (placement.h)
+  std::unique_ptr<internal::Wander> wander_;        // Wander's sampler (wander.h)
   int path_capacity_ = 0;
   int plan_capacity_ = 0;
   int plan_count_ = 0;
@@ -439,15 +437,6 @@ class CTEX_API Player {
   int frame_ = -1;
   double time_ = 0.0;
   double frame_duration_ = 1.0;  // seconds the frame on screen stays at speed 1
-  // The offset (x) and its rate (u, per second) of the frame on screen: the decaying correction
-  // in kInPlace, the anchor pinned to the object in kExtract.
-  double off_x_ = 0.0, off_y_ = 0.0, off_u_ = 0.0, off_v_ = 0.0;
-  double delta_x_ = 0.0, delta_y_ = 0.0;  // root motion of this Update
-  float correction_ = 1.0f;               // scale correction c
-  // Crossfade hint: the from-frame, its offset (and rate) and the time since the step.
-  int blend_frame_ = -1;
-  double blend_x_ = 0.0, blend_y_ = 0.0, blend_u_ = 0.0, blend_v_ = 0.0;
-  double blend_time_ = 0.0;
   SpriteState state_;
 };
 
