@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Player: plans with FindPathThrough + Resequence from the frame on screen, then plays the plan at
-// the clip's fps, emitting events. Everything is allocated in Init.
+// Player: requests (GoTo, Queue, GoToClip, Wander) planned with FindPathThrough + Resequence from
+// the frame on screen, and Update, which plays the plan at the clip's fps. Each step is placed by
+// Placement (placement.cpp), reported by the event code (player_events.cpp), and picked by
+// Wander's sampler (wander.cpp) while wandering. Everything is allocated in Init.
 #include "ctex/player.h"
 
 #include <algorithm>
@@ -11,6 +13,7 @@
 #include "allocate.h"
 #include "ctex/path.h"
 #include "placement.h"
+#include "player_events.h"
 #include "wander.h"
 
 namespace ctex {
@@ -82,12 +85,13 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
   p.plan_scratch_ = internal::AllocateArray<SequenceFrame>(std::size_t(plan_capacity));
   p.targets_ = internal::AllocateArray<Target>(std::size_t(options.max_targets));
   p.targets_scratch_ = internal::AllocateArray<Target>(std::size_t(options.max_targets));
-  p.events_ = internal::AllocateArray<PlayerEvent>(std::size_t(options.event_capacity));
+  p.events_ = internal::AllocateObject<internal::EventQueue>();
   p.placement_ = internal::AllocateObject<internal::Placement>();
   p.wander_ = internal::AllocateObject<internal::Wander>();
   if (!p.path_ || !p.keyframes_ || !p.leg_ends_ || !p.plan_ || !p.plan_scratch_ || !p.targets_ ||
       !p.targets_scratch_ || !p.events_ || !p.placement_ || !p.wander_ ||
-      !p.placement_->Init(asset) || !p.wander_->Init(asset)) {
+      !p.events_->Init(options.event_capacity) || !p.placement_->Init(asset) ||
+      !p.wander_->Init(asset)) {
     return Status(StatusCode::kOutOfMemory, "out of memory sizing the player");
   }
   if (options.transition_budget > 0.0f) {
@@ -466,124 +470,6 @@ bool Player::Advance() {
   placement_->Step(asset_, frame_, next, jump, quality, options_);
   Show(next, cost, quality, jump, wrapped, previous);
   return true;
-}
-
-void Player::Show(int frame, float cost, TransitionQuality quality, bool jump, bool wrapped,
-                  int previous) {
-  frame_ = frame;
-  end_reported_ = false;
-  if (wandering_) wander_->Shown(frame);
-  RefreshState();
-  PlayerEvent e;
-  e.frame = frame;
-  e.previous_frame = previous;
-  e.cost = cost;
-  e.quality = quality;
-  e.clip = asset_.Frame(frame).clip;
-  e.type = PlayerEventType::kFrameChanged;
-  last_step_ = e;
-  Emit(e);
-  if (wrapped || jump) {
-    e.type = wrapped ? PlayerEventType::kClipLooped : PlayerEventType::kTransition;
-    Emit(e);
-  }
-  if (quality == TransitionQuality::kAbrupt) {
-    e.type = PlayerEventType::kAbruptTransition;
-    Emit(e);
-  }
-  EmitFrameEvents(e);
-}
-
-void Player::EmitFrameEvents(PlayerEvent e) {
-  e.type = PlayerEventType::kFrameEvent;
-  for (const FrameEventRecord& r : asset_.FrameEvents(e.frame)) {
-    e.event = int(r.name);
-    e.event_name = asset_.EventName(int(r.name));
-    Emit(e);
-  }
-}
-
-void Player::EmitClipEnd() {
-  if (end_reported_ || travelling_ || play_pending_ || frame_ < 0 || wandering_) return;
-  if (ArrivalRule() != ArrivalMode::kPlayOn) return;
-  const FrameRecord f = asset_.Frame(frame_);
-  if (f.index_in_clip != asset_.Clip(f.clip).frame_count - 1) return;
-  end_reported_ = true;
-  PlayerEvent e = last_step_;
-  if (e.frame != frame_) {  // not shown by a step (cannot happen; kept safe)
-    e = PlayerEvent();
-    e.frame = frame_;
-    e.clip = f.clip;
-  }
-  e.type = PlayerEventType::kClipEnded;
-  e.target = -1;
-  e.request = arrived_request_;
-  e.event = -1;
-  e.event_name = {};
-  Emit(e);
-}
-
-void Player::EmitArrivals() {
-  if (!play_pending_ && !travelling_) return;
-  if (play_pending_) {
-    play_pending_ = false;
-    PlayerEvent e;
-    e.type = PlayerEventType::kFrameChanged;
-    e.frame = frame_;
-    e.previous_frame = play_previous_;
-    e.clip = asset_.Frame(frame_).clip;
-    last_step_ = e;
-    Emit(e);
-    EmitFrameEvents(e);
-  }
-  while (travelling_ && next_target_ < target_count_ &&
-         targets_[next_target_].plan_index <= plan_pos_) {
-    const Target t = targets_[next_target_++];
-    const SequenceFrame& s = plan_[t.plan_index];
-    PlayerEvent e;
-    e.type = PlayerEventType::kArrived;
-    e.frame = frame_;
-    e.previous_frame = t.plan_index > 0 ? plan_[t.plan_index - 1].frame : frame_;
-    e.cost = s.cost;
-    e.quality = s.quality;
-    e.target = t.frame;
-    e.request = t.request;
-    e.clip = asset_.Frame(frame_).clip;
-    if (next_target_ == target_count_) {
-      // The last target: its rule after arrival applies from here, and its clip end is news.
-      clip_arrival_ = t.arrival;
-      arrived_request_ = t.request;
-      end_reported_ = false;
-    }
-    if (next_target_ == target_count_ && plan_pos_ + 1 >= plan_count_) travelling_ = false;
-    Emit(e);  // last: the callback may re-plan
-  }
-  if (travelling_ && next_target_ >= target_count_ && plan_pos_ + 1 >= plan_count_) {
-    travelling_ = false;
-  }
-}
-
-void Player::Emit(const PlayerEvent& event) {
-  if (options_.callback) {
-    options_.callback(event, options_.callback_user);
-    return;
-  }
-  if (event_count_ == options_.event_capacity) {
-    ++dropped_events_;
-    return;
-  }
-  events_[(event_head_ + event_count_) % options_.event_capacity] = event;
-  ++event_count_;
-}
-
-int Player::PollEvents(std::span<PlayerEvent> out) {
-  int n = 0;
-  while (n < int(out.size()) && event_count_ > 0) {
-    out[std::size_t(n++)] = events_[event_head_];
-    event_head_ = (event_head_ + 1) % options_.event_capacity;
-    --event_count_;
-  }
-  return n;
 }
 
 Status Player::SetResequence(const ResequenceOptions& options) {

@@ -17,6 +17,7 @@
 namespace ctex {
 
 namespace internal {
+class EventQueue;
 class Placement;
 class Wander;
 }  // namespace internal
@@ -330,9 +331,10 @@ class CTEX_API Player {
 
   /// Moves up to out.size() queued events, oldest first, into `out`; returns how many.
   int PollEvents(std::span<PlayerEvent> out);
-  int QueuedEventCount() const { return event_count_; }
+  /// Events waiting for PollEvents.
+  int QueuedEventCount() const;
   /// Events dropped because the queue was full since Init.
-  std::uint64_t DroppedEventCount() const { return dropped_events_; }
+  std::uint64_t DroppedEventCount() const;
 
   /// Replaces the post-processing for the paths planned from now on (the next GoTo or Queue; the
   /// running plan keeps its frames) and for what plays after arrival (a clip loop's velocity
@@ -411,7 +413,7 @@ class CTEX_API Player {
   std::unique_ptr<SequenceFrame[]> plan_scratch_;
   std::unique_ptr<Target[]> targets_;
   std::unique_ptr<Target[]> targets_scratch_;
-  std::unique_ptr<PlayerEvent[]> events_;
+  std::unique_ptr<internal::EventQueue> events_;    // for PollEvents (player_events.h)
   std::unique_ptr<internal::Placement> placement_;  // offsets, scale, hint (placement.h)
   std::unique_ptr<internal::Wander> wander_;        // Wander's sampler (wander.h)
   int path_capacity_ = 0;
@@ -420,9 +422,6 @@ class CTEX_API Player {
   int plan_pos_ = 0;
   int target_count_ = 0;
   int next_target_ = 0;
-  int event_head_ = 0;
-  int event_count_ = 0;
-  std::uint64_t dropped_events_ = 0;
   std::uint32_t next_request_ = 1;
   bool travelling_ = false;
   bool deadline_missed_ = false;
