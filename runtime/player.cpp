@@ -527,7 +527,7 @@ void Player::RefreshState() {
   state_.anchor = f.anchor;
   state_.travelling = travelling_;
   state_.deadline_missed = deadline_missed_;
-  placement_->Write(asset_, f, options_, &state_);
+  placement_->Write(asset_, f, clip.draw_scale, options_, &state_);
 }
 
 }  // namespace ctex
