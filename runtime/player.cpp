@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Player: plans with FindPathThrough + Resequence from the frame on screen, then plays the plan at
-// the clip's fps, emitting events. Everything is allocated in Init.
+// Player: requests (GoTo, Queue, GoToClip, Wander) planned with FindPathThrough + Resequence from
+// the frame on screen, and Update, which plays the plan at the clip's fps. Each step is placed by
+// Placement (placement.cpp), reported by the event code (player_events.cpp), and picked by
+// Wander's sampler (wander.cpp) while wandering. Everything is allocated in Init.
 #include "ctex/player.h"
 
 #include <algorithm>
@@ -10,7 +12,9 @@
 
 #include "allocate.h"
 #include "ctex/path.h"
-#include "ctex/splitmix64.h"
+#include "placement.h"
+#include "player_events.h"
+#include "wander.h"
 
 namespace ctex {
 
@@ -26,38 +30,6 @@ bool ValidSpeed(float speed) {
 
 bool ValidNonNegative(float v) {
   return std::isfinite(v) && v >= 0.0f;
-}
-
-// (1 + x) e^-x = 1/2 at x = kHalfLifeRate: a critically damped spring with this rate per
-// half-life halves a fresh offset (no rate of its own) in one half-life.
-constexpr double kHalfLifeRate = 1.6783469900166608;
-
-// Advances a critically damped spring toward 0 by `t` seconds: position x, rate u (per second),
-// stiffness rate `rate` (1 / seconds). Exact, so the result does not depend on the tick length.
-void Damp(double& x, double& u, double rate, double t) {
-  const double j = u + rate * x;
-  const double e = std::exp(-rate * t);
-  x = (x + j * t) * e;
-  u = (u - rate * j * t) * e;
-}
-
-constexpr int kMaxWanderOption = 1 << 20;
-constexpr int kMaxFutureSweeps = 256;
-constexpr std::int64_t kNeverShown = std::numeric_limits<std::int64_t>::min() / 4;
-
-Status ValidateWander(const WanderOptions& w) {
-  if (!std::isfinite(w.sigma_scale) || !(w.sigma_scale > 0.0f)) {
-    return Status(StatusCode::kInvalidArgument, "wander sigma_scale must be finite and > 0");
-  }
-  if (!std::isfinite(w.future_discount) || w.future_discount < 0.0f || w.future_discount >= 1.0f) {
-    return Status(StatusCode::kInvalidArgument, "wander future_discount outside [0, 1)");
-  }
-  if (w.no_repeat < 0 || w.no_repeat > kMaxWanderOption || w.min_jump < 1 ||
-      w.min_jump > kMaxWanderOption) {
-    return Status(StatusCode::kInvalidArgument,
-                  "wander no_repeat outside [0, 2^20] or min_jump outside [1, 2^20]");
-  }
-  return Status();
 }
 
 // Resequence's check, without the start offset and scale the player sets itself.
@@ -113,34 +85,15 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
   p.plan_scratch_ = internal::AllocateArray<SequenceFrame>(std::size_t(plan_capacity));
   p.targets_ = internal::AllocateArray<Target>(std::size_t(options.max_targets));
   p.targets_scratch_ = internal::AllocateArray<Target>(std::size_t(options.max_targets));
-  p.events_ = internal::AllocateArray<PlayerEvent>(std::size_t(options.event_capacity));
-  p.clip_shift_ = internal::AllocateArray<glm::vec2>(std::size_t(std::max(asset.ClipCount(), 1)));
-  // Wander: a few arrays of N, and the candidates of one frame (its neighbours and its next).
-  const int n = asset.FrameCount();
-  int degree = 0;
-  for (int f = 0; f < n; ++f) degree = std::max(degree, int(asset.Neighbours(f).size()));
-  p.wander_degree_ = degree + 1;
-  p.wander_in_ = internal::AllocateArray<std::uint8_t>(std::size_t(n));
-  p.wander_in_scratch_ = internal::AllocateArray<std::uint8_t>(std::size_t(n));
-  p.wander_list_ = internal::AllocateArray<int>(std::size_t(n));
-  p.wander_list_scratch_ = internal::AllocateArray<int>(std::size_t(n));
-  p.wander_future_ = internal::AllocateArray<float>(std::size_t(n));
-  p.wander_future_scratch_ = internal::AllocateArray<float>(std::size_t(n));
-  p.wander_count_ = internal::AllocateArray<int>(std::size_t(n));
-  p.wander_queue_ = internal::AllocateArray<int>(std::size_t(n));
-  p.wander_shown_ = internal::AllocateArray<std::int64_t>(std::size_t(n));
-  p.wander_next_ = internal::AllocateArray<int>(std::size_t(p.wander_degree_));
-  p.wander_cost_ = internal::AllocateArray<float>(std::size_t(p.wander_degree_));
-  p.wander_weight_ = internal::AllocateArray<double>(std::size_t(p.wander_degree_));
+  p.events_ = internal::AllocateObject<internal::EventQueue>();
+  p.placement_ = internal::AllocateObject<internal::Placement>();
+  p.wander_ = internal::AllocateObject<internal::Wander>();
   if (!p.path_ || !p.keyframes_ || !p.leg_ends_ || !p.plan_ || !p.plan_scratch_ || !p.targets_ ||
-      !p.targets_scratch_ || !p.events_ || !p.clip_shift_ || !p.wander_in_ ||
-      !p.wander_in_scratch_ || !p.wander_list_ || !p.wander_list_scratch_ || !p.wander_future_ ||
-      !p.wander_future_scratch_ || !p.wander_count_ || !p.wander_queue_ || !p.wander_shown_ ||
-      !p.wander_next_ || !p.wander_cost_ || !p.wander_weight_) {
+      !p.targets_scratch_ || !p.events_ || !p.placement_ || !p.wander_ ||
+      !p.events_->Init(options.event_capacity) || !p.placement_->Init(asset) ||
+      !p.wander_->Init(asset)) {
     return Status(StatusCode::kOutOfMemory, "out of memory sizing the player");
   }
-  // Clip alignment, once: Asset::ClipShift is O(frames of the clip).
-  for (int c = 0; c < asset.ClipCount(); ++c) p.clip_shift_[std::size_t(c)] = asset.ClipShift(c);
   if (options.transition_budget > 0.0f) {
     float fps = 0.0f;
     for (int c = 0; c < asset.ClipCount(); ++c) fps = std::max(fps, asset.Clip(c).fps);
@@ -159,9 +112,7 @@ Status Player::Play(int frame) {
   if (!play_pending_) play_previous_ = frame_;
   play_pending_ = true;
   frame_ = frame;
-  off_x_ = off_y_ = off_u_ = off_v_ = 0.0;
-  correction_ = 1.0f;
-  blend_frame_ = -1;
+  placement_->Cut();
   travelling_ = false;
   deadline_missed_ = false;
   plan_count_ = plan_pos_ = 0;
@@ -170,7 +121,7 @@ Status Player::Play(int frame) {
   clip_arrival_ = -1;
   arrived_request_ = 0;
   end_reported_ = false;
-  wander_ = false;
+  wandering_ = false;
   RefreshState();
   return Status();
 }
@@ -178,7 +129,7 @@ Status Player::Play(int frame) {
 Status Player::GoTo(int target, std::uint32_t* request) {
   if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
   if (Status s = Replan(target, next_request_, false, 0.0f); !s.IsOk()) return s;
-  wander_ = false;
+  wandering_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -193,7 +144,7 @@ Status Player::GoTo(int target, float max_seconds, std::uint32_t* request) {
     return Status(StatusCode::kInvalidArgument, "max_seconds must be finite and > 0");
   }
   if (Status s = Replan(target, next_request_, false, max_seconds); !s.IsOk()) return s;
-  wander_ = false;
+  wandering_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -202,7 +153,7 @@ Status Player::GoTo(int target, float max_seconds, std::uint32_t* request) {
 Status Player::Queue(int target, std::uint32_t* request) {
   if (!IsReady()) return Status(StatusCode::kNotReady, "the player is not initialised");
   if (Status s = Replan(target, next_request_, travelling_, 0.0f); !s.IsOk()) return s;
-  wander_ = false;
+  wandering_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -224,7 +175,7 @@ Status Player::GoToClip(int clip, std::uint32_t* request) {
   }
   const int rule = int(asset_.Clip(clip).loops ? ArrivalMode::kLoopClip : ArrivalMode::kPlayOn);
   if (Status s = Replan(entry, next_request_, false, 0.0f, rule); !s.IsOk()) return s;
-  wander_ = false;
+  wandering_ = false;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
@@ -263,15 +214,10 @@ Status Player::Wander(int clip, const WanderOptions& options, std::uint32_t* req
   if (clip < 0 || clip >= asset_.ClipCount()) {
     return Status(StatusCode::kInvalidArgument, "clip out of range");
   }
-  if (Status s = ValidateWander(options); !s.IsOk()) return s;
+  if (Status s = internal::ValidateWanderOptions(options); !s.IsOk()) return s;
   if (frame_ < 0) return Status(StatusCode::kNotReady, "no frame on screen; call Play first");
-  const ClipRecord c = asset_.Clip(clip);
-  std::fill_n(wander_in_scratch_.get(), asset_.FrameCount(), std::uint8_t(0));
-  for (int k = 0; k < c.frame_count; ++k) {
-    wander_in_scratch_[std::size_t(c.first_frame + k)] = 1;
-    wander_list_scratch_[std::size_t(k)] = c.first_frame + k;
-  }
-  return StartWander(c.frame_count, options, request);
+  wander_->StageClip(asset_, clip);
+  return StartWander(options, request);
 }
 
 Status Player::Wander(std::span<const int> frames, const WanderOptions& options,
@@ -283,220 +229,27 @@ Status Player::Wander(std::span<const int> frames, const WanderOptions& options,
       return Status(StatusCode::kInvalidArgument, "a wander frame is out of range");
     }
   }
-  if (Status s = ValidateWander(options); !s.IsOk()) return s;
+  if (Status s = internal::ValidateWanderOptions(options); !s.IsOk()) return s;
   if (frame_ < 0) return Status(StatusCode::kNotReady, "no frame on screen; call Play first");
-  const int n = asset_.FrameCount();
-  std::fill_n(wander_in_scratch_.get(), n, std::uint8_t(0));
-  for (const int f : frames) wander_in_scratch_[std::size_t(f)] = 1;
-  int size = 0;  // ascending, so the entry's ties go to the lower frame
-  for (int f = 0; f < n; ++f) {
-    if (wander_in_scratch_[std::size_t(f)]) wander_list_scratch_[std::size_t(size++)] = f;
-  }
-  return StartWander(size, options, request);
+  wander_->StageFrames(asset_, frames);
+  return StartWander(options, request);
 }
 
-bool Player::TrivialJump(int from, int to, int min_jump) const {
-  const FrameRecord a = asset_.Frame(from), b = asset_.Frame(to);
-  if (a.clip != b.clip) return false;
-  const ClipRecord c = asset_.Clip(a.clip);
-  // Distance from the frame drawn next (one past the clip's end when it does not loop).
-  const int next = a.index_in_clip + 1;
-  int d = 0;
-  if (c.loops) {
-    const int len = c.frame_count;
-    d = ((b.index_in_clip - next) % len + len) % len;
-    d = std::min(d, len - d);
-  } else {
-    d = std::abs(b.index_in_clip - next);
-  }
-  return d < min_jump;
-}
-
-// Calls f(j, cost) for every candidate step of `frame` into frames with in[j] >= level: the frame
-// drawn next (cost 0), then each neighbour that is not a trivial jump, with its continuity error
-// (the transition cost where that is unknown).
-template <typename F>
-void Player::ForEachCandidate(int frame, const std::uint8_t* in, std::uint8_t level, int min_jump,
-                              F&& f) const {
-  const int next = asset_.NextFrame(frame);
-  if (next >= 0 && in[next] >= level) f(next, 0.0f);
-  const std::span<const std::uint32_t> neighbours = asset_.Neighbours(frame);
-  const std::span<const float> continuity = asset_.NeighbourContinuity(frame);
-  const std::span<const float> costs = asset_.NeighbourCosts(frame);
-  for (std::size_t e = 0; e < neighbours.size(); ++e) {
-    const int j = int(neighbours[e]);
-    if (j == next || in[j] < level || TrivialJump(frame, j, min_jump)) continue;
-    const float c = e < continuity.size() && !std::isnan(continuity[e]) ? continuity[e] : costs[e];
-    f(j, std::isfinite(c) && c > 0.0f ? c : 0.0f);
-  }
-}
-
-float Player::ComputeWander(int set_size, const WanderOptions& options) {
-  std::uint8_t* in = wander_in_scratch_.get();
-  const int* list = wander_list_scratch_.get();
-  int* count = wander_count_.get();
-  int* queue = wander_queue_.get();
-  float* future = wander_future_scratch_.get();
-  const int min_jump = options.min_jump;
-  // Live frames: those with an endless walk inside the set. Prune frames without a candidate,
-  // then their predecessors that have none left, each once (O(candidate steps)). The graph is
-  // symmetric, so a frame's predecessors are its neighbours and the frame drawn before it.
-  int dead = 0;
-  for (int k = 0; k < set_size; ++k) {
-    const int i = list[k];
-    in[i] = 2;
-  }
-  for (int k = 0; k < set_size; ++k) {
-    const int i = list[k];
-    int c = 0;
-    ForEachCandidate(i, in, 1, min_jump, [&](int, float) { ++c; });
-    count[i] = c;
-    if (c == 0) {
-      in[i] = 1;
-      queue[dead++] = i;
-    }
-  }
-  auto lose = [&](int p) {  // p lost a live candidate
-    if (in[p] == 2 && --count[p] == 0) {
-      in[p] = 1;
-      queue[dead++] = p;
-    }
-  };
-  for (int q = 0; q < dead; ++q) {
-    const int f = queue[q];
-    const FrameRecord r = asset_.Frame(f);
-    const ClipRecord c = asset_.Clip(r.clip);
-    int before = -1;  // the frame whose next is f
-    if (r.index_in_clip > 0) {
-      before = f - 1;
-    } else if (c.loops && c.frame_count > 1) {
-      before = c.first_frame + c.frame_count - 1;
-    }
-    if (before >= 0 && asset_.NextFrame(before) == f) lose(before);
-    for (const std::uint32_t p : asset_.Neighbours(f)) {
-      if (asset_.NextFrame(int(p)) != f && !TrivialJump(int(p), f, min_jump)) lose(int(p));
-    }
-  }
-  if (dead == set_size) return -1.0f;
-
-  // sigma from the mean nonzero candidate cost between live frames.
-  double sum = 0.0;
-  long nonzero = 0;
-  for (int k = 0; k < set_size; ++k) {
-    const int i = list[k];
-    future[i] = 0.0f;
-    if (in[i] != 2) continue;
-    ForEachCandidate(i, in, 2, min_jump, [&](int, float c) {
-      if (c > 0.0f) {
-        sum += double(c);
-        ++nonzero;
-      }
-    });
-  }
-  const double mean = nonzero ? sum / double(nonzero) : 1.0;
-  // Future cost by value iteration from 0 (Gauss-Seidel, backward: a clip's end reaches its
-  // start in one sweep); a contraction by future_discount, stopped when settled or after
-  // kMaxFutureSweeps sweeps.
-  const double alpha = options.future_discount;
-  if (alpha > 0.0) {
-    const double tolerance = 1e-6 * mean;
-    for (int sweep = 0; sweep < kMaxFutureSweeps; ++sweep) {
-      double change = 0.0;
-      for (int k = set_size - 1; k >= 0; --k) {
-        const int i = list[k];
-        if (in[i] != 2) continue;
-        double best = std::numeric_limits<double>::infinity();
-        ForEachCandidate(i, in, 2, min_jump, [&](int j, float c) {
-          best = std::min(best, double(c) + alpha * double(future[j]));
-        });
-        change = std::max(change, std::fabs(best - double(future[i])));
-        future[i] = float(best);
-      }
-      if (change <= tolerance) break;
-    }
-  }
-  return float(double(options.sigma_scale) * mean);
-}
-
-Status Player::StartWander(int set_size, const WanderOptions& options, std::uint32_t* request) {
-  const float sigma = ComputeWander(set_size, options);
-  if (!(sigma > 0.0f)) {
+Status Player::StartWander(const WanderOptions& options, std::uint32_t* request) {
+  if (!wander_->PrepareStaged(asset_, options)) {
     return Status(StatusCode::kUnreachable, "no frame of the set has an endless walk inside it");
   }
-  const std::uint8_t* in = wander_in_scratch_.get();
   int entry = frame_;
-  if (in[frame_] != 2) {
-    // The live frames, listed after the set in the queue buffer (its pruning is done).
-    int* live = wander_queue_.get();
-    int count = 0;
-    for (int k = 0; k < set_size; ++k) {
-      const int f = wander_list_scratch_[std::size_t(k)];
-      if (in[f] == 2) live[count++] = f;
-    }
-    if (Status s = CheapestEntry(0, count, live, &entry); !s.IsOk()) return s;
+  if (!wander_->StagedLive(frame_)) {
+    const std::span<const int> live = wander_->StagedLiveFrames();
+    if (Status s = CheapestEntry(0, int(live.size()), live.data(), &entry); !s.IsOk()) return s;
   }
   if (Status s = Replan(entry, next_request_, false, 0.0f); !s.IsOk()) return s;
-  std::swap(wander_in_, wander_in_scratch_);
-  std::swap(wander_list_, wander_list_scratch_);
-  std::swap(wander_future_, wander_future_scratch_);
-  wander_size_ = set_size;
-  wander_sigma_ = sigma;
-  wander_options_ = options;
-  wander_rng_ = options.seed;
-  wander_step_ = 0;
-  std::fill_n(wander_shown_.get(), asset_.FrameCount(), kNeverShown);
-  wander_shown_[std::size_t(frame_)] = 0;
-  wander_ = true;
+  wander_->Start(asset_, options, frame_);
+  wandering_ = true;
   if (request) *request = next_request_;
   ++next_request_;
   return Status();
-}
-
-int Player::WanderStep() {
-  const std::uint8_t* in = wander_in_.get();
-  if (in[frame_] != 2) return -1;  // not live (cannot happen: the walk only enters live frames)
-  const int next = asset_.NextFrame(frame_);
-  const float* future = wander_future_.get();
-  const double alpha = wander_options_.future_discount;
-  int n = 0;
-  ForEachCandidate(frame_, in, 2, wander_options_.min_jump, [&](int j, float c) {
-    if (n < wander_degree_) {
-      wander_next_[std::size_t(n)] = j;
-      wander_cost_[std::size_t(n)] = float(double(c) + alpha * double(future[j]));
-      ++n;
-    }
-  });
-  if (n == 0) return -1;
-  // No jump onto a frame shown within the last no_repeat steps, unless nothing else is left.
-  const std::int64_t recent = std::min(wander_options_.no_repeat, wander_size_ / 2);
-  auto allowed = [&](int k) {
-    const int j = wander_next_[std::size_t(k)];
-    return j == next || wander_step_ - wander_shown_[std::size_t(j)] > recent;
-  };
-  bool any = false;
-  for (int k = 0; k < n && !any; ++k) any = allowed(k);
-  double lowest = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < n; ++k) {
-    if (!any || allowed(k)) lowest = std::min(lowest, double(wander_cost_[std::size_t(k)]));
-  }
-  double total = 0.0;
-  for (int k = 0; k < n; ++k) {
-    double w = 0.0;
-    if (!any || allowed(k)) {
-      w = std::exp(-(double(wander_cost_[std::size_t(k)]) - lowest) / double(wander_sigma_));
-    }
-    wander_weight_[std::size_t(k)] = w;
-    total += w;
-  }
-  double u = SplitMix64Uniform(wander_rng_) * total;
-  int pick = -1;
-  for (int k = 0; k < n; ++k) {
-    if (wander_weight_[std::size_t(k)] <= 0.0) continue;
-    pick = k;
-    u -= wander_weight_[std::size_t(k)];
-    if (u < 0.0) break;
-  }
-  return pick < 0 ? -1 : wander_next_[std::size_t(pick)];
 }
 
 int Player::PlanFramesLeft() const {
@@ -576,7 +329,7 @@ Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending
   // correction on screen.
   ResequenceOptions r = options_.resequence;
   r.start_offset = glm::vec2(0.0f);
-  r.start_scale = options_.scale_step > 0.0f ? 0.0f : correction_;
+  r.start_scale = options_.scale_step > 0.0f ? 0.0f : placement_->Correction();
   int plan_count = 0;
   if (Status s = Resequence(
           asset_, std::span<const int>(path_.get(), std::size_t(path_count)), r,
@@ -621,7 +374,7 @@ Status Player::Update(float seconds, SpriteState* state) {
     return Status(StatusCode::kInvalidArgument, "Update called from an event callback");
   }
   in_update_ = true;
-  delta_x_ = delta_y_ = 0.0;
+  placement_->ClearRootDelta();
   EmitArrivals();
   EmitClipEnd();
   if (frame_ >= 0) {
@@ -638,7 +391,7 @@ Status Player::Update(float seconds, SpriteState* state) {
       }
       // The step happens when the frame's time runs out: dt minus what is left past it.
       const double at = std::fmin(dt, std::fmax(done, dt - (time_ - duration)));
-      Evolve(at - done);
+      placement_->Evolve(at - done, options_);
       done = at;
       if (!Advance()) {
         // Holding (or at the end of the clip when playing on): time does not pile up; after a
@@ -651,51 +404,24 @@ Status Player::Update(float seconds, SpriteState* state) {
       EmitArrivals();
       EmitClipEnd();
     }
-    Evolve(dt - done);
+    placement_->Evolve(dt - done, options_);
     if (dt > 0.0) StepScale();
   }
   RefreshState();
-  state_.root_delta = glm::vec2(float(delta_x_), float(delta_y_));
+  state_.root_delta = placement_->RootDelta();
   if (state) *state = state_;
   in_update_ = false;
   return Status();
 }
 
-glm::vec2 Player::ShiftOf(int clip) const {
-  return clip >= 0 && clip < asset_.ClipCount() ? clip_shift_[std::size_t(clip)] : glm::vec2(0.0f);
-}
-
-float Player::CorrectionOf(const SequenceFrame& s) const {
-  const float d = asset_.Clip(asset_.Frame(s.frame).clip).draw_scale;
-  return d > 0.0f ? s.scale / d : 1.0f;
-}
-
-void Player::Evolve(double seconds) {
-  if (!(seconds > 0.0)) return;
-  if (blend_frame_ >= 0) {
-    blend_time_ += seconds;
-    if (!(blend_time_ < double(options_.mix_time))) blend_frame_ = -1;
-  }
-  const double half_life = options_.offset_half_life;
-  if (half_life <= 0.0 || options_.root_motion != RootMotion::kInPlace) return;
-  const double rate = kHalfLifeRate / half_life;
-  Damp(off_x_, off_u_, rate, seconds);
-  Damp(off_y_, off_v_, rate, seconds);
-  if (blend_frame_ >= 0) {
-    Damp(blend_x_, blend_u_, rate, seconds);
-    Damp(blend_y_, blend_v_, rate, seconds);
-  }
-}
-
 void Player::StepScale() {
   if (options_.scale_step == 0.0f) return;  // the paper: set at each subsequence, kept
+  // Toward the planned subsequence's scale while travelling, back to the drawn size at rest.
   float target = 1.0f;
   if (travelling_ && options_.resequence.correct_scale && plan_pos_ < plan_count_) {
-    target = CorrectionOf(plan_[plan_pos_]);
+    target = internal::ScaleCorrection(asset_, plan_[plan_pos_]);
   }
-  const float up = correction_ * (1.0f + options_.scale_step);
-  const float down = correction_ / (1.0f + options_.scale_step);
-  correction_ = target > up ? up : (target < down ? down : target);
+  placement_->StepScale(target, options_.scale_step);
 }
 
 bool Player::Advance() {
@@ -711,14 +437,16 @@ bool Player::Advance() {
   if (travelling_ && plan_pos_ + 1 < plan_count_) {
     const SequenceFrame& s = plan_[++plan_pos_];
     next = s.frame;
-    if (options_.scale_step == 0.0f) correction_ = CorrectionOf(s);
+    if (options_.scale_step == 0.0f) {
+      placement_->SetCorrection(internal::ScaleCorrection(asset_, s));
+    }
     cost = s.cost;
     quality = s.quality;
     jump = s.starts_subsequence;
     // A looping clip's drawn wrap on the plan (a planned jump to the first frame stays a jump).
     wrapped = !jump && at_last && next == clip.first_frame;
-  } else if (wander_) {
-    next = WanderStep();
+  } else if (wandering_) {
+    next = wander_->Step(asset_, frame_);
     if (next < 0) return false;
     jump = next != asset_.NextFrame(frame_);
     wrapped = !jump && at_last;
@@ -739,160 +467,9 @@ bool Player::Advance() {
     cost = next == frame_ ? 0.0f : asset_.TransitionCost(frame_, next);
     quality = Classify(cost, options_.resequence.thresholds.value_or(asset_.DefaultThresholds()));
   }
-  const FrameRecord after = asset_.Frame(next);
-  const glm::vec2 shift_before = ShiftOf(before.clip), shift_after = ShiftOf(after.clip);
-  // The paper's correction at a jump: the new (aligned) anchor where the old one was going.
-  double kick_x = 0.0, kick_y = 0.0;
-  if (jump && options_.resequence.match_velocity) {
-    const glm::vec2 k = JumpCorrection(asset_, frame_, next, shift_before, shift_after);
-    kick_x = k.x;
-    kick_y = k.y;
-  }
-  if (jump && quality != TransitionQuality::kGood && options_.mix_time > 0.0f) {
-    // The from-frame stays where it is on screen at the step and decays as it would have.
-    blend_frame_ = frame_;
-    blend_x_ = off_x_, blend_y_ = off_y_, blend_u_ = off_u_, blend_v_ = off_v_;
-    blend_time_ = 0.0;
-  }
-  if (options_.root_motion == RootMotion::kExtract) {
-    // The aligned anchor's stage motion goes to the object; the anchor stays pinned to it.
-    const double drawn_x =
-        (double(after.anchor.x) + shift_after.x) - (double(before.anchor.x) + shift_before.x);
-    const double drawn_y =
-        (double(after.anchor.y) + shift_after.y) - (double(before.anchor.y) + shift_before.y);
-    delta_x_ += drawn_x + kick_x;
-    delta_y_ += drawn_y + kick_y;
-    off_x_ -= drawn_x;
-    off_y_ -= drawn_y;
-    if (blend_frame_ >= 0) {
-      // The from-frame rides with the object: undo this step's motion so it stays put now.
-      blend_x_ -= drawn_x + kick_x;
-      blend_y_ -= drawn_y + kick_y;
-    }
-  } else {
-    off_x_ += kick_x;
-    off_y_ += kick_y;
-  }
+  placement_->Step(asset_, frame_, next, jump, quality, options_);
   Show(next, cost, quality, jump, wrapped, previous);
   return true;
-}
-
-void Player::Show(int frame, float cost, TransitionQuality quality, bool jump, bool wrapped,
-                  int previous) {
-  frame_ = frame;
-  end_reported_ = false;
-  if (wander_) wander_shown_[std::size_t(frame)] = ++wander_step_;
-  RefreshState();
-  PlayerEvent e;
-  e.frame = frame;
-  e.previous_frame = previous;
-  e.cost = cost;
-  e.quality = quality;
-  e.clip = asset_.Frame(frame).clip;
-  e.type = PlayerEventType::kFrameChanged;
-  last_step_ = e;
-  Emit(e);
-  if (wrapped || jump) {
-    e.type = wrapped ? PlayerEventType::kClipLooped : PlayerEventType::kTransition;
-    Emit(e);
-  }
-  if (quality == TransitionQuality::kAbrupt) {
-    e.type = PlayerEventType::kAbruptTransition;
-    Emit(e);
-  }
-  EmitFrameEvents(e);
-}
-
-void Player::EmitFrameEvents(PlayerEvent e) {
-  e.type = PlayerEventType::kFrameEvent;
-  for (const FrameEventRecord& r : asset_.FrameEvents(e.frame)) {
-    e.event = int(r.name);
-    e.event_name = asset_.EventName(int(r.name));
-    Emit(e);
-  }
-}
-
-void Player::EmitClipEnd() {
-  if (end_reported_ || travelling_ || play_pending_ || frame_ < 0 || wander_) return;
-  if (ArrivalRule() != ArrivalMode::kPlayOn) return;
-  const FrameRecord f = asset_.Frame(frame_);
-  if (f.index_in_clip != asset_.Clip(f.clip).frame_count - 1) return;
-  end_reported_ = true;
-  PlayerEvent e = last_step_;
-  if (e.frame != frame_) {  // not shown by a step (cannot happen; kept safe)
-    e = PlayerEvent();
-    e.frame = frame_;
-    e.clip = f.clip;
-  }
-  e.type = PlayerEventType::kClipEnded;
-  e.target = -1;
-  e.request = arrived_request_;
-  e.event = -1;
-  e.event_name = {};
-  Emit(e);
-}
-
-void Player::EmitArrivals() {
-  if (!play_pending_ && !travelling_) return;
-  if (play_pending_) {
-    play_pending_ = false;
-    PlayerEvent e;
-    e.type = PlayerEventType::kFrameChanged;
-    e.frame = frame_;
-    e.previous_frame = play_previous_;
-    e.clip = asset_.Frame(frame_).clip;
-    last_step_ = e;
-    Emit(e);
-    EmitFrameEvents(e);
-  }
-  while (travelling_ && next_target_ < target_count_ &&
-         targets_[next_target_].plan_index <= plan_pos_) {
-    const Target t = targets_[next_target_++];
-    const SequenceFrame& s = plan_[t.plan_index];
-    PlayerEvent e;
-    e.type = PlayerEventType::kArrived;
-    e.frame = frame_;
-    e.previous_frame = t.plan_index > 0 ? plan_[t.plan_index - 1].frame : frame_;
-    e.cost = s.cost;
-    e.quality = s.quality;
-    e.target = t.frame;
-    e.request = t.request;
-    e.clip = asset_.Frame(frame_).clip;
-    if (next_target_ == target_count_) {
-      // The last target: its rule after arrival applies from here, and its clip end is news.
-      clip_arrival_ = t.arrival;
-      arrived_request_ = t.request;
-      end_reported_ = false;
-    }
-    if (next_target_ == target_count_ && plan_pos_ + 1 >= plan_count_) travelling_ = false;
-    Emit(e);  // last: the callback may re-plan
-  }
-  if (travelling_ && next_target_ >= target_count_ && plan_pos_ + 1 >= plan_count_) {
-    travelling_ = false;
-  }
-}
-
-void Player::Emit(const PlayerEvent& event) {
-  if (options_.callback) {
-    options_.callback(event, options_.callback_user);
-    return;
-  }
-  if (event_count_ == options_.event_capacity) {
-    ++dropped_events_;
-    return;
-  }
-  events_[(event_head_ + event_count_) % options_.event_capacity] = event;
-  ++event_count_;
-}
-
-int Player::PollEvents(std::span<PlayerEvent> out) {
-  int n = 0;
-  while (n < int(out.size()) && event_count_ > 0) {
-    out[std::size_t(n++)] = events_[event_head_];
-    event_head_ = (event_head_ + 1) % options_.event_capacity;
-    --event_count_;
-  }
-  return n;
 }
 
 Status Player::SetResequence(const ResequenceOptions& options) {
@@ -948,31 +525,9 @@ void Player::RefreshState() {
   state_.source_file = f.source_file;
   state_.subimage = f.subimage;
   state_.anchor = f.anchor;
-  state_.offset = glm::vec2(float(off_x_), float(off_y_));
-  state_.position = f.anchor + ShiftOf(f.clip) + state_.offset;
-  state_.scale = clip.draw_scale * correction_;
   state_.travelling = travelling_;
   state_.deadline_missed = deadline_missed_;
-  if (blend_frame_ >= 0) {
-    const FrameRecord b = asset_.Frame(blend_frame_);
-    state_.blend_from_frame = blend_frame_;
-    state_.blend_from_source_file = b.source_file;
-    state_.blend_from_subimage = b.subimage;
-    state_.blend_from_anchor = b.anchor;
-    state_.blend_from_offset = glm::vec2(float(blend_x_), float(blend_y_));
-    state_.blend_from_position = b.anchor + ShiftOf(b.clip) + state_.blend_from_offset;
-    state_.blend_from_scale = asset_.Clip(b.clip).draw_scale * correction_;
-    state_.blend_weight = float(1.0 - blend_time_ / double(options_.mix_time));
-  } else {
-    state_.blend_from_frame = -1;
-    state_.blend_from_source_file = -1;
-    state_.blend_from_subimage = 0;
-    state_.blend_from_anchor = glm::vec2(0.0f);
-    state_.blend_from_offset = glm::vec2(0.0f);
-    state_.blend_from_position = glm::vec2(0.0f);
-    state_.blend_from_scale = 1.0f;
-    state_.blend_weight = 0.0f;
-  }
+  placement_->Write(asset_, f, clip.draw_scale, options_, &state_);
 }
 
 }  // namespace ctex
