@@ -4,7 +4,6 @@
 #include "placement.h"
 
 #include <algorithm>
-#include <cmath>
 
 #include "allocate.h"
 
