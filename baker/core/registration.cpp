@@ -26,6 +26,8 @@ void RegistrationOptions::Validate() const {
   check(search_radius >= 1 && search_radius <= 8, "search_radius must be in [1, 8] pixels");
   check(iterations >= 1 && iterations <= 200, "iterations must be in [1, 200]");
   check(levels >= -1 && levels <= 8, "levels must be -1 (automatic) or in [0, 8]");
+  check(detail_side == 0 || (detail_side >= 32 && detail_side <= 8192),
+        "detail_side must be 0 (full resolution) or in [32, 8192] pixels");
   check(std::isfinite(edge_weight) && edge_weight >= 0.0f && edge_weight <= 16.0f,
         "edge_weight must be in [0, 16]");
 }
@@ -497,6 +499,14 @@ Registration RegisterDrawings(const RgbaImage& source, const RgbaImage& target,
     levels = 0;
     while (levels < 5 && (std::min(source.width, source.height) >> (levels + 1)) >= 32) ++levels;
   }
+  // The finest level matched: the first whose longer side is within options.detail_side.
+  int finest = 0;
+  if (options.detail_side > 0) {
+    while (finest < 8 && (std::max(source.width, source.height) >> finest) > options.detail_side) {
+      ++finest;
+    }
+  }
+  levels = std::max(levels, finest);
   std::vector<FeatureImage> source_pyramid{Features(source, options.edge_weight)};
   std::vector<FeatureImage> target_pyramid{Features(target, options.edge_weight)};
   for (int l = 1; l <= levels; ++l) {
@@ -505,7 +515,7 @@ Registration RegisterDrawings(const RgbaImage& source, const RgbaImage& target,
   }
 
   Lattice lattice;
-  for (int level = levels; level >= 0; --level) {
+  for (int level = levels; level >= finest; --level) {
     const int cell = options.cell << level;
     Lattice next = RestLattice(source.width, source.height, cell);
     if (level < levels) {
@@ -526,7 +536,7 @@ Registration RegisterDrawings(const RgbaImage& source, const RgbaImage& target,
       const float moved = Iterate(ctx, lattice, options.search_radius, touched, sums, totals);
       if (moved < kConverged) break;
     }
-    if (level == 0) {
+    if (level == finest) {
       // Matching moves points by whole pixels plus a clamped parabola, so a converged lattice
       // still jitters by a few tenths of a pixel; its mean over a few one-pixel rounds does not.
       std::vector<glm::vec2> mean(lattice.points.size(), glm::vec2(0.0f));
@@ -544,7 +554,7 @@ Registration RegisterDrawings(const RgbaImage& source, const RgbaImage& target,
   Registration r;
   r.width = source.width;
   r.height = source.height;
-  r.cell = options.cell;
+  r.cell = options.cell << finest;
   r.columns = lattice.columns;
   r.rows = lattice.rows;
   r.points = lattice.points;

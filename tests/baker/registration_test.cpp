@@ -147,5 +147,29 @@ TEST(Registration, InterpolationFollowsARotationOnItsArc) {
   EXPECT_GT(glm::length(0.5f * (rest + rotated) - (centre + Turn(rest - centre, 20))), 2.0f);
 }
 
+// A drawing larger than detail_side is matched at a coarser level: bigger squares, and on a
+// textured drawing the same accuracy as at full resolution.
+TEST(Registration, LargeDrawingsAreMatchedAtTheDetailSide) {
+  const glm::vec2 shift(12, -5);
+  const RgbaImage a = Render([](glm::vec2 p) { return Textured(p / 2.5f); }, 480, 400);
+  const RgbaImage b = Render([&](glm::vec2 p) { return Textured((p - shift) / 2.5f); }, 480, 400);
+  const Registration coarse = RegisterDrawings(a, b);  // 480 > 256: matched at 240
+  EXPECT_EQ(coarse.cell, 8 << 1);
+  RegistrationOptions full;
+  full.detail_side = 0;
+  const Registration fine = RegisterDrawings(a, b, full);
+  EXPECT_EQ(fine.cell, 8);
+  const glm::vec2 centre = glm::vec2(80, 76) * 2.5f;  // the blob's centre; its radius is 130
+  for (const Registration* r : {&coarse, &fine}) {
+    EXPECT_LT(r->cost_after, 0.25 * r->cost_before);
+    for (const glm::vec2 offset :
+         {glm::vec2(0), glm::vec2(60, 0), glm::vec2(-60, 0), glm::vec2(0, 50), glm::vec2(0, -50)}) {
+      const glm::vec2 p = centre + offset;
+      EXPECT_LE(glm::length(MapPoint(*r, p) - (p + shift)), 0.5f)
+          << "cell " << r->cell << " at " << p.x << ", " << p.y;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ctex::bake

@@ -28,6 +28,11 @@ struct RegistrationOptions {
   /// Pyramid levels above the finest; -1 chooses as many as keep the coarsest image at least 32
   /// pixels on its shorter side (at most 5). [-1, 8].
   int levels = -1;
+  /// The finest level matched is the first whose longer side is at most this many pixels (0:
+  /// the full resolution); 0 or [32, 8192]. The lattice squares are then cell * 2^level canvas
+  /// pixels: a large drawing is registered at about this detail, 4x cheaper per halving, and
+  /// warped at full resolution.
+  int detail_side = 256;
   /// Weight of the soft-outline channel (exp(-d / 2) of the distance d to the nearest Canny edge
   /// of the luminance over white) against coverage and ink in the block match; [0, 16]. It widens
   /// the basin of a line drawing beyond the line's own width.
@@ -42,7 +47,7 @@ struct RegistrationOptions {
 /// 1): the centre of the top-left pixel is (0.5, 0.5).
 struct Registration {
   int width = 0, height = 0;  ///< the canvas both drawings share
-  int cell = 8;               ///< side of a square, pixels
+  int cell = 8;  ///< side of a square, canvas pixels (RegistrationOptions::cell x 2^finest level)
   int columns = 0, rows = 0;  ///< squares across and down: ceil(width / cell), ceil(height / cell)
   /// (columns + 1) * (rows + 1) lattice points, row-major: where the point whose rest position is
   /// (i * cell, j * cell) lands on the target. Points of no active square follow their
