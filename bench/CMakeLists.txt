@@ -14,3 +14,10 @@ endforeach()
 add_executable(first_move_orders first_move_orders.cpp)
 target_link_libraries(first_move_orders PRIVATE ctex_bake)
 ctex_baker_native(first_move_orders)
+
+# Not a timing benchmark: made inbetweens between the poses of pose sheets (docs/INBETWEENS.md).
+add_executable(inbetween_sheets inbetween_sheets.cpp)
+target_link_libraries(inbetween_sheets PRIVATE ctex_bake)
+ctex_baker_native(inbetween_sheets)
+target_compile_definitions(inbetween_sheets PRIVATE
+  CTEX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
