@@ -5,7 +5,8 @@
 // Hausdorff approximation), the outline counts of the made frames, and the time. Not a timing
 // benchmark: a plain program whose figures go to docs/INBETWEENS.md.
 //
-// Usage: inbetween_sheets [--pairs all|next] [--most N] [POSE_FOLDER ...]
+// Usage: inbetween_sheets [--pairs all|next] [--most N] [--strips DIR] [POSE_FOLDER ...]
+//   --strips DIR: each pair's strip (a, the made frames, b, over white) as DIR/<a>__<b>.png
 //   next (default): each pose with the next one in name order; all: every unordered pair.
 //   Without folders: every ../shared/data/sprites/kenney-platformer/PNG/*/Poses (skips cleanly
 //   when the data is absent).
@@ -69,10 +70,14 @@ int main(int argc, char** argv) {
   bool all_pairs = false;
   int most = 6;
   std::vector<fs::path> folders;
+  fs::path strips;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--pairs" && i + 1 < argc) {
       all_pairs = std::string(argv[++i]) == "all";
+    } else if (arg == "--strips" && i + 1 < argc) {
+      strips = argv[++i];
+      fs::create_directories(strips);
     } else if (arg == "--most" && i + 1 < argc) {
       most = std::stoi(argv[++i]);
     } else {
@@ -151,6 +156,27 @@ int main(int argc, char** argv) {
         }
         worst_partial = std::max(worst_partial, PartialHausdorff(*shown, outlines[b]));
         worst_mean = std::max(worst_mean, MeanEdgeDistance(*shown, outlines[b]));
+      }
+      if (!strips.empty()) {
+        std::vector<const RgbaImage*> shown{&poses[a]};
+        for (const RgbaImage& frame : step.frames) shown.push_back(&frame);
+        shown.push_back(&poses[b]);
+        RgbaImage strip(width * int(shown.size()), height);
+        for (std::size_t k = 0; k < shown.size(); ++k) {
+          for (int y = 0; y < height; ++y) {
+            for (int x = 0; x < width; ++x) {
+              const std::uint8_t* px = shown[k]->At(x, y);
+              std::uint8_t* out = strip.At(int(k) * width + x, y);
+              for (int c = 0; c < 3; ++c)
+                out[c] = std::uint8_t((px[c] * px[3] + 255 * (255 - px[3])) / 255);
+              out[3] = 255;
+            }
+          }
+        }
+        WriteImage((strips / (files[std::size_t(a)].stem().string() + "__" +
+                              files[std::size_t(b)].stem().string() + ".png"))
+                       .string(),
+                   strip, false);
       }
       ratio_partial.push_back(worst_partial / cut_partial);
       ratio_mean.push_back(worst_mean / cut_mean);
