@@ -22,6 +22,13 @@ namespace {
 constexpr int kMaxInbetweens = 64;
 // A registration "fits" when it lowers the block-matching cost by at least a fifth.
 constexpr double kRegistered = 0.8;
+// The most of a halfway frame's drawing that may lie where the warps disagree. On the Kenney
+// sheets, poses that move share 0.15-0.21; a back view turning to the front 0.35-0.47
+// (docs/INBETWEENS.md).
+constexpr double kMostDisagreeing = 0.3;
+// A made frame's outline count must lie in this range: one outline (a dissolve of two drawings
+// that do not overlap counts near 2, a washed-out frame well under 1).
+constexpr double kFewestOutline = 0.75, kMostOutline = 1.3;
 
 // Premultiplied float RGBA with, per pixel, the registration residual of the square drawn there.
 struct Canvas {
@@ -187,7 +194,8 @@ RgbaImage WarpDrawing(const RgbaImage& source, const Registration& registration,
 }
 
 RgbaImage MakeInbetween(const RgbaImage& from, const RgbaImage& to, const Registration& forward,
-                        const Registration& backward, float t, const InbetweenOptions& options) {
+                        const Registration& backward, float t, const InbetweenOptions& options,
+                        InbetweenStats* stats) {
   options.Validate();
   if (!(t > 0.0f && t < 1.0f)) {
     throw Error("inbetween: t must be in (0, 1), got " + std::to_string(t));
@@ -261,6 +269,16 @@ RgbaImage MakeInbetween(const RgbaImage& from, const RgbaImage& to, const Regist
       for (int k = 0; k < 4; ++k) out.rgba[p * 4 + k] = side.rgba[p * 4 + k];
     }
   }
+  if (stats) {
+    long covered = 0, disagreeing = 0;
+    for (std::size_t p = 0; p < n; ++p) {
+      if (!(out.rgba[p * 4 + 3] > kCovered)) continue;
+      ++covered;
+      if (disagree[p]) ++disagreeing;
+    }
+    stats->disagreeing_share = covered ? double(disagreeing) / double(covered) : 0.0;
+    stats->regions = regions;
+  }
   return Straight(out);
 }
 
@@ -284,6 +302,12 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
                       forward.cost_after < kRegistered * forward.cost_before &&
                       backward.cost_after < kRegistered * backward.cost_before;
   if (!result.registered) return result;
+  InbetweenStats halfway;
+  MakeInbetween(from, to, forward, backward, 0.5f, options, &halfway);
+  result.disagreeing_share = halfway.disagreeing_share;
+  result.agreed = halfway.disagreeing_share <= kMostDisagreeing;
+  if (!result.agreed) return result;
+  const DrawingOutline from_outline = OutlineOf(from), to_outline = OutlineOf(to);
   std::vector<RgbaImage> frames;
   std::vector<double> costs;
   for (int n = 1; n <= max_inbetweens; ++n) {
@@ -303,6 +327,12 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
     costs.push_back(step_cost(*shown, to));
     worst = std::max(worst, costs.back());
     if (worst <= good || (n == max_inbetweens && worst < direct)) {
+      result.one_outline = true;
+      for (const RgbaImage& frame : frames) {
+        const double count = OutlineCount(OutlineOf(frame), from_outline, to_outline);
+        if (count < kFewestOutline || count > kMostOutline) result.one_outline = false;
+      }
+      if (!result.one_outline) return result;
       result.frames = std::move(frames);
       result.step_costs = std::move(costs);
       return result;

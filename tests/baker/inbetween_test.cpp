@@ -176,5 +176,34 @@ TEST(StepInbetweens, NoneWhereTheRegistrationFails) {
   ASSERT_EQ(step.step_costs.size(), 1u);
 }
 
+// A disc that turns its face from one side to the other: the outline stays, the inside shows
+// something else. The registration fits the outline, but the warps disagree on the face, and
+// a morph would be no drawing: the step stays a cut.
+TEST(StepInbetweens, NoneWhereTheWarpsDisagree) {
+  auto face = [](float side) {
+    return Render(
+        [side](glm::vec2 p) {
+          const glm::vec2 centre(64, 48);
+          const float d = glm::length(p - centre) - 30;
+          if (d > 0) return Colour{};
+          if (d > -3) return Colour{0.1f, 0.08f, 0.1f, 1};
+          if (glm::length(p - (centre + glm::vec2(side * 12, 0))) < 13) {
+            return Colour{0.2f, 0.3f, 0.9f, 1};
+          }
+          return Colour{0.95f, 0.55f, 0.2f, 1};
+        },
+        128, 96);
+  };
+  const StepInbetweens step = MakeStepInbetweens(face(-1), face(1), 4, 0.5, OutlineStep);
+  EXPECT_FALSE(step.agreed) << "disagreeing share " << step.disagreeing_share;
+  EXPECT_TRUE(step.frames.empty());
+  // The moved disc agrees, and draws one outline.
+  const StepInbetweens moved =
+      MakeStepInbetweens(Disc({34, 48}), Disc({94, 48}), 8, 16, OutlineStep);
+  EXPECT_TRUE(moved.agreed) << "disagreeing share " << moved.disagreeing_share;
+  EXPECT_TRUE(moved.one_outline);
+  EXPECT_LT(moved.disagreeing_share, 0.1);
+}
+
 }  // namespace
 }  // namespace ctex::bake

@@ -33,6 +33,15 @@ struct InbetweenOptions {
   void Validate() const;
 };
 
+/// What MakeInbetween saw, for deciding whether to show its frame.
+struct InbetweenStats {
+  /// The share of the made frame's covered pixels (alpha > 0) that lie in regions where the two
+  /// warps disagreed, in [0, 1]: near 0 when both registrations explain the change, large when
+  /// the drawings show different things (a turn from the back to the front).
+  double disagreeing_share = 0;
+  int regions = 0;  ///< connected regions of disagreement
+};
+
 /// The drawing a fraction t (in (0, 1)) of the way from `from` to `to`, both straight-alpha RGBA
 /// on one canvas: `from` warped forward by t along `forward` (from registered onto to) and `to`
 /// warped back by 1 - t along `backward` (to registered onto from), each interpolated as rigidly
@@ -43,9 +52,10 @@ struct InbetweenOptions {
 /// registration residual over the region, each side's whole-drawing fit where it draws nothing
 /// in it; ties go to the nearer drawing). Blending there would draw both outlines, the double
 /// image of a cross-dissolve. Deterministic. Throws Error if sizes differ or t is outside (0, 1).
+/// `stats`, when not null, receives what the compositing saw.
 RgbaImage MakeInbetween(const RgbaImage& from, const RgbaImage& to, const Registration& forward,
-                        const Registration& backward, float t,
-                        const InbetweenOptions& options = {});
+                        const Registration& backward, float t, const InbetweenOptions& options = {},
+                        InbetweenStats* stats = nullptr);
 
 /// The inbetweens made for one step from -> to, and what they cost.
 struct StepInbetweens {
@@ -57,18 +67,31 @@ struct StepInbetweens {
   /// frame is made (the change is not a motion the lattice can follow: a part appears, a pose
   /// sheet jumps to an unrelated pose).
   bool registered = false;
+  /// InbetweenStats::disagreeing_share of the frame halfway (t = 0.5); -1 when not made.
+  double disagreeing_share = -1;
+  /// The two warps agree on at least 70 % of the halfway frame's drawing; when false no frame is
+  /// made. Registrations that fit can still show different things: a turn from the back to the
+  /// front lowers the matching cost, but the warps then disagree on the face and the body, and
+  /// the frames would morph one into the other.
+  bool agreed = false;
+  /// Every made frame's outline count is within [0.75, 1.3] of its sources' (one outline, not
+  /// two, not a washed-out one); when false no frame is made.
+  bool one_outline = false;
 };
 
 /// The cost of showing `next` right after `shown`, by some measure (the set's own metric, the
 /// partial Hausdorff distance of their outlines, or the larger of several).
 using StepCost = std::function<double(const RgbaImage& shown, const RgbaImage& next)>;
 
-/// Inbetweens for the step from -> to: registers each onto the other, then makes n = 1, 2, ...
+/// Inbetweens for the step from -> to: registers each onto the other (`registered`), checks the
+/// halfway frame's warps agree (`agreed`), then makes n = 1, 2, ...
 /// up to max_inbetweens evenly spaced inbetweens (MakeInbetween) and returns the first n whose
 /// every step costs at most `good` by `step_cost`. When even max_inbetweens do not get there,
 /// those are returned if their worst step is below the direct step's (fewer, larger steps are
 /// still better than a cut), else none. No frame is made when the direct step already costs at
-/// most `good`, when max_inbetweens is 0, or when the registration fails (`registered`). Throws
+/// most `good`, when max_inbetweens is 0, when the registration fails (`registered`), when the
+/// warps disagree (`agreed`), or when a frame of the chosen n draws two outlines or too few
+/// (`one_outline`). Throws
 /// Error if max_inbetweens is outside [0, 64], `good` is not finite, or as MakeInbetween.
 StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, int max_inbetweens,
                                   double good, const StepCost& step_cost,
