@@ -153,14 +153,24 @@ Lattice RestLattice(int width, int height, int cell) {
   return l;
 }
 
-glm::vec2 MapThrough(const Lattice& l, glm::vec2 p) {
-  const float gx = p.x / float(l.cell), gy = p.y / float(l.cell);
-  const int i = std::clamp(int(std::floor(gx)), 0, l.columns - 1);
-  const int j = std::clamp(int(std::floor(gy)), 0, l.rows - 1);
+// The bilinear map of a lattice (`columns` x `rows` squares of `cell` pixels, its points
+// row-major) at canvas point p; points outside use the nearest border square's map.
+glm::vec2 BilinearMap(const std::vector<glm::vec2>& points, int columns, int rows, int cell,
+                      glm::vec2 p) {
+  const float gx = p.x / float(cell), gy = p.y / float(cell);
+  const int i = std::clamp(int(std::floor(gx)), 0, columns - 1);
+  const int j = std::clamp(int(std::floor(gy)), 0, rows - 1);
   const float ax = gx - float(i), ay = gy - float(j);
-  const glm::vec2 p00 = l.points[l.Point(i, j)], p10 = l.points[l.Point(i + 1, j)];
-  const glm::vec2 p01 = l.points[l.Point(i, j + 1)], p11 = l.points[l.Point(i + 1, j + 1)];
+  const int stride = columns + 1;
+  const glm::vec2 p00 = points[std::size_t(j * stride + i)];
+  const glm::vec2 p10 = points[std::size_t(j * stride + i + 1)];
+  const glm::vec2 p01 = points[std::size_t((j + 1) * stride + i)];
+  const glm::vec2 p11 = points[std::size_t((j + 1) * stride + i + 1)];
   return (1 - ax) * (1 - ay) * p00 + ax * (1 - ay) * p10 + (1 - ax) * ay * p01 + ax * ay * p11;
+}
+
+glm::vec2 MapThrough(const Lattice& l, glm::vec2 p) {
+  return BilinearMap(l.points, l.columns, l.rows, l.cell, p);
 }
 
 // Corners of square (i, j) in the order 00, 10, 11, 01.
@@ -168,33 +178,23 @@ std::array<int, 4> Corners(const Lattice& l, int i, int j) {
   return {l.Point(i, j), l.Point(i + 1, j), l.Point(i + 1, j + 1), l.Point(i, j + 1)};
 }
 
-// The closest rigid motion (weighted least squares) taking the rest square's corner offsets to
-// `current`: returns the rotation angle, and the weighted means of the rest offsets and of the
-// current corners (the motion is p -> R(angle) (p - rest_mean) + centre).
+// The closest rigid motion (least squares) taking the rest square's corner offsets (which sum to
+// zero) to `current`: returns the rotation angle and the current corners' mean (the motion is
+// offset -> R(angle) offset + centre).
 void FitRigid(const std::array<glm::vec2, 4>& rest_offsets, const std::array<glm::vec2, 4>& current,
-              const std::array<float, 4>& weights, float* angle, glm::vec2* rest_mean,
-              glm::vec2* centre) {
-  glm::vec2 mean(0.0f), rest(0.0f);
-  float total = 0;
-  for (int k = 0; k < 4; ++k) {
-    mean += weights[k] * current[k];
-    rest += weights[k] * rest_offsets[k];
-    total += weights[k];
-  }
-  mean /= total;
-  rest /= total;
+              float* angle, glm::vec2* centre) {
+  glm::vec2 mean(0.0f);
+  for (const glm::vec2& c : current) mean += c;
+  mean *= 0.25f;
   double cross = 0, dot = 0;
   for (int k = 0; k < 4; ++k) {
-    const glm::vec2 c = current[k] - mean, r = rest_offsets[k] - rest;
-    cross += weights[k] * (double(r.x) * c.y - double(r.y) * c.x);
-    dot += weights[k] * (double(r.x) * c.x + double(r.y) * c.y);
+    const glm::vec2 c = current[k] - mean, r = rest_offsets[k];
+    cross += double(r.x) * c.y - double(r.y) * c.x;
+    dot += double(r.x) * c.x + double(r.y) * c.y;
   }
   *angle = float(std::atan2(cross, dot));
-  *rest_mean = rest;
   *centre = mean;
 }
-
-constexpr std::array<float, 4> kEqualWeights = {1.0f, 1.0f, 1.0f, 1.0f};
 
 glm::vec2 Rotate(glm::vec2 v, float c, float s) {
   return glm::vec2(c * v.x - s * v.y, s * v.x + c * v.y);
@@ -386,8 +386,8 @@ float Iterate(const LevelContext& ctx, Lattice& l, int radius,
     std::array<glm::vec2, 4> current;
     for (int k = 0; k < 4; ++k) current[k] = l.points[corners[k]];
     float angle = 0;
-    glm::vec2 rest_mean, centre;
-    FitRigid(rest_offsets, current, kEqualWeights, &angle, &rest_mean, &centre);
+    glm::vec2 centre;
+    FitRigid(rest_offsets, current, &angle, &centre);
     for (int p : corners) turn[p] += glm::vec2(std::cos(angle), std::sin(angle));
   }
   const int point_count = int(l.points.size());
@@ -423,11 +423,11 @@ float Iterate(const LevelContext& ctx, Lattice& l, int radius,
     std::array<glm::vec2, 4> current;
     for (int k = 0; k < 4; ++k) current[k] = pushed[corners[k]];
     float angle = 0;
-    glm::vec2 rest_mean, centre;
-    FitRigid(rest_offsets, current, kEqualWeights, &angle, &rest_mean, &centre);
+    glm::vec2 centre;
+    FitRigid(rest_offsets, current, &angle, &centre);
     const float c = std::cos(angle), s = std::sin(angle);
     for (int k = 0; k < 4; ++k) {
-      sums[corners[k]] += Rotate(rest_offsets[k] - rest_mean, c, s) + centre;
+      sums[corners[k]] += Rotate(rest_offsets[k], c, s) + centre;
       totals[corners[k]] += 1.0f;
     }
   }
@@ -605,19 +605,8 @@ Registration RegisterDrawings(const RgbaImage& source, const RgbaImage& target,
 
 glm::vec2 MapPoint(const Registration& registration, glm::vec2 p) {
   if (registration.columns < 1 || registration.rows < 1) return p;
-  Lattice l;
-  l.cell = registration.cell;
-  l.columns = registration.columns;
-  l.rows = registration.rows;
-  // MapThrough reads only the points; share them without a copy of the rest.
-  const float gx = p.x / float(l.cell), gy = p.y / float(l.cell);
-  const int i = std::clamp(int(std::floor(gx)), 0, l.columns - 1);
-  const int j = std::clamp(int(std::floor(gy)), 0, l.rows - 1);
-  const float ax = gx - float(i), ay = gy - float(j);
-  const auto& pts = registration.points;
-  const glm::vec2 p00 = pts[l.Point(i, j)], p10 = pts[l.Point(i + 1, j)];
-  const glm::vec2 p01 = pts[l.Point(i, j + 1)], p11 = pts[l.Point(i + 1, j + 1)];
-  return (1 - ax) * (1 - ay) * p00 + ax * (1 - ay) * p10 + (1 - ax) * ay * p01 + ax * ay * p11;
+  return BilinearMap(registration.points, registration.columns, registration.rows,
+                     registration.cell, p);
 }
 
 std::vector<glm::vec2> InterpolateLattice(const Registration& r, float t) {
