@@ -8,6 +8,7 @@
 
 #include "ctex/bake/edges.h"
 #include "ctex/bake/error.h"
+#include "drawing_pixels.h"
 
 namespace ctex::bake {
 
@@ -53,19 +54,7 @@ Canvas Premultiplied(const RgbaImage& image) {
 }
 
 void SampleBilinear(const Canvas& c, float u, float v, float* out) {
-  const float x = u - 0.5f, y = v - 0.5f;
-  const float fx = std::floor(x), fy = std::floor(y);
-  const int x0 = int(fx), y0 = int(fy);
-  const float ax = x - fx, ay = y - fy;
-  const float weights[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-  const int xs[4] = {x0, x0 + 1, x0, x0 + 1};
-  const int ys[4] = {y0, y0, y0 + 1, y0 + 1};
-  for (int k = 0; k < 4; ++k) out[k] = 0.0f;
-  for (int k = 0; k < 4; ++k) {
-    if (xs[k] < 0 || ys[k] < 0 || xs[k] >= c.width || ys[k] >= c.height) continue;
-    const float* p = &c.rgba[(std::size_t(ys[k]) * c.width + xs[k]) * 4];
-    for (int m = 0; m < 4; ++m) out[m] += weights[k] * p[m];
-  }
+  internal::SampleInterleaved<4>(c.rgba.data(), c.width, c.height, u, v, out);
 }
 
 float Cross(glm::vec2 a, glm::vec2 b) {
@@ -365,9 +354,7 @@ DrawingOutline OutlineOf(const RgbaImage& drawing) {
   const std::size_t n = std::size_t(o.width) * o.height;
   GrayImage luminance(o.width, o.height);
   for (std::size_t p = 0; p < n; ++p) {
-    const std::uint8_t* px = &drawing.pixels[p * 4];
-    const float luma = (0.299f * px[0] + 0.587f * px[1] + 0.114f * px[2]) / 255.0f;
-    luminance.pixels[p] = 1.0f - (px[3] / 255.0f) * (1.0f - luma);
+    luminance.pixels[p] = 1.0f - internal::InkOf(&drawing.pixels[p * 4]);
   }
   CannyEdges(luminance, CannyOptions{}, o.edges);
   o.distance.resize(n);

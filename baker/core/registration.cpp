@@ -15,6 +15,7 @@
 
 #include "ctex/bake/edges.h"
 #include "ctex/bake/error.h"
+#include "drawing_pixels.h"
 
 namespace ctex::bake {
 
@@ -45,10 +46,6 @@ struct FeatureImage {
   const float* At(int x, int y) const { return &values[(std::size_t(y) * width + x) * kChannels]; }
 };
 
-float Luma(const std::uint8_t* px) {
-  return (0.299f * px[0] + 0.587f * px[1] + 0.114f * px[2]) / 255.0f;
-}
-
 // Coverage, ink (as the loader defines it: 1 - luminance over white) and the soft outline
 // exp(-d / 2), weighted, at the finest level.
 FeatureImage Features(const RgbaImage& image, float edge_weight) {
@@ -62,7 +59,7 @@ FeatureImage Features(const RgbaImage& image, float edge_weight) {
   for (std::size_t p = 0; p < n; ++p) {
     const std::uint8_t* px = &image.pixels[p * 4];
     const float a = px[3] / 255.0f;
-    const float ink = a * (1.0f - Luma(px));
+    const float ink = internal::InkOf(px);
     f.values[p * kChannels + 0] = a;
     f.values[p * kChannels + 1] = ink;
     luminance.pixels[p] = 1.0f - ink;
@@ -114,19 +111,7 @@ FeatureImage Downsample(const FeatureImage& in) {
 // Bilinear sample at continuous level coordinates (pixel centres at k + 0.5); outside the image
 // the features are those of empty canvas (all zero), so a block may leave the canvas.
 void Sample(const FeatureImage& f, float u, float v, float* out) {
-  const float x = u - 0.5f, y = v - 0.5f;
-  const float fx = std::floor(x), fy = std::floor(y);
-  const int x0 = int(fx), y0 = int(fy);
-  const float ax = x - fx, ay = y - fy;
-  for (int c = 0; c < kChannels; ++c) out[c] = 0.0f;
-  const float weights[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-  const int xs[4] = {x0, x0 + 1, x0, x0 + 1};
-  const int ys[4] = {y0, y0, y0 + 1, y0 + 1};
-  for (int k = 0; k < 4; ++k) {
-    if (xs[k] < 0 || ys[k] < 0 || xs[k] >= f.width || ys[k] >= f.height) continue;
-    const float* p = f.At(xs[k], ys[k]);
-    for (int c = 0; c < kChannels; ++c) out[c] += weights[k] * p[c];
-  }
+  internal::SampleInterleaved<kChannels>(f.values.data(), f.width, f.height, u, v, out);
 }
 
 // A lattice in canvas (finest) pixels at one level.
