@@ -14,6 +14,7 @@
 #include <string>
 
 #include "bench_main.h"
+#include "centred_canvas.h"
 #include "ctex/bake/image.h"
 #include "ctex/bake/inbetween.h"
 #include "ctex/bake/registration.h"
@@ -26,31 +27,6 @@ struct Pair {
   bool present = false;
 };
 
-// `image` on a canvas of the larger size plus 40 px, its coverage centroid at the centre.
-RgbaImage Centred(const RgbaImage& image, int width, int height) {
-  double sx = 0, sy = 0, sa = 0;
-  for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) {
-      const double a = image.At(x, y)[3];
-      sx += a * x;
-      sy += a * y;
-      sa += a;
-    }
-  }
-  RgbaImage out(width, height);
-  if (sa <= 0) return out;
-  const int ox = int(std::lround(width / 2.0 - sx / sa));
-  const int oy = int(std::lround(height / 2.0 - sy / sa));
-  for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) {
-      const int cx = x + ox, cy = y + oy;
-      if (cx >= 0 && cy >= 0 && cx < width && cy < height)
-        std::copy_n(image.At(x, y), 4, out.At(cx, cy));
-    }
-  }
-  return out;
-}
-
 Pair LoadPair(const std::string& first, const std::string& second) {
   Pair pair;
   const std::string root = std::string(CTEX_SHARED_DATA) + "/sprites/";
@@ -58,8 +34,8 @@ Pair LoadPair(const std::string& first, const std::string& second) {
     return pair;
   const RgbaImage a = ReadRgba(root + first), b = ReadRgba(root + second);
   const int width = std::max(a.width, b.width) + 40, height = std::max(a.height, b.height) + 40;
-  pair.a = Centred(a, width, height);
-  pair.b = Centred(b, width, height);
+  pair.a = CentredOnCanvas(a, width, height);
+  pair.b = CentredOnCanvas(b, width, height);
   pair.present = true;
   return pair;
 }

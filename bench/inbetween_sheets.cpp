@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "centred_canvas.h"
 #include "ctex/bake/edges.h"
 #include "ctex/bake/image.h"
 #include "ctex/bake/inbetween.h"
@@ -26,32 +27,6 @@ namespace fs = std::filesystem;
 using namespace ctex::bake;
 
 namespace {
-
-// The drawing on a width x height canvas with its coverage centroid at the canvas centre (the
-// loader registers frames by centroid the same way).
-RgbaImage CentredOnCanvas(const RgbaImage& image, int width, int height) {
-  double sx = 0, sy = 0, sa = 0;
-  for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) {
-      const double a = image.At(x, y)[3];
-      sx += a * x;
-      sy += a * y;
-      sa += a;
-    }
-  }
-  RgbaImage out(width, height);
-  if (sa <= 0) return out;
-  const int ox = int(std::lround(width / 2.0 - sx / sa)),
-            oy = int(std::lround(height / 2.0 - sy / sa));
-  for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) {
-      const int cx = x + ox, cy = y + oy;
-      if (cx < 0 || cy < 0 || cx >= width || cy >= height) continue;
-      std::copy_n(image.At(x, y), 4, out.At(cx, cy));
-    }
-  }
-  return out;
-}
 
 double MeanEdgeDistance(const DrawingOutline& a, const DrawingOutline& b) {
   return SymmetricMeanDistance(a.edges.data(), a.distance.data(), b.edges.data(), b.distance.data(),
