@@ -94,7 +94,63 @@ ClipRecord Asset::Clip(int clip) const {
   return r;
 }
 
+namespace {
+
+const fbs::MadeStep& MadeStepAt(const void* steps, int index) {
+  return static_cast<const fbs::MadeStep*>(steps)[index];
+}
+
+const fbs::MadeFrame& MadeFrameAt(const void* frames, int index) {
+  return static_cast<const fbs::MadeFrame*>(frames)[index];
+}
+
+}  // namespace
+
+MadeStepRecord Asset::MadeStep(int index) const {
+  if (index < 0 || index >= made_step_count_) return {};
+  const fbs::MadeStep& s = MadeStepAt(made_steps_, index);
+  MadeStepRecord r;
+  r.from = int(s.from());
+  r.to = int(s.to());
+  r.first_frame = frame_count_ + int(s.first_made());
+  r.frame_count = int(s.made_count());
+  r.exit_cost = s.exit_cost();
+  return r;
+}
+
+int Asset::FindMadeStep(int from, int to) const {
+  if (made_step_count_ == 0 || from < 0 || to < 0) return -1;
+  const auto* begin = static_cast<const fbs::MadeStep*>(made_steps_);
+  const auto* end = begin + made_step_count_;
+  const auto key = std::make_pair(std::uint32_t(from), std::uint32_t(to));
+  const auto* it = std::lower_bound(begin, end, key, [](const fbs::MadeStep& s, const auto& k) {
+    return std::make_pair(s.from(), s.to()) < k;
+  });
+  return it != end && it->from() == key.first && it->to() == key.second ? int(it - begin) : -1;
+}
+
+int Asset::MadeStepOf(int frame) const {
+  if (!IsMade(frame)) return -1;
+  return int(MadeFrameAt(made_frames_, frame - frame_count_).step());
+}
+
 FrameRecord Asset::Frame(int frame) const {
+  if (IsMade(frame)) {
+    const fbs::MadeFrame& m = MadeFrameAt(made_frames_, frame - frame_count_);
+    const fbs::MadeStep& step = MadeStepAt(made_steps_, int(m.step()));
+    FrameRecord r;
+    r.clip = int(static_cast<const fbs::FrameRecord*>(frames_)[step.from()].clip());
+    r.index_in_clip = -1;
+    r.source_file = -1;
+    r.source_width = int(m.source_width());
+    r.source_height = int(m.source_height());
+    r.centroid = {m.centroid().x(), m.centroid().y()};
+    r.pixel_volume = m.pixel_volume();
+    r.bounds = {m.bounds().x0(), m.bounds().y0(), m.bounds().x1(), m.bounds().y1()};
+    r.anchor = {m.anchor().x(), m.anchor().y()};
+    r.made = true;
+    return r;
+  }
   if (frame < 0 || frame >= frame_count_) return {};
   const fbs::FrameRecord& f = static_cast<const fbs::FrameRecord*>(frames_)[frame];
   FrameRecord r;
@@ -170,12 +226,23 @@ AtlasPageRecord Asset::AtlasPage(int page) const {
 }
 
 SpriteRect Asset::Sprite(int frame) const {
-  if (!sprites_ || frame < 0 || frame >= frame_count_) return {};
+  if (!sprites_ || frame < 0 || frame >= ShownFrameCount()) return {};
   const fbs::Sprite& s = static_cast<const fbs::Sprite*>(sprites_)[frame];
   const fbs::AtlasPage* page = Root(root_)->atlas()->pages()->Get(s.page());
-  const fbs::FrameRecord& f = static_cast<const fbs::FrameRecord*>(frames_)[frame];
-  const fbs::Vec2& anchor = static_cast<const fbs::Vec2*>(anchors_)[frame];
   SpriteRect r;
+  glm::vec2 anchor{0.0f};
+  if (frame < frame_count_) {
+    const fbs::FrameRecord& f = static_cast<const fbs::FrameRecord*>(frames_)[frame];
+    const fbs::Vec2& a = static_cast<const fbs::Vec2*>(anchors_)[frame];
+    r.source_width = int(f.source_width());
+    r.source_height = int(f.source_height());
+    anchor = {a.x(), a.y()};
+  } else {
+    const fbs::MadeFrame& m = MadeFrameAt(made_frames_, frame - frame_count_);
+    r.source_width = int(m.source_width());
+    r.source_height = int(m.source_height());
+    anchor = {m.anchor().x(), m.anchor().y()};
+  }
   r.page = int(s.page());
   r.x = int(s.x());
   r.y = int(s.y());
@@ -183,12 +250,10 @@ SpriteRect Asset::Sprite(int frame) const {
   r.height = int(s.height());
   r.trim_x = s.trim_x();
   r.trim_y = s.trim_y();
-  r.source_width = int(f.source_width());
-  r.source_height = int(f.source_height());
   const float page_width = float(page->width()), page_height = float(page->height());
   r.uv0 = {float(r.x) / page_width, float(r.y) / page_height};
   r.uv1 = {float(r.x + r.width) / page_width, float(r.y + r.height) / page_height};
-  r.origin = {anchor.x() - float(r.trim_x), anchor.y() - float(r.trim_y)};
+  r.origin = {anchor.x - float(r.trim_x), anchor.y - float(r.trim_y)};
   return r;
 }
 
@@ -223,7 +288,25 @@ int Asset::EdgeIndex(int from, int to) const {
   return it != end && *it == std::uint32_t(to) ? int(it - begin) : -1;
 }
 
+float Asset::MadeStepCost(int from, int to) const {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  if (IsMade(to)) {
+    const fbs::MadeFrame& m = MadeFrameAt(made_frames_, to - frame_count_);
+    const fbs::MadeStep& step = MadeStepAt(made_steps_, int(m.step()));
+    const int first = frame_count_ + int(step.first_made());
+    const bool follows = to == first ? from == int(step.from()) : from == to - 1;
+    return follows ? m.cost() : kNaN;
+  }
+  if (IsMade(from)) {
+    const fbs::MadeStep& step = MadeStepAt(made_steps_, MadeStepOf(from));
+    const int last = frame_count_ + int(step.first_made() + step.made_count()) - 1;
+    return from == last && to == int(step.to()) ? step.exit_cost() : kNaN;
+  }
+  return kNaN;
+}
+
 float Asset::TransitionCost(int from, int to) const {
+  if (made_frame_count_ > 0 && (IsMade(from) || IsMade(to))) return MadeStepCost(from, to);
   const int e = EdgeIndex(from, to);
   return e < 0 ? std::numeric_limits<float>::quiet_NaN() : costs_[offsets_[from] + unsigned(e)];
 }
@@ -243,6 +326,11 @@ glm::vec2 Asset::ClipShift(int clip) const {
 }
 
 int Asset::NextFrame(int frame) const {
+  if (IsMade(frame)) {
+    const fbs::MadeStep& step = MadeStepAt(made_steps_, MadeStepOf(frame));
+    const int last = frame_count_ + int(step.first_made() + step.made_count()) - 1;
+    return frame < last ? frame + 1 : -1;
+  }
   if (frame < 0 || frame >= frame_count_) return -1;
   const fbs::FrameRecord& f = static_cast<const fbs::FrameRecord*>(frames_)[frame];
   const fbs::Clip* clip = Root(root_)->clips()->Get(f.clip());
@@ -251,6 +339,7 @@ int Asset::NextFrame(int frame) const {
 }
 
 float Asset::ContinuityCost(int from, int to) const {
+  if (made_frame_count_ > 0 && (IsMade(from) || IsMade(to))) return MadeStepCost(from, to);
   const int e = EdgeIndex(from, to);
   if (e >= 0) return continuity_[offsets_[from] + unsigned(e)];
   return to >= 0 && to == NextFrame(from) ? 0.0f : std::numeric_limits<float>::quiet_NaN();

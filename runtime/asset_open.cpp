@@ -78,7 +78,8 @@ bool IsPlainFileName(std::string_view name) {
 // Pages of sane sizes with plain names; every sprite a non-empty rect inside its page, and inside
 // its frame's canvas once placed at its trim offset.
 Status VerifyAtlas(const fbs::Atlas* atlas, const flatbuffers::Vector<const fbs::Sprite*>* sprites,
-                   const flatbuffers::Vector<const fbs::FrameRecord*>* frames, std::size_t n) {
+                   const flatbuffers::Vector<const fbs::FrameRecord*>* frames,
+                   const flatbuffers::Vector<const fbs::MadeFrame*>* made, std::size_t n) {
   constexpr std::uint32_t kMaxPageSide = 1u << 16;
   const auto* pages = atlas->pages();
   if (pages->size() == 0 || pages->size() > n) {
@@ -96,8 +97,11 @@ Status VerifyAtlas(const fbs::Atlas* atlas, const flatbuffers::Vector<const fbs:
   if (atlas->padding() > 1024 || atlas->extrude() > 1024) {
     return Corrupt("atlas: padding or extrude above 1024");
   }
-  if (sprites->size() != n) return Corrupt("sprites: not one per frame");
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::size_t made_count = made ? made->size() : 0;
+  if (sprites->size() != n + made_count) {
+    return Corrupt("sprites: not one per frame (drawn and made)");
+  }
+  for (std::size_t i = 0; i < n + made_count; ++i) {
     const fbs::Sprite* sprite = sprites->Get(flatbuffers::uoffset_t(i));
     if (sprite->page() >= pages->size()) return Corrupt("sprites: page out of range");
     const fbs::AtlasPage* page = pages->Get(sprite->page());
@@ -106,11 +110,17 @@ Status VerifyAtlas(const fbs::Atlas* atlas, const flatbuffers::Vector<const fbs:
     if (sprite->width() < 1 || sprite->height() < 1 || x1 > page->width() || y1 > page->height()) {
       return Corrupt("sprites: a rect is empty or outside its page");
     }
-    const fbs::FrameRecord* f = frames->Get(flatbuffers::uoffset_t(i));
+    std::int64_t canvas_width = 0, canvas_height = 0;
+    if (i < n) {
+      const fbs::FrameRecord* f = frames->Get(flatbuffers::uoffset_t(i));
+      canvas_width = f->source_width(), canvas_height = f->source_height();
+    } else {
+      const fbs::MadeFrame* m = made->Get(flatbuffers::uoffset_t(i - n));
+      canvas_width = m->source_width(), canvas_height = m->source_height();
+    }
     const std::int64_t tx1 = std::int64_t(sprite->trim_x()) + sprite->width();
     const std::int64_t ty1 = std::int64_t(sprite->trim_y()) + sprite->height();
-    if (sprite->trim_x() < 0 || sprite->trim_y() < 0 || tx1 > std::int64_t(f->source_width()) ||
-        ty1 > std::int64_t(f->source_height())) {
+    if (sprite->trim_x() < 0 || sprite->trim_y() < 0 || tx1 > canvas_width || ty1 > canvas_height) {
       return Corrupt("sprites: a trimmed rect is outside its frame's source canvas");
     }
   }
@@ -288,17 +298,17 @@ Status VerifyEnvelope(const std::uint8_t* data, std::size_t size, std::uint32_t*
   }
   if (Status s = ReadFormatVersion(data, size, out_version); !s.IsOk()) return s;
   const std::uint32_t version = *out_version;
-  static_assert(kFormatVersion == 5, "the messages below name the version");
+  static_assert(kFormatVersion == 6, "the messages below name the version");
   if (version > kFormatVersion) {
     return Status(StatusCode::kNewerFormat,
-                  "asset format is newer than this runtime reads (version 5); update the runtime");
+                  "asset format is newer than this runtime reads (version 6); update the runtime");
   }
   if (version == 0) return Corrupt("format_version is 0 or missing");
   // Older formats are not read here (one layout to verify and look up); the baker still reads
   // them, so the message names the command that rewrites them.
   if (version < kFormatVersion) {
     return Status(StatusCode::kOlderFormat,
-                  "asset format is older than this runtime reads (version 5); rewrite it with "
+                  "asset format is older than this runtime reads (version 6); rewrite it with "
                   "`ctex-bake upgrade old.ctex -o new.ctex`");
   }
   return Status();
@@ -377,6 +387,73 @@ Status VerifyAnchors(const fbs::Asset* root, std::size_t n, double* mean_x, doub
   return Status();
 }
 
+// Format 6: the made steps and their frames (the steps' edges: VerifyMadeEdges, on the view).
+// Steps sorted by (from, to), each once, between two different drawn frames; their frames
+// consecutive in step order, each naming its step, sharing the step's canvas and anchor, with
+// finite measures; made frames need the atlas, as they have no source file.
+Status VerifyMade(const fbs::Asset* root, std::size_t n, int* max_per_step) {
+  constexpr std::uint32_t kMaxMadePerStep = 64;
+  constexpr std::size_t kMaxMadeFrames = 1u << 22;
+  const auto* steps = root->made_steps();
+  const auto* made = root->made_frames();
+  const std::size_t step_count = steps ? steps->size() : 0;
+  const std::size_t made_count = made ? made->size() : 0;
+  *max_per_step = 0;
+  if (step_count == 0 && made_count == 0) return Status();
+  if (step_count == 0 || made_count == 0) {
+    return Corrupt("made_steps and made_frames: one is empty without the other");
+  }
+  if (made_count > kMaxMadeFrames) return Corrupt("made_frames: more than 4194304");
+  if (root->atlas() == nullptr) return Corrupt("made_frames: present without an atlas");
+  std::size_t next_made = 0;
+  for (std::size_t i = 0; i < step_count; ++i) {
+    const fbs::MadeStep* step = steps->Get(flatbuffers::uoffset_t(i));
+    if (step->from() >= n || step->to() >= n || step->from() == step->to()) {
+      return Corrupt("made_steps: from or to out of range, or equal");
+    }
+    if (i > 0) {
+      const fbs::MadeStep* p = steps->Get(flatbuffers::uoffset_t(i - 1));
+      if (std::make_pair(p->from(), p->to()) >= std::make_pair(step->from(), step->to())) {
+        return Corrupt("made_steps: not sorted by (from, to), or a step given twice");
+      }
+    }
+    if (step->made_count() < 1 || step->made_count() > kMaxMadePerStep) {
+      return Corrupt("made_steps: made_count outside [1, 64]");
+    }
+    if (step->first_made() != next_made || step->made_count() > made_count - next_made) {
+      return Corrupt("made_steps: frames are not consecutive in step order");
+    }
+    if (!Finite(step->exit_cost()) || step->exit_cost() < 0.0f) {
+      return Corrupt("made_steps: exit_cost negative or not finite");
+    }
+    const fbs::MadeFrame* first = made->Get(step->first_made());
+    for (std::uint32_t k = 0; k < step->made_count(); ++k) {
+      const fbs::MadeFrame* m = made->Get(step->first_made() + k);
+      if (m->step() != i) return Corrupt("made_frames: step disagrees with made_steps");
+      if (m->source_width() < 1 || m->source_height() < 1 || m->source_width() > kMaxCanvasSide ||
+          m->source_height() > kMaxCanvasSide) {
+        return Corrupt("made_frames: canvas side outside [1, 1048576]");
+      }
+      if (m->source_width() != first->source_width() ||
+          m->source_height() != first->source_height() || m->anchor().x() != first->anchor().x() ||
+          m->anchor().y() != first->anchor().y()) {
+        return Corrupt("made_frames: the frames of a step differ in canvas or anchor");
+      }
+      if (!Finite(m->anchor()) || !Finite(m->centroid())) {
+        return Corrupt("made_frames: anchor or centroid is not finite");
+      }
+      if (!Finite(m->pixel_volume()) || m->pixel_volume() < 0.0f || !Finite(m->cost()) ||
+          m->cost() < 0.0f) {
+        return Corrupt("made_frames: pixel_volume or cost negative or not finite");
+      }
+    }
+    next_made += step->made_count();
+    *max_per_step = std::max(*max_per_step, int(step->made_count()));
+  }
+  if (next_made != made_count) return Corrupt("made_frames: not every frame is in a step");
+  return Status();
+}
+
 // Format 5: atlas pages and sprites (absent together), authored events.
 Status VerifyAtlasAndEvents(const fbs::Asset* root, std::size_t n) {
   const auto* frames = root->frames();
@@ -387,7 +464,9 @@ Status VerifyAtlasAndEvents(const fbs::Asset* root, std::size_t n) {
     return Corrupt("atlas and sprites: one is present without the other");
   }
   if (atlas) {
-    if (Status s = VerifyAtlas(atlas, sprites, frames, n); !s.IsOk()) return s;
+    if (Status s = VerifyAtlas(atlas, sprites, frames, root->made_frames(), n); !s.IsOk()) {
+      return s;
+    }
   }
   // Format 5: authored events, names unique and non-empty, events sorted and in range.
   const auto* event_names = root->event_names();
@@ -445,6 +524,7 @@ Status VerifyParams(const fbs::BakeParams* params) {
   if (params->anchor() < fbs::Anchor::MIN || params->anchor() > fbs::Anchor::MAX) {
     return Corrupt("params.anchor: unknown anchor");
   }
+  if (params->inbetweens() > 64) return Corrupt("params.inbetweens: above 64");
   return Status();
 }
 
@@ -515,6 +595,17 @@ Status VerifyEdges(const Asset& view) {
   return Status();
 }
 
+// Every made step is a step a path can take: an edge of the graph (after VerifyEdges).
+Status VerifyMadeEdges(const Asset& view) {
+  for (int i = 0; i < view.MadeStepCount(); ++i) {
+    const MadeStepRecord step = view.MadeStep(i);
+    if (view.EdgeIndex(step.from, step.to) < 0) {
+      return Corrupt("made_steps: a step is not an edge of the graph");
+    }
+  }
+  return Status();
+}
+
 }  // namespace
 
 Status Asset::Open(const void* data, std::size_t size, Verification verification) {
@@ -535,6 +626,8 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   const std::size_t n = root->frames()->size();
   double anchor_mean_x = 0.0, anchor_mean_y = 0.0;
   if (Status s = VerifyAnchors(root, n, &anchor_mean_x, &anchor_mean_y); !s.IsOk()) return s;
+  int max_made_per_step = 0;
+  if (Status s = VerifyMade(root, n, &max_made_per_step); !s.IsOk()) return s;
   if (Status s = VerifyAtlasAndEvents(root, n); !s.IsOk()) return s;
   if (Status s = VerifyGraphArrays(root->graph(), n); !s.IsOk()) return s;
   if (Status s = VerifyParams(root->params()); !s.IsOk()) return s;
@@ -583,6 +676,13 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
     view.frame_events_ = reinterpret_cast<const FrameEventRecord*>(frame_events->Data());
     view.frame_event_count_ = int(frame_events->size());
   }
+  if (root->made_frames() && root->made_frames()->size() > 0) {
+    view.made_steps_ = root->made_steps()->Data();
+    view.made_frames_ = root->made_frames()->Data();
+    view.made_step_count_ = int(root->made_steps()->size());
+    view.made_frame_count_ = int(root->made_frames()->size());
+    view.max_made_per_step_ = max_made_per_step;
+  }
   view.continuity_weight_ = params->continuity_weight();
   view.anchor_mode_ = static_cast<AnchorMode>(params->anchor());
   view.anchor_mean_x_ = anchor_mean_x;
@@ -608,6 +708,7 @@ Status Asset::Open(std::span<const std::byte> bytes, Verification verification) 
   view.thresholds_ = {thresholds->good(), thresholds->abrupt()};
 
   if (Status s = VerifyEdges(view); !s.IsOk()) return s;
+  if (Status s = VerifyMadeEdges(view); !s.IsOk()) return s;
   if (Status s = VerifyRows(view, paths, &view.run_count_); !s.IsOk()) return s;
   view.rows_ = paths->rows()->data();
   // Step 8.

@@ -128,6 +128,7 @@ ctex_sequence_frame ToC(const ctex::SequenceFrame& f) {
   c.scale = f.scale;
   c.cost = f.cost;
   c.quality = int32_t(f.quality);
+  c.made = f.made ? 1 : 0;
   return c;
 }
 
@@ -240,6 +241,10 @@ void ctex_asset_close(ctex_asset* asset) {
 int32_t ctex_asset_frame_count(const ctex_asset* a) {
   return a ? a->asset.FrameCount() : 0;
 }
+
+int32_t ctex_asset_made_frame_count(const ctex_asset* a) {
+  return a ? a->asset.MadeFrameCount() : 0;
+}
 int32_t ctex_asset_clip_count(const ctex_asset* a) {
   return a ? a->asset.ClipCount() : 0;
 }
@@ -258,14 +263,14 @@ ctex_status ctex_asset_thresholds(const ctex_asset* a, float* good, float* abrup
 }
 
 ctex_status ctex_asset_frame(const ctex_asset* a, int32_t frame, ctex_frame_info* out) {
-  if (a == nullptr || out == nullptr || frame < 0 || frame >= a->asset.FrameCount()) {
+  if (a == nullptr || out == nullptr || frame < 0 || frame >= a->asset.ShownFrameCount()) {
     return kInvalid;
   }
   const ctex::FrameRecord f = a->asset.Frame(frame);
   *out = ctex_frame_info{
       f.clip,       f.index_in_clip, f.source_file, f.subimage,   f.source_width, f.source_height,
       f.centroid.x, f.centroid.y,    f.velocity.x,  f.velocity.y, f.pixel_volume, f.bounds.x0,
-      f.bounds.y0,  f.bounds.x1,     f.bounds.y1,   f.anchor.x,   f.anchor.y};
+      f.bounds.y0,  f.bounds.x1,     f.bounds.y1,   f.anchor.x,   f.anchor.y,     f.made ? 1 : 0};
   return CTEX_OK;
 }
 
@@ -320,7 +325,7 @@ ctex_status ctex_asset_atlas_page(const ctex_asset* a, int32_t page, ctex_atlas_
 }
 
 ctex_status ctex_asset_sprite(const ctex_asset* a, int32_t frame, ctex_sprite_rect* out) {
-  if (a == nullptr || out == nullptr || frame < 0 || frame >= a->asset.FrameCount()) {
+  if (a == nullptr || out == nullptr || frame < 0 || frame >= a->asset.ShownFrameCount()) {
     return kInvalid;
   }
   const ctex::SpriteRect r = a->asset.Sprite(frame);
@@ -443,6 +448,13 @@ void ctex_resequence_options_default(ctex_resequence_options* o) {
 size_t ctex_resequence_capacity(size_t path_length, const ctex_resequence_options* options) {
   if (path_length > (1u << 30)) return 0;
   return size_t(ctex::ResequenceCapacity(int(path_length), ToOptions(options)));
+}
+
+size_t ctex_asset_resequence_capacity(const ctex_asset* a, size_t path_length,
+                                      const ctex_resequence_options* options) {
+  if (a == nullptr) return ctex_resequence_capacity(path_length, options);
+  if (path_length > (1u << 30)) return 0;
+  return size_t(ctex::ResequenceCapacity(a->asset, int(path_length), ToOptions(options)));
 }
 
 ctex_status ctex_resequence(const ctex_asset* a, const int32_t* path, size_t path_length,

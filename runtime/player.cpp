@@ -72,7 +72,9 @@ Status Player::Init(const Asset& asset, const PlayerOptions& options) {
   const int keyframes = options.max_targets + 1;
   // A deadline path that does not fit may be longer than a table path: FrameCount() suffices.
   const int path_capacity = std::max(MaxPathThroughFrames(asset, keyframes), asset.FrameCount());
-  const int plan_capacity = ResequenceCapacity(path_capacity, r);
+  // Room for the rest of a made step on screen in front of a plan (PrefixMadeStep).
+  const int plan_capacity =
+      ResequenceCapacity(asset, path_capacity, r) + asset.MaxMadeFramesPerStep();
   Player p;
   p.asset_ = asset;
   p.options_ = options;
@@ -166,8 +168,8 @@ Status Player::GoToClip(int clip, std::uint32_t* request) {
   }
   if (frame_ < 0) return Status(StatusCode::kNotReady, "no frame on screen; call Play first");
   // Already in the clip: a plan of the frame on screen alone, so it plays on from here.
-  int entry = frame_;
-  if (asset_.Frame(frame_).clip != clip) {
+  int entry = PlanOrigin();
+  if (asset_.Frame(entry).clip != clip) {
     const ClipRecord c = asset_.Clip(clip);
     if (Status s = CheapestEntry(c.first_frame, c.frame_count, nullptr, &entry); !s.IsOk()) {
       return s;
@@ -188,7 +190,7 @@ Status Player::CheapestEntry(int first, int count, const int* list, int* entry) 
   for (int k = 0; k < count; ++k) {
     const int f = list ? list[k] : first + k;
     int path_frames = 0;
-    const Status s = FindPath(asset_, frame_, f, path, &path_frames);
+    const Status s = FindPath(asset_, PlanOrigin(), f, path, &path_frames);
     if (s.Code() == StatusCode::kUnreachable) continue;
     if (!s.IsOk()) return s;
     // The walk's cost by the directed step weights the tables minimise; stop once it is dearer.
@@ -239,13 +241,13 @@ Status Player::StartWander(const WanderOptions& options, std::uint32_t* request)
   if (!wander_->PrepareStaged(asset_, options)) {
     return Status(StatusCode::kUnreachable, "no frame of the set has an endless walk inside it");
   }
-  int entry = frame_;
-  if (!wander_->StagedLive(frame_)) {
+  int entry = PlanOrigin();
+  if (!wander_->StagedLive(entry)) {
     const std::span<const int> live = wander_->StagedLiveFrames();
     if (Status s = CheapestEntry(0, int(live.size()), live.data(), &entry); !s.IsOk()) return s;
   }
   if (Status s = Replan(entry, next_request_, false, 0.0f); !s.IsOk()) return s;
-  wander_->Start(asset_, options, frame_);
+  wander_->Start(asset_, options, PlanOrigin());
   wandering_ = true;
   if (request) *request = next_request_;
   ++next_request_;
@@ -274,9 +276,10 @@ Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending
   if (extra_target < 0 || extra_target >= asset_.FrameCount()) {
     return Status(StatusCode::kInvalidArgument, "target frame out of range");
   }
-  // Keyframes: the frame on screen, the pending targets (when kept), the new target.
+  // Keyframes: the frame on screen (PlanOrigin), the pending targets (when kept), the new target.
+  const int origin = PlanOrigin();
   int keys = 0;
-  keyframes_[keys++] = frame_;
+  keyframes_[keys++] = origin;
   int kept = 0;
   if (keep_pending) {
     kept = target_count_ - next_target_;
@@ -299,7 +302,7 @@ Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending
     return int(frames);
   };
   auto bounded = [&](float seconds) {
-    if (Status s = search_.Find(frame_, extra_target, deadline_frames(seconds), fill, path,
+    if (Status s = search_.Find(origin, extra_target, deadline_frames(seconds), fill, path,
                                 &path_count, &within);
         !s.IsOk()) {
       return s;
@@ -333,15 +336,19 @@ Status Player::Replan(int extra_target, std::uint32_t request, bool keep_pending
   int plan_count = 0;
   if (Status s = Resequence(
           asset_, std::span<const int>(path_.get(), std::size_t(path_count)), r,
-          std::span<SequenceFrame>(plan_scratch_.get(), std::size_t(plan_capacity_)), &plan_count);
+          std::span<SequenceFrame>(plan_scratch_.get(),
+                                   std::size_t(plan_capacity_ - asset_.MaxMadeFramesPerStep())),
+          &plan_count);
       !s.IsOk()) {
     return s;
   }
+  const int prefix = PrefixMadeStep(plan_count);
+  plan_count += prefix;
   // Where each target lands in the plan: the first non-inserted frame of its path index.
   int leg = 1;
-  for (int k = 0; k < plan_count && leg < keys; ++k) {
+  for (int k = prefix; k < plan_count && leg < keys; ++k) {
     const SequenceFrame& f = plan_scratch_[k];
-    while (leg < keys && !f.filled && f.path_index == leg_ends_[leg]) {
+    while (leg < keys && !f.filled && !f.made && f.path_index == leg_ends_[leg]) {
       Target& t = targets_scratch_[leg - 1];
       t.frame = keyframes_[leg];
       const bool old = leg - 1 < kept;
@@ -424,6 +431,36 @@ void Player::StepScale() {
   placement_->StepScale(target, options_.scale_step);
 }
 
+int Player::PlanOrigin() const {
+  const int step = asset_.MadeStepOf(frame_);
+  return step < 0 ? frame_ : asset_.MadeStep(step).to;
+}
+
+int Player::PrefixMadeStep(int plan_count) {
+  const int step_index = asset_.MadeStepOf(frame_);
+  if (step_index < 0) return 0;
+  const MadeStepRecord step = asset_.MadeStep(step_index);
+  // The frame on screen and the made frames after it; the plan's first entry is step.to.
+  const int prefix = step.first_frame + step.frame_count - frame_;
+  SequenceFrame* plan = plan_scratch_.get();
+  std::copy_backward(plan, plan + plan_count, plan + plan_count + prefix);
+  const Thresholds thresholds = options_.resequence.thresholds.value_or(asset_.DefaultThresholds());
+  for (int k = 0; k < prefix; ++k) {
+    SequenceFrame& f = plan[k];
+    f = SequenceFrame();
+    f.frame = frame_ + k;
+    f.made = true;
+    f.scale = plan[prefix].scale;
+    f.cost = k == 0 ? 0.0f : asset_.TransitionCost(frame_ + k - 1, frame_ + k);
+    f.quality = Classify(f.cost, thresholds);
+  }
+  SequenceFrame& exit = plan[prefix];
+  exit.starts_subsequence = true;
+  exit.cost = step.exit_cost;
+  exit.quality = Classify(exit.cost, thresholds);
+  return prefix;
+}
+
 bool Player::Advance() {
   const int previous = frame_;
   const FrameRecord before = asset_.Frame(frame_);
@@ -476,7 +513,8 @@ Status Player::SetResequence(const ResequenceOptions& options) {
   if (Status s = ValidateResequence(options); !s.IsOk()) return s;
   if (!IsReady()) return Status(StatusCode::kNotReady, "player not initialised");
   // The plan buffers were sized at Init; a wider fill window may not fit them.
-  if (ResequenceCapacity(path_capacity_, options) > plan_capacity_) {
+  if (ResequenceCapacity(asset_, path_capacity_, options) + asset_.MaxMadeFramesPerStep() >
+      plan_capacity_) {
     return Status(StatusCode::kInvalidArgument,
                   "resequence.fill_window needs a larger plan than Init sized: Init again");
   }

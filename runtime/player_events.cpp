@@ -41,7 +41,7 @@ void Player::Show(int frame, float cost, TransitionQuality quality, bool jump, b
                   int previous) {
   frame_ = frame;
   end_reported_ = false;
-  if (wandering_) wander_->Shown(frame);
+  if (wandering_ && frame < asset_.FrameCount()) wander_->Shown(frame);
   RefreshState();
   PlayerEvent e;
   e.frame = frame;
@@ -52,7 +52,8 @@ void Player::Show(int frame, float cost, TransitionQuality quality, bool jump, b
   e.type = PlayerEventType::kFrameChanged;
   last_step_ = e;
   Emit(e);
-  if (wrapped || jump) {
+  // A made step is one transition, reported as it starts (its exit into b is placed as a jump).
+  if (wrapped || (jump && !asset_.IsMade(previous))) {
     e.type = wrapped ? PlayerEventType::kClipLooped : PlayerEventType::kTransition;
     Emit(e);
   }

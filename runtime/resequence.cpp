@@ -3,6 +3,7 @@
 // 3.5.2 (transition quality).
 #include "ctex/resequence.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -36,8 +37,16 @@ int ResequenceCapacity(int path_length, const ResequenceOptions& options) {
   return frames > kMaxOutput ? int(kMaxOutput) : int(frames);
 }
 
+int ResequenceCapacity(const Asset& asset, int path_length, const ResequenceOptions& options) {
+  if (path_length < 1) return 0;
+  const int fill = options.fill_skipped ? options.fill_window - 1 : 0;
+  const int made = options.show_inbetweens ? asset.MaxMadeFramesPerStep() : 0;
+  const long long frames = path_length + (long long)(path_length - 1) * std::max(fill, made);
+  return frames > kMaxOutput ? int(kMaxOutput) : int(frames);
+}
+
 glm::vec2 JumpCorrection(const Asset& asset, int a, int b, glm::vec2 shift_a, glm::vec2 shift_b) {
-  const int n = asset.FrameCount();
+  const int n = asset.ShownFrameCount();
   if (a < 0 || a >= n || b < 0 || b >= n) return glm::vec2(0.0f);
   glm::vec2 k = (asset.Frame(a).anchor + shift_a) + AnchorVelocity(asset, a) -
                 (asset.Frame(b).anchor + shift_b);
@@ -46,7 +55,7 @@ glm::vec2 JumpCorrection(const Asset& asset, int a, int b, glm::vec2 shift_a, gl
 }
 
 glm::vec2 JumpCorrection(const Asset& asset, int a, int b) {
-  const int n = asset.FrameCount();
+  const int n = asset.ShownFrameCount();
   if (a < 0 || a >= n || b < 0 || b >= n) return glm::vec2(0.0f);
   return JumpCorrection(asset, a, b, asset.ClipShift(asset.Frame(a).clip),
                         asset.ClipShift(asset.Frame(b).clip));
@@ -84,21 +93,29 @@ Status Resequence(const Asset& asset, std::span<const int> path, const Resequenc
   // Step 1: the frames, with skipped sequentially adjacent ones inserted.
   const int window = options.fill_skipped ? options.fill_window : 1;
   long long length = 0;
-  auto emit = [&](int frame, int path_index, bool filled) {
+  auto emit = [&](int frame, int path_index, bool filled, bool made = false) {
     if (length < (long long)out.size()) {
       SequenceFrame& o = out[std::size_t(length)];
       o = SequenceFrame();
       o.frame = frame;
       o.path_index = path_index;
       o.filled = filled;
+      o.made = made;
     }
     ++length;
   };
+  const bool inbetweens = options.show_inbetweens && asset.MadeStepCount() > 0;
   for (std::size_t i = 0; i < path.size(); ++i) {
-    if (i > 0 && window > 1) {
+    if (i > 0) {
       const int a = path[i - 1], b = path[i];
-      if (b - a > 1 && b - a <= window && asset.Frame(a).clip == asset.Frame(b).clip) {
+      if (window > 1 && b - a > 1 && b - a <= window &&
+          asset.Frame(a).clip == asset.Frame(b).clip) {
         for (int f = a + 1; f < b; ++f) emit(f, int(i - 1), true);
+      } else if (const int step = inbetweens ? asset.FindMadeStep(a, b) : -1; step >= 0) {
+        const MadeStepRecord made = asset.MadeStep(step);
+        for (int k = 0; k < made.frame_count; ++k) {
+          emit(made.first_frame + k, int(i - 1), false, true);
+        }
       }
     }
     emit(path[i], int(i), false);

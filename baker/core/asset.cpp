@@ -105,8 +105,15 @@ void AssetContents::ValidateExceptPaths() const {
     }
     Require(at.padding >= 0 && at.padding <= 1024 && at.extrude >= 0 && at.extrude <= 1024,
             "atlas: padding or extrude outside [0, 1024]");
-    Require(at.sprites.size() == n, "sprites: " + Sizes(at.sprites.size(), n));
-    for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t shown = n + std::size_t(MadeFrameCount());
+    Require(at.sprites.size() == shown,
+            "sprites: " + Sizes(at.sprites.size(), shown) + " (drawn and made frames)");
+    std::vector<std::pair<int, int>> canvases;
+    for (const FrameInfo& f : frames) canvases.emplace_back(f.source_width, f.source_height);
+    for (const MadeStepData& step : made_steps) {
+      for (const MadeFrameData& m : step.frames) canvases.emplace_back(m.width, m.height);
+    }
+    for (std::size_t i = 0; i < shown; ++i) {
       const SpriteData& sp = at.sprites[i];
       const std::string where = "sprites[" + std::to_string(i) + "]";
       Require(sp.page >= 0 && std::size_t(sp.page) < at.pages.size(), where + ".page out of range");
@@ -114,9 +121,37 @@ void AssetContents::ValidateExceptPaths() const {
       Require(sp.width >= 1 && sp.height >= 1 && sp.x >= 0 && sp.y >= 0 &&
                   sp.x + sp.width <= page.width && sp.y + sp.height <= page.height,
               where + ": rect empty or outside page " + std::to_string(sp.page));
-      Require(sp.trim_x >= 0 && sp.trim_y >= 0 && sp.trim_x + sp.width <= frames[i].source_width &&
-                  sp.trim_y + sp.height <= frames[i].source_height,
+      Require(sp.trim_x >= 0 && sp.trim_y >= 0 && sp.trim_x + sp.width <= canvases[i].first &&
+                  sp.trim_y + sp.height <= canvases[i].second,
               where + ": trimmed rect outside the frame's source canvas");
+    }
+  }
+  Require(inbetweens >= 0 && inbetweens <= 64, "inbetweens: outside [0, 64]");
+  Require(made_steps.empty() || atlas, "made_steps: made frames need the atlas");
+  for (std::size_t i = 0; i < made_steps.size(); ++i) {
+    const MadeStepData& step = made_steps[i];
+    const std::string where = "made_steps[" + std::to_string(i) + "]";
+    Require(step.from >= 0 && std::size_t(step.from) < n && step.to >= 0 &&
+                std::size_t(step.to) < n && step.from != step.to,
+            where + ": from or to out of range, or equal");
+    Require(i == 0 || std::make_pair(made_steps[i - 1].from, made_steps[i - 1].to) <
+                          std::make_pair(step.from, step.to),
+            where + ": not sorted by (from, to), or given twice");
+    Require(FindEdge(*this, step.from, step.to) >= 0, where + ": not an edge of the graph");
+    Require(!step.frames.empty() && step.frames.size() <= 64, where + ": frames outside [1, 64]");
+    Require(std::isfinite(step.exit_cost) && step.exit_cost >= 0.0f,
+            where + ".exit_cost negative or not finite");
+    for (const MadeFrameData& m : step.frames) {
+      const MadeFrameData& first = step.frames.front();
+      Require(m.width >= 1 && m.height >= 1 && m.width <= (1 << 20) && m.height <= (1 << 20),
+              where + ": a frame's canvas side outside [1, 1048576]");
+      Require(m.width == first.width && m.height == first.height && m.anchor == first.anchor,
+              where + ": its frames differ in canvas or anchor");
+      Require(std::isfinite(m.anchor.x) && std::isfinite(m.anchor.y) &&
+                  std::isfinite(m.centroid.x) && std::isfinite(m.centroid.y) &&
+                  std::isfinite(m.pixel_volume) && m.pixel_volume >= 0.0f &&
+                  std::isfinite(m.cost) && m.cost >= 0.0f,
+              where + ": a frame's anchor, centroid, volume or cost is not finite or negative");
     }
   }
   for (std::size_t i = 0; i < event_names.size(); ++i) {
@@ -157,6 +192,35 @@ void AssetContents::Validate() const {
               good_threshold <= abrupt_threshold,
           "thresholds: good " + std::to_string(good_threshold) + " must not exceed abrupt " +
               std::to_string(abrupt_threshold));
+}
+
+int AssetContents::MadeFrameCount() const {
+  std::size_t count = 0;
+  for (const MadeStepData& step : made_steps) count += step.frames.size();
+  return int(count);
+}
+
+FrameInfo AssetContents::ShownFrame(int frame) const {
+  if (frame >= 0 && std::size_t(frame) < frames.size()) return frames[std::size_t(frame)];
+  int index = frame - int(frames.size());
+  for (const MadeStepData& step : made_steps) {
+    if (index >= 0 && std::size_t(index) < step.frames.size()) {
+      const MadeFrameData& m = step.frames[std::size_t(index)];
+      FrameInfo f;
+      f.clip = frames[std::size_t(step.from)].clip;
+      f.index_in_clip = -1;
+      f.source_width = m.width;
+      f.source_height = m.height;
+      f.centroid = m.centroid;
+      f.pixel_volume = m.pixel_volume;
+      f.bounds = m.bounds;
+      f.anchor = m.anchor;
+      return f;
+    }
+    index -= int(step.frames.size());
+  }
+  throw Error("frame " + std::to_string(frame) + " out of range (" + std::to_string(frames.size()) +
+              " drawn and " + std::to_string(MadeFrameCount()) + " made frames)");
 }
 
 std::string BuildAssetBytes(const AssetContents& a) {
@@ -203,7 +267,8 @@ std::string BuildAssetBytes(const AssetContents& a) {
       std::uint32_t(a.working_width), std::uint32_t(a.working_height), a.working_scale,
       a.load_options.key_tolerance, a.canny_sigma, a.path_slack,
       std::uint8_t(a.silhouette_edges ? (*a.silhouette_edges ? 1 : 2) : 0),
-      static_cast<s::Anchor>(a.anchor), &pivot, a.continuity_weight, a.clip_scale_auto);
+      static_cast<s::Anchor>(a.anchor), &pivot, a.continuity_weight, a.clip_scale_auto,
+      std::uint32_t(a.inbetweens));
   const auto embedding =
       s::CreateEmbedding(b, std::uint32_t(a.dimension), std::uint32_t(a.stored_dims),
                          b.CreateVector(a.coordinates), b.CreateVector(a.residual_variance),
@@ -247,11 +312,25 @@ std::string BuildAssetBytes(const AssetContents& a) {
   for (const FrameEventData& e : a.frame_events) {
     frame_events.emplace_back(std::uint32_t(e.frame), std::uint32_t(e.name));
   }
+  std::vector<s::MadeStep> made_steps;
+  std::vector<s::MadeFrame> made_frames;
+  for (const MadeStepData& step : a.made_steps) {
+    made_steps.emplace_back(std::uint32_t(step.from), std::uint32_t(step.to),
+                            std::uint32_t(made_frames.size()), std::uint32_t(step.frames.size()),
+                            step.exit_cost);
+    for (const MadeFrameData& m : step.frames) {
+      made_frames.emplace_back(std::uint32_t(made_steps.size() - 1), std::uint32_t(m.width),
+                               std::uint32_t(m.height), s::Vec2(m.anchor.x, m.anchor.y),
+                               s::Vec2(m.centroid.x, m.centroid.y), m.pixel_volume,
+                               s::Box(m.bounds.x0, m.bounds.y0, m.bounds.x1, m.bounds.y1), m.cost);
+    }
+  }
   const auto asset = s::CreateAsset(
       b, kFormatVersion, b.CreateString(std::string("ctex-bake ") + VersionString()), params,
       b.CreateVector(clips), b.CreateVectorOfStructs(records), b.CreateVector(file_names),
       embedding, graph, paths, thresholds, b.CreateVectorOfStructs(anchors), atlas, sprites,
-      b.CreateVector(event_names), b.CreateVectorOfStructs(frame_events));
+      b.CreateVector(event_names), b.CreateVectorOfStructs(frame_events),
+      b.CreateVectorOfStructs(made_steps), b.CreateVectorOfStructs(made_frames));
   s::FinishAssetBuffer(b, asset);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }
@@ -340,7 +419,7 @@ AssetContents ContentsOf(const ctex::Asset& asset) {
           {std::string(page.name), page.width, page.height,
            std::string(reinterpret_cast<const char*>(page.png.data()), page.png.size())});
     }
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < asset.ShownFrameCount(); ++i) {
       const ctex::SpriteRect r = asset.Sprite(i);
       at.sprites.push_back({r.page, r.x, r.y, r.width, r.height, r.trim_x, r.trim_y});
     }
@@ -350,6 +429,24 @@ AssetContents ContentsOf(const ctex::Asset& asset) {
   }
   for (const ctex::FrameEventRecord& e : asset.AllFrameEvents()) {
     a.frame_events.push_back({int(e.frame), int(e.name)});
+  }
+  for (int i = 0; i < asset.MadeStepCount(); ++i) {
+    const ctex::MadeStepRecord step = asset.MadeStep(i);
+    MadeStepData& out = a.made_steps.emplace_back();
+    out.from = step.from;
+    out.to = step.to;
+    out.exit_cost = step.exit_cost;
+    for (int k = 0; k < step.frame_count; ++k) {
+      const int frame = step.first_frame + k;
+      const ctex::FrameRecord r = asset.Frame(frame);
+      out.frames.push_back({r.source_width,
+                            r.source_height,
+                            r.anchor,
+                            r.centroid,
+                            r.pixel_volume,
+                            {r.bounds.x0, r.bounds.y0, r.bounds.x1, r.bounds.y1},
+                            asset.TransitionCost(k == 0 ? step.from : frame - 1, frame)});
+    }
   }
   return a;
 }
@@ -380,6 +477,7 @@ void ReadFieldsTheRuntimeDoesNotExpose(const schema::Asset& root, AssetContents*
   a->working_scale = p->working_scale();
   if (p->pivot()) a->pivot = {p->pivot()->x(), p->pivot()->y()};
   a->clip_scale_auto = p->clip_scale_auto();
+  a->inbetweens = int(p->inbetweens());
   const s::Embedding* e = root.embedding();
   a->residual_variance = ToVector(e->residual_variance());
   a->residual_variance_isomap = ToVector(e->residual_variance_isomap());

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// ReadAssetForUpgrade: the one reader of formats 1 to 4, which the runtime no longer opens, so
+// ReadAssetForUpgrade: the one reader of formats 1 to 5, which the runtime no longer opens, so
 // that `ctex-bake upgrade` can rewrite them in the current format.
 #include <flatbuffers/flatbuffers.h>
 
@@ -157,6 +157,26 @@ AssetContents ParseLegacyAsset(const std::string& bytes, const std::string& name
   return a;
 }
 
+// Format 5 is format 6 without made frames (every field 6 added is optional and absent in a
+// format 5 file): read through the runtime as the current format, with the version field of a
+// copy of the bytes rewritten, so every semantic check of the current reader runs on it.
+AssetContents ParseFormatFiveAsset(const std::string& bytes, const std::string& name) {
+  static_assert(kFormatVersion == 6, "format 5 reads as format 6 without made frames");
+  std::string copy = bytes;
+  const auto* data = reinterpret_cast<const std::uint8_t*>(copy.data());
+  const auto* table = flatbuffers::GetRoot<flatbuffers::Table>(data);
+  const std::uint8_t* field = table->GetAddressOf(s::Asset::VT_FORMAT_VERSION);
+  if (field == nullptr) throw Error(name + ": corrupt .ctex asset (format_version missing)");
+  const std::uint32_t current = kFormatVersion;
+  std::memcpy(copy.data() + (field - data), &current, sizeof current);
+  AssetContents a = ParseAssetBytes(copy, name);
+  if (a.MadeFrameCount() > 0) {
+    throw Error(name + ": corrupt .ctex asset (a format 5 asset with made frames)");
+  }
+  a.format_version = 5;
+  return a;
+}
+
 }  // namespace
 
 AssetContents ReadAssetForUpgrade(const std::string& path) {
@@ -167,7 +187,14 @@ AssetContents ReadAssetForUpgrade(const std::string& path) {
   if (!bytes.empty()) std::memcpy(aligned.data(), bytes.data(), bytes.size());
   ctex::Asset asset;
   const ctex::Status status = asset.Open(aligned.data(), bytes.size());
-  if (status.Code() == ctex::StatusCode::kOlderFormat) return ParseLegacyAsset(bytes, path);
+  if (status.Code() == ctex::StatusCode::kOlderFormat) {
+    // Open read the version from a verified root table before it said older.
+    const std::uint32_t version = flatbuffers::GetRoot<flatbuffers::Table>(
+                                      reinterpret_cast<const std::uint8_t*>(aligned.data()))
+                                      ->GetField<std::uint32_t>(s::Asset::VT_FORMAT_VERSION, 0);
+    if (version == 5) return ParseFormatFiveAsset(bytes, path);
+    return ParseLegacyAsset(bytes, path);
+  }
   // The current format (or a file that is none): exactly as ReadAsset reads it.
   return ParseAssetBytes(bytes, path);
 }

@@ -19,7 +19,7 @@ namespace ctex {
 /// (schemas/ctex.fbs; what each version changed is docs/FORMAT.md, "Version policy"). Assets of a
 /// newer version are refused with StatusCode::kNewerFormat, of an older one with
 /// StatusCode::kOlderFormat: `ctex-bake upgrade` rewrites those.
-inline constexpr std::uint32_t kFormatVersion = 5;
+inline constexpr std::uint32_t kFormatVersion = 6;
 
 /// Which point of each frame the runtime holds in place across jumps (FrameRecord::anchor).
 enum class AnchorMode : std::uint8_t {
@@ -102,10 +102,15 @@ struct ClipRecord {
 
 /// What the baker measured about one frame. Source-pixel coordinates of the frame's own image:
 /// origin at the top-left corner, pixel (x, y)'s centre at (x + 0.5, y + 0.5), y down.
+///
+/// A made frame (an inbetween the bake drew, `made` true, Asset::IsMade) is in no clip: its
+/// index_in_clip and source_file are -1 (its pixels are only in the atlas), its velocity is 0, and
+/// `clip` is the clip of the frame its step leaves, whose fps, draw scale and alignment
+/// (Asset::ClipShift) it is shown with. Its coordinates are those of its own canvas.
 struct FrameRecord {
-  int clip = 0;           ///< index into the asset's clips
-  int index_in_clip = 0;  ///< 0-based; frame == Clip(clip).first_frame + index_in_clip
-  int source_file = 0;    ///< index into the asset's source files
+  int clip = 0;           ///< index into the asset's clips (made frames: see above)
+  int index_in_clip = 0;  ///< 0-based; frame == Clip(clip).first_frame + index_in_clip; -1: made
+  int source_file = 0;    ///< index into the asset's source files; -1 for a made frame
   int subimage = 0;       ///< frame inside a multi-frame file, 0 for stills
   int source_width = 0;
   int source_height = 0;
@@ -115,6 +120,19 @@ struct FrameRecord {
   PixelBox bounds;            ///< bounding box of the mask
   /// The point held in place across jumps (Asset::Anchor() says which), source pixels.
   glm::vec2 anchor{0.0f};
+  bool made = false;  ///< made by the bake (an inbetween), not drawn
+};
+
+/// A step a -> b of the graph with made inbetweens (format 6, docs/INBETWEENS.md): where a path
+/// takes it, Resequence and the Player show a, first_frame, ..., first_frame + frame_count - 1, b.
+struct MadeStepRecord {
+  int from = -1;         ///< a, a drawn frame
+  int to = -1;           ///< b, a drawn frame, a graph neighbour of a
+  int first_frame = -1;  ///< the first made frame, as a frame index (>= FrameCount())
+  int frame_count = 0;   ///< made frames, [1, 64]
+  /// The cost of the step from the last made frame into b, units of the metric (the steps into
+  /// the made frames: Asset::TransitionCost).
+  float exit_cost = 0.0f;
 };
 
 /// Where a frame is drawn from: a rect of one atlas page (Asset::Sprite). To draw the frame of a
@@ -194,8 +212,30 @@ class CTEX_API Asset {
   /// The bytes the asset views (empty when closed).
   std::span<const std::byte> Bytes() const { return {bytes_, size_}; }
 
-  /// Number of frames N, in [1, 65535]; 0 when closed.
+  /// Number of drawn frames N, in [1, 65535]; 0 when closed. Every table, clip, path, FindFrame
+  /// and Wander is over these; the made frames come after them.
   int FrameCount() const { return frame_count_; }
+  /// Number of made frames M (format 6: inbetweens the bake drew, docs/INBETWEENS.md), frames
+  /// N .. N + M - 1; 0 for an asset without them.
+  int MadeFrameCount() const { return made_frame_count_; }
+  /// N + M: every frame index a SequenceFrame or SpriteState may show is below this.
+  int ShownFrameCount() const { return frame_count_ + made_frame_count_; }
+  /// True when `frame` is a made frame, in [N, N + M).
+  bool IsMade(int frame) const {
+    return frame >= frame_count_ && frame - frame_count_ < made_frame_count_;
+  }
+  /// The steps with made inbetweens, MadeStep(i) for i in [0, MadeStepCount()), sorted by
+  /// (from, to).
+  int MadeStepCount() const { return made_step_count_; }
+  /// Step `index`; a default record (from -1) when out of range.
+  MadeStepRecord MadeStep(int index) const;
+  /// The index of the made step from -> to, -1 when the step has none. O(log steps), no
+  /// allocation.
+  int FindMadeStep(int from, int to) const;
+  /// The index of the made step `frame` belongs to, -1 when it is not a made frame. O(1).
+  int MadeStepOf(int frame) const;
+  /// The most made frames any one step has (0 without them).
+  int MaxMadeFramesPerStep() const { return max_made_per_step_; }
   int ClipCount() const { return clip_count_; }
   int SourceFileCount() const { return source_file_count_; }
   /// kFormatVersion when open (no other version opens), 0 when closed.
@@ -205,7 +245,8 @@ class CTEX_API Asset {
 
   /// Clip `clip` in [0, ClipCount()); a default ClipRecord when out of range.
   ClipRecord Clip(int clip) const;
-  /// Frame `frame` in [0, FrameCount()); a default FrameRecord when out of range.
+  /// Frame `frame` in [0, ShownFrameCount()) (made frames as FrameRecord says); a default
+  /// FrameRecord when out of range.
   FrameRecord Frame(int frame) const;
   /// Source file name `index` in [0, SourceFileCount()); empty when out of range. Relative to
   /// the asset's folder ('/'-separated); a rendered model's frames name the model file.
@@ -222,8 +263,8 @@ class CTEX_API Asset {
   AtlasInfo Atlas() const { return atlas_info_; }
   /// Atlas page `page` in [0, Atlas().page_count); a default record when out of range.
   AtlasPageRecord AtlasPage(int page) const;
-  /// Where `frame` is drawn from (see SpriteRect); page -1 when the asset has no atlas or the
-  /// frame is out of range. O(1), no allocation.
+  /// Where `frame` (in [0, ShownFrameCount()): made frames too) is drawn from (see SpriteRect);
+  /// page -1 when the asset has no atlas or the frame is out of range. O(1), no allocation.
   SpriteRect Sprite(int frame) const;
 
   /// Authored event names, unique and non-empty: EventName(i) for i in [0, EventNameCount()).
@@ -260,7 +301,8 @@ class CTEX_API Asset {
   /// Position of `to` in Neighbours(from), or -1 when they are not joined (or out of range).
   /// O(log degree).
   int EdgeIndex(int from, int to) const;
-  /// The transition cost of the edge from `from` to `to`; NaN when they are not joined.
+  /// The transition cost of the edge from `from` to `to`; NaN when they are not joined. For the
+  /// steps of a made step (a -> m_1, m_k -> m_k+1, m_n -> b), the cost the bake measured for it.
   float TransitionCost(int from, int to) const;
   /// The continuity errors of Neighbours(frame), same order: for the step frame -> b,
   /// D(NextFrame(frame), b), the frame distance between b and the frame drawn after `frame`
@@ -278,10 +320,12 @@ class CTEX_API Asset {
     return {path_costs_ + offsets_[frame], path_costs_ + offsets_[frame + 1]};
   }
   /// The continuity error of the step from -> to (NeighbourContinuity); for a step that is not
-  /// an edge, 0 when `to` is NextFrame(from), NaN otherwise.
+  /// an edge, 0 when `to` is NextFrame(from), TransitionCost for the steps of a made step, NaN
+  /// otherwise.
   float ContinuityCost(int from, int to) const;
   /// The frame drawn after `frame` in its clip: frame + 1; at the clip's last frame its first
-  /// frame when the clip loops, otherwise -1. -1 when out of range.
+  /// frame when the clip loops, otherwise -1. For a made frame the next made frame of its step,
+  /// -1 after the last (the step into b is placed as a jump). -1 when out of range.
   int NextFrame(int frame) const;
   /// The weight of the continuity error in the path cost the tables were baked with (0: the
   /// paper's paths, which minimise the manifold cost alone).
@@ -327,6 +371,8 @@ class CTEX_API Asset {
   }
 
  private:
+  float MadeStepCost(int from, int to) const;  // the steps into, within and out of a made step
+
   const std::byte* bytes_ = nullptr;
   std::size_t size_ = 0;
   const void* root_ = nullptr;    // ctex::schema::Asset
@@ -339,6 +385,11 @@ class CTEX_API Asset {
   const void* anchors_ = nullptr;  // ctex::schema::Vec2[N]
   const void* sprites_ = nullptr;  // ctex::schema::Sprite[N], null without an atlas
   const FrameEventRecord* frame_events_ = nullptr;
+  const void* made_steps_ = nullptr;   // ctex::schema::MadeStep[steps]
+  const void* made_frames_ = nullptr;  // ctex::schema::MadeFrame[M]
+  int made_step_count_ = 0;
+  int made_frame_count_ = 0;
+  int max_made_per_step_ = 0;
   int frame_event_count_ = 0;
   int event_name_count_ = 0;
   AtlasInfo atlas_info_;

@@ -95,8 +95,11 @@ CTEX_API ctex_status ctex_asset_open_file(const char* path, int verification, ct
 /* Frees the handle (and unmaps the file); null is ignored. Destroy its players first. */
 CTEX_API void ctex_asset_close(ctex_asset* asset);
 
-/* Counts; 0 for a null asset. */
+/* Counts; 0 for a null asset. ctex_asset_frame_count is the drawn frames N (every path, clip,
+ * name and wander is over these); the made frames (inbetweens the bake drew, format 6) are
+ * N .. N + ctex_asset_made_frame_count - 1, shown only inside the steps they were made for. */
 CTEX_API int32_t ctex_asset_frame_count(const ctex_asset* asset);
+CTEX_API int32_t ctex_asset_made_frame_count(const ctex_asset* asset);
 CTEX_API int32_t ctex_asset_clip_count(const ctex_asset* asset);
 CTEX_API int32_t ctex_asset_source_file_count(const ctex_asset* asset);
 /* A ctex_find_path buffer of this many entries always suffices. */
@@ -114,6 +117,10 @@ typedef struct ctex_frame_info {
   /* The point held in place across jumps (ctex::FrameRecord::anchor: the centroid, the ground
    * point or the pivot the asset was baked with), source pixels, y down. */
   float anchor_x, anchor_y;
+  /* 1 for a made frame (an inbetween; frame >= ctex_asset_frame_count): in no clip
+   * (index_in_clip and source_file -1, drawn from the atlas), clip is that of the frame its step
+   * leaves, whose fps, draw scale and alignment it is shown with. */
+  int32_t made;
 } ctex_frame_info;
 
 typedef struct ctex_clip_info {
@@ -127,7 +134,8 @@ typedef struct ctex_clip_info {
   float draw_scale;
 } ctex_clip_info;
 
-/* CTEX_INVALID_ARGUMENT for an index out of range (the output is then untouched). */
+/* CTEX_INVALID_ARGUMENT for an index out of range (the output is then untouched); `frame` may be
+ * a made frame. */
 CTEX_API ctex_status ctex_asset_frame(const ctex_asset* asset, int32_t frame, ctex_frame_info* out);
 CTEX_API ctex_status ctex_asset_clip(const ctex_asset* asset, int32_t clip, ctex_clip_info* out);
 /* Clip `clip`'s alignment (Asset::ClipShift, source pixels): the mean anchor over all frames
@@ -181,8 +189,8 @@ CTEX_API ctex_status ctex_asset_atlas(const ctex_asset* asset, ctex_atlas_info* 
 /* Page `page` in [0, page_count); CTEX_INVALID_ARGUMENT when out of range (out untouched). */
 CTEX_API ctex_status ctex_asset_atlas_page(const ctex_asset* asset, int32_t page,
                                            ctex_atlas_page* out);
-/* Frame `frame`'s rect. CTEX_INVALID_ARGUMENT for a frame out of range (out untouched);
- * CTEX_NO_ATLAS when the asset has no atlas (out zeroed, page -1). O(1). */
+/* Frame `frame`'s rect (drawn or made). CTEX_INVALID_ARGUMENT for a frame out of range (out
+ * untouched); CTEX_NO_ATLAS when the asset has no atlas (out zeroed, page -1). O(1). */
 CTEX_API ctex_status ctex_asset_sprite(const ctex_asset* asset, int32_t frame,
                                        ctex_sprite_rect* out);
 
@@ -267,7 +275,10 @@ typedef struct ctex_resequence_options {
   float start_scale;                    /* > 0: scale of the first subsequence; 0: computed */
 } ctex_resequence_options;
 
-/* The defaults: every step on, window 8, the asset's thresholds, no start offset. */
+/* The defaults: every step on, window 8, the asset's thresholds, no start offset. Made
+ * inbetweens are always shown inside their steps through the C API (ResequenceOptions::
+ * show_inbetweens is on): this struct is embedded in ctex_player_options, whose layout FFI users
+ * mirror, so it gained no field for them. */
 CTEX_API void ctex_resequence_options_default(ctex_resequence_options* options);
 
 typedef struct ctex_sequence_frame {
@@ -279,11 +290,15 @@ typedef struct ctex_sequence_frame {
   float scale;                /* about the frame's anchor */
   float cost;                 /* of the step into this frame; 0 first; NaN when not an edge */
   int32_t quality;            /* ctex_quality */
+  int32_t made;               /* 1 for a made inbetween shown inside its step */
 } ctex_sequence_frame;
 
-/* Entries ctex_resequence may need for a path of `path_length` frames. */
+/* Entries ctex_resequence may need for a path of `path_length` frames on an asset without made
+ * frames; ctex_asset_resequence_capacity counts those of `asset` too. */
 CTEX_API size_t ctex_resequence_capacity(size_t path_length,
                                          const ctex_resequence_options* options);
+CTEX_API size_t ctex_asset_resequence_capacity(const ctex_asset* asset, size_t path_length,
+                                               const ctex_resequence_options* options);
 /* Post-processes `path` into `out`; `*count` frames. Draw frame k's source image scaled by
  * `scale` about its anchor a (the centroid unless baked with another pivot) and moved by its
  * clip's alignment and the offset: pixel x lands at a + ctex_asset_clip_shift + offset +

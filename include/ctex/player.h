@@ -43,7 +43,8 @@ enum class RootMotion : std::uint8_t {
 enum class PlayerEventType : std::uint8_t {
   kFrameChanged,  ///< a new frame is on screen (one per frame advanced, also after Play)
   /// The new frame starts a subsequence of a planned path: a jump, not the clip's next frame.
-  /// Never reported for a clip's wrap (kClipLooped instead).
+  /// Never reported for a clip's wrap (kClipLooped instead). A step shown with made inbetweens
+  /// (a, m_1 .. m_n, b; ResequenceOptions::show_inbetweens) is one transition, reported at m_1.
   kTransition,
   kAbruptTransition,  ///< the step into the new frame is abrupt (cost above the threshold)
   kArrived,           ///< a target of GoTo, Queue or GoToClip is on screen; once per request
@@ -210,8 +211,11 @@ struct WanderOptions {
 /// while t < mix_time, 0 afterwards (blend_from_frame is then -1). A later costly jump replaces
 /// the hint; drawn steps (a clip's next frame) never start one.
 struct SpriteState {
-  int frame = -1;  ///< -1 before the first Play
-  int clip = -1;
+  /// -1 before the first Play. May be a made frame (Asset::IsMade, >= FrameCount(): an inbetween
+  /// shown inside its step), which has no source file (source_file -1): draw it from the atlas
+  /// (Asset::Sprite), as every frame can be.
+  int frame = -1;
+  int clip = -1;  ///< for a made frame, the clip of the frame its step leaves (FrameRecord)
   int source_file = -1;
   int subimage = 0;
   glm::vec2 anchor{0.0f};  ///< the frame's FrameRecord::anchor, source pixels of its image
@@ -384,6 +388,13 @@ class CTEX_API Player {
 
   Status Replan(int extra_target, std::uint32_t request, bool keep_pending, float max_seconds,
                 int arrival = -1);
+  // The drawn frame paths are planned from: the frame on screen, or, while a made frame
+  // (an inbetween) is on screen, the frame its step leads to (the rest of the step is shown
+  // first: a made step is never cut short).
+  int PlanOrigin() const;
+  // Puts the rest of the made step on screen before the plan in plan_scratch_ (which starts at
+  // PlanOrigin()); returns the frames added in front.
+  int PrefixMadeStep(int plan_count);
   // The frame of [first, first + count) (or of list[0, count) when `list` is not null) whose
   // table path from the frame on screen costs least; kUnreachable when none is reachable.
   Status CheapestEntry(int first, int count, const int* list, int* entry);

@@ -15,7 +15,8 @@ namespace ctex {
 /// The anchor's velocity at `frame`: the difference of consecutive frames' anchors in its clip,
 /// Frame(NextFrame(frame)).anchor - Frame(frame).anchor (a looping clip's last frame wraps to its
 /// first); at the end of a clip that does not loop, the step into it from the frame before; 0 for
-/// a one-frame clip or a frame out of range. Source pixels per frame.
+/// a one-frame clip, a made frame (its step's frames share one anchor) or a frame out of range.
+/// Source pixels per frame.
 CTEX_API glm::vec2 AnchorVelocity(const Asset& asset, int frame);
 
 /// Velocity matching's correction for a jump a -> b, source pixels: where b's anchor must be
@@ -26,8 +27,8 @@ CTEX_API glm::vec2 AnchorVelocity(const Asset& asset, int frame);
 /// ClipShift(clip of b)). With ground anchors (AnchorMode::kGround) its vertical part is 0: the
 /// feet stay on the row b's clip is drawn on around the common ground line, since a vertical
 /// correction carried into b's own motion would put them above or below every row the source
-/// draws. 0 for a frame out of range. O(frames of the two clips) (ClipShift); the overload below
-/// takes the shifts instead.
+/// draws. Made frames (Asset::IsMade) are frames here too. 0 for a frame out of range. O(frames of
+/// the two clips) (ClipShift); the overload below takes the shifts instead.
 CTEX_API glm::vec2 JumpCorrection(const Asset& asset, int a, int b);
 /// JumpCorrection with the clips' shifts given (`shift_a` = ClipShift of a's clip, `shift_b` of
 /// b's): the same value when they are those, O(1).
@@ -46,6 +47,12 @@ struct ResequenceOptions {
   /// [20 21 22 23 24 60 70] with the default window of 8).
   bool fill_skipped = true;
   int fill_window = 8;  ///< frames, [1, kMaxFillWindow]; 1 inserts nothing
+  /// Step 1b: where the path takes a step a -> b that the bake made inbetweens for
+  /// (Asset::FindMadeStep; format 6, docs/INBETWEENS.md) and step 1 did not fill, its made frames
+  /// m_1 .. m_n are shown inside it: a, m_1, ..., m_n, b. The step into m_1 and the step out of
+  /// m_n are placed as jumps (velocity matching carries over), the steps between them as drawn
+  /// motion (the made frames share one canvas and anchor). Off: every step is shown as baked.
+  bool show_inbetweens = true;
   /// Step 2: velocity matching (the paper's, by the anchor). Frames are the original,
   /// unregistered images; where the sequence jumps (a frame that is not Asset::NextFrame of its
   /// predecessor: a looping clip's wrap from its last frame to its first is the drawn motion
@@ -80,6 +87,9 @@ struct SequenceFrame {
   int path_index = 0;   ///< index in the input path; for an inserted frame, that of the path frame
                         ///< before it
   bool filled = false;  ///< inserted by step 1 (not on the input path)
+  /// A made frame (Asset::IsMade) shown by step 1b inside the step from path frame path_index to
+  /// the next; not on the input path either.
+  bool made = false;
   bool starts_subsequence = false;  ///< first frame, or not Asset::NextFrame of its predecessor:
                                     ///< a jump (a transition in the player's events)
   glm::vec2 offset{0.0f};           ///< source pixels
@@ -99,9 +109,13 @@ struct SequenceFrame {
 CTEX_API Status ValidateResequenceOptions(const ResequenceOptions& options);
 
 /// Output entries Resequence needs for a path of `path_length` frames under `options`, whatever
-/// the frames: path_length + (path_length - 1) * (fill_window - 1) with filling, path_length
-/// without (0 for path_length < 1; saturates at 2^30).
+/// the frames, on an asset without made frames: path_length + (path_length - 1) * (fill_window -
+/// 1) with filling, path_length without (0 for path_length < 1; saturates at 2^30).
 CTEX_API int ResequenceCapacity(int path_length, const ResequenceOptions& options);
+/// The same on `asset`, made frames counted: each step may insert up to max(fill_window - 1,
+/// Asset::MaxMadeFramesPerStep()) frames when show_inbetweens is on.
+CTEX_API int ResequenceCapacity(const Asset& asset, int path_length,
+                                const ResequenceOptions& options);
 
 /// Post-processes `path` (frames of the asset, e.g. from FindPath) into `out` and writes the
 /// number of output frames into `*count`. O(output length + the frames of the clips a jump

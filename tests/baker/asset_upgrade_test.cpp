@@ -53,7 +53,7 @@ std::string UpgradeError(const std::string& path) {
 }
 
 TEST(AssetUpgrade, EveryGoldenFormatUpgradesToAVerifiedCurrentAsset) {
-  static_assert(kFormatVersion == 5, "a new format adds its golden file here");
+  static_assert(kFormatVersion == 6, "a new format adds its golden file here");
   for (std::uint32_t format = 1; format <= kFormatVersion; ++format) {
     SCOPED_TRACE("format " + std::to_string(format));
     const AssetContents read = ReadAssetForUpgrade(GoldenPath(int(format)));
@@ -87,8 +87,8 @@ TEST(AssetUpgrade, UpgradingIsIdempotent) {
     EXPECT_EQ(BuildAssetBytes(ReadAsset(path)), once);
   }
   // The current golden file reads exactly as ReadAsset reads it.
-  EXPECT_EQ(BuildAssetBytes(ReadAssetForUpgrade(GoldenPath(5))),
-            BuildAssetBytes(ReadAsset(GoldenPath(5))));
+  EXPECT_EQ(BuildAssetBytes(ReadAssetForUpgrade(GoldenPath(6))),
+            BuildAssetBytes(ReadAsset(GoldenPath(6))));
 }
 
 TEST(AssetUpgrade, WhatIsNoAssetIsRefusedNamingTheFile) {

@@ -170,7 +170,7 @@ TEST(Cli, BakeInfoAndPath) {
   for (const char* key :
        {"\"frames\": 96", "\"first_move_bytes\"", "\"first_move_raw_bytes\": 18432",
         "\"residual_variance\": [", "\"good\"", "\"abrupt\"", "\"dimension\"",
-        "\"format_version\": 5", "\"path_slack\": 0.200000003"}) {
+        "\"format_version\": 6", "\"path_slack\": 0.200000003"}) {
     EXPECT_NE(run.output.find(key), std::string::npos) << key << "\n" << run.output;
   }
   // The stored size is the compressed rows', and it is what the file holds.

@@ -20,7 +20,7 @@ namespace ctex::bake {
 namespace {
 
 std::string GoldenPath() {
-  return (std::filesystem::path(__FILE__).parent_path().parent_path() / "golden" / "sprite_v5.ctex")
+  return (std::filesystem::path(__FILE__).parent_path().parent_path() / "golden" / "sprite_v6.ctex")
       .string();
 }
 

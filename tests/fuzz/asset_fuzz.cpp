@@ -22,6 +22,7 @@
 #include <cstring>
 #include <initializer_list>
 #include <span>
+#include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -178,7 +179,8 @@ void CheckMetadata(const Asset& asset) {
 
   // Out of range: defaults, never a read.
   FUZZ_CHECK(asset.Clip(-1).frame_count == 0 && asset.Clip(asset.ClipCount()).frame_count == 0);
-  FUZZ_CHECK(asset.Frame(-1).source_width == 0 && asset.Frame(n).source_width == 0);
+  FUZZ_CHECK(asset.Frame(-1).source_width == 0 &&
+             asset.Frame(asset.ShownFrameCount()).source_width == 0);
   FUZZ_CHECK(asset.SourceFile(asset.SourceFileCount()).empty());
   FUZZ_CHECK(asset.Neighbours(n).empty() && asset.NeighbourCosts(-1).empty());
   FUZZ_CHECK(asset.EdgeIndex(0, n) < 0 && asset.EdgeIndex(n, 0) < 0);
@@ -198,7 +200,34 @@ void CheckMetadata(const Asset& asset) {
     if (!page.png.empty()) sum += std::size_t(page.png.back());
   });
   FUZZ_CHECK(asset.AtlasPage(-1).width == 0 && asset.AtlasPage(atlas.page_count).width == 0);
-  ForSomeIndices(n, [&](int i) {
+  // Format 6: made steps and their frames, numbered after the drawn ones.
+  const int shown = asset.ShownFrameCount();
+  FUZZ_CHECK(asset.MadeFrameCount() >= 0 && shown == n + asset.MadeFrameCount());
+  FUZZ_CHECK(asset.MadeFrameCount() == 0 || atlas.page_count > 0);
+  ForSomeIndices(asset.MadeStepCount(), [&](int i) {
+    const ctex::MadeStepRecord step = asset.MadeStep(i);
+    FUZZ_CHECK(step.from >= 0 && step.from < n && step.to >= 0 && step.to < n);
+    FUZZ_CHECK(asset.EdgeIndex(step.from, step.to) >= 0);
+    FUZZ_CHECK(asset.FindMadeStep(step.from, step.to) == i);
+    FUZZ_CHECK(step.frame_count >= 1 && step.frame_count <= 64 && step.first_frame >= n &&
+               step.first_frame + step.frame_count <= shown);
+    FUZZ_CHECK(std::isfinite(step.exit_cost) && step.exit_cost >= 0.0f);
+    for (int k = 0; k < step.frame_count; ++k) {
+      const int m = step.first_frame + k;
+      const ctex::FrameRecord f = asset.Frame(m);
+      FUZZ_CHECK(f.made && asset.IsMade(m) && asset.MadeStepOf(m) == i && f.source_file == -1);
+      FUZZ_CHECK(f.clip >= 0 && f.clip < asset.ClipCount());
+      FUZZ_CHECK(asset.NextFrame(m) == (k + 1 < step.frame_count ? m + 1 : -1));
+      const float cost = asset.TransitionCost(k == 0 ? step.from : m - 1, m);
+      FUZZ_CHECK(std::isfinite(cost) && cost >= 0.0f);
+      FUZZ_CHECK(asset.FindFrame(std::to_string(m)) == -1);
+    }
+    FUZZ_CHECK(asset.TransitionCost(step.first_frame + step.frame_count - 1, step.to) ==
+               step.exit_cost);
+  });
+  FUZZ_CHECK(asset.MadeStep(-1).from == -1 && asset.MadeStep(asset.MadeStepCount()).from == -1);
+  FUZZ_CHECK(!asset.IsMade(-1) && !asset.IsMade(shown) && asset.Frame(shown).source_width == 0);
+  ForSomeIndices(shown, [&](int i) {
     const ctex::SpriteRect sprite = asset.Sprite(i);
     if (atlas.page_count == 0) {
       FUZZ_CHECK(sprite.page == -1);
@@ -215,7 +244,7 @@ void CheckMetadata(const Asset& asset) {
     FUZZ_CHECK(sprite.uv0.y >= 0.0f && sprite.uv1.y <= 1.0f && sprite.uv0.y < sprite.uv1.y);
     FUZZ_CHECK(std::isfinite(sprite.origin.x) && std::isfinite(sprite.origin.y));
   });
-  FUZZ_CHECK(asset.Sprite(-1).page == -1 && asset.Sprite(n).page == -1);
+  FUZZ_CHECK(asset.Sprite(-1).page == -1 && asset.Sprite(shown).page == -1);
   ForSomeIndices(asset.EventNameCount(), [&](int e) {
     const std::string_view name = asset.EventName(e);
     FUZZ_CHECK(!name.empty());
@@ -362,7 +391,7 @@ void CheckedFindPathThrough(const Asset& asset, std::span<const int> keyframes, 
 void CheckedResequence(const Asset& asset, std::span<const int> path,
                        const ctex::ResequenceOptions& options) {
   if (path.size() > std::size_t(kMaxResequenceFrames)) path = path.first(kMaxResequenceFrames);
-  const int capacity = ctex::ResequenceCapacity(int(path.size()), options);
+  const int capacity = ctex::ResequenceCapacity(asset, int(path.size()), options);
   FUZZ_CHECK(capacity >= int(path.size()));
   std::vector<ctex::SequenceFrame> out(static_cast<std::size_t>(capacity));
   int count = -1;
@@ -373,9 +402,10 @@ void CheckedResequence(const Asset& asset, std::span<const int> path,
   std::size_t next = 0;
   for (int k = 0; k < count; ++k) {
     const ctex::SequenceFrame& f = out[std::size_t(k)];
-    FUZZ_CHECK(f.frame >= 0 && f.frame < asset.FrameCount());
+    FUZZ_CHECK(f.frame >= 0 && f.frame < asset.ShownFrameCount());
+    FUZZ_CHECK(f.made == asset.IsMade(f.frame));
     FUZZ_CHECK(f.quality <= ctex::TransitionQuality::kAbrupt);
-    if (f.filled) {
+    if (f.filled || f.made) {
       FUZZ_CHECK(k > 0 && next > 0 && std::size_t(f.path_index) == next - 1);
     } else {
       FUZZ_CHECK(std::size_t(f.path_index) == next && f.frame == path[next]);
@@ -446,9 +476,10 @@ struct PlayerCheck {
 
 void CheckEvent(const PlayerCheck& check, const ctex::PlayerEvent& e) {
   const int n = check.asset->FrameCount();
+  const int shown = check.asset->ShownFrameCount();  // made frames are shown too
   FUZZ_CHECK(e.type <= ctex::PlayerEventType::kFrameEvent);
-  FUZZ_CHECK(e.frame >= 0 && e.frame < n);
-  FUZZ_CHECK(e.previous_frame >= -1 && e.previous_frame < n);
+  FUZZ_CHECK(e.frame >= 0 && e.frame < shown);
+  FUZZ_CHECK(e.previous_frame >= -1 && e.previous_frame < shown);
   FUZZ_CHECK(e.quality <= ctex::TransitionQuality::kAbrupt);
   FUZZ_CHECK(e.clip == check.asset->Frame(e.frame).clip);
   if (e.type == ctex::PlayerEventType::kArrived) {
@@ -471,7 +502,7 @@ void CheckEvent(const PlayerCheck& check, const ctex::PlayerEvent& e) {
 void CheckState(const PlayerCheck& check, const ctex::SpriteState& state, int max_targets) {
   const Asset& asset = *check.asset;
   const ctex::Player& player = *check.player;
-  FUZZ_CHECK(state.frame >= 0 && state.frame < asset.FrameCount());
+  FUZZ_CHECK(state.frame >= 0 && state.frame < asset.ShownFrameCount());
   const ctex::FrameRecord frame = asset.Frame(state.frame);
   FUZZ_CHECK(state.clip == frame.clip && state.source_file == frame.source_file &&
              state.subimage == frame.subimage);
@@ -687,8 +718,12 @@ void DriveCApi(std::span<const std::byte> bytes, const Status& opened, const Ass
   const char* file = ctex_asset_source_file(handle, ctex_asset_source_file_count(handle) - 1);
   if (file != nullptr) g_sink = g_sink + std::strlen(file);
   ctex_frame_info frame;
-  FUZZ_CHECK(ctex_asset_frame(handle, n - 1, &frame) == CTEX_OK);
-  FUZZ_CHECK(ctex_asset_frame(handle, n, &frame) == CTEX_INVALID_ARGUMENT);
+  FUZZ_CHECK(ctex_asset_frame(handle, n - 1, &frame) == CTEX_OK && frame.made == 0);
+  const int made = ctex_asset_made_frame_count(handle);
+  if (made > 0) {
+    FUZZ_CHECK(ctex_asset_frame(handle, n, &frame) == CTEX_OK && frame.made == 1);
+  }
+  FUZZ_CHECK(ctex_asset_frame(handle, n + made, &frame) == CTEX_INVALID_ARGUMENT);
   ctex_asset_close(handle);
 }
 

@@ -177,7 +177,7 @@ TEST(AtlasAsset, BadTablesAreRefused) {
       {"negative trim", [](bake::AssetContents& a) { a.atlas->sprites[1].trim_y = -1; },
        "sprites: a trimmed rect is outside its frame's source canvas"},
       {"too few sprites", [](bake::AssetContents& a) { a.atlas->sprites.pop_back(); },
-       "sprites: not one per frame"},
+       "sprites: not one per frame (drawn and made)"},
       {"page name with a folder",
        [](bake::AssetContents& a) { a.atlas->pages[0].name = "../sprite.0.png"; },
        "atlas.pages: a page name is empty or not a plain file name"},
@@ -221,9 +221,9 @@ TEST(AtlasAsset, BadTablesAreRefused) {
   EXPECT_TRUE(OpenBytes(good, &asset).IsOk());
 }
 
-TEST(AtlasAsset, TheFuzzSeedOpensWithItsAtlasAndEvents) {
+TEST(AtlasAsset, TheFuzzSeedOpensWithItsAtlasEventsAndMadeFrame) {
   const std::string path = (std::filesystem::path(__FILE__).parent_path().parent_path() / "fuzz" /
-                            "corpus" / "tiny_v5.ctex")
+                            "corpus" / "tiny_v6.ctex")
                                .string();
   std::ifstream in(path, std::ios::binary);
   const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -237,6 +237,12 @@ TEST(AtlasAsset, TheFuzzSeedOpensWithItsAtlasAndEvents) {
   EXPECT_EQ(asset.Sprite(2).page, 1);
   EXPECT_EQ(asset.FrameEvents(1).size(), 2u);
   EXPECT_EQ(asset.FindFrame("walk:2"), 2);
+  // Format 6: one made frame, 3, inside the step 2 -> 1, drawn from page 1.
+  EXPECT_EQ(asset.MadeFrameCount(), 1);
+  EXPECT_EQ(asset.FindMadeStep(2, 1), 0);
+  EXPECT_TRUE(asset.Frame(3).made);
+  EXPECT_EQ(asset.Sprite(3).page, 1);
+  EXPECT_EQ(asset.Sprite(3).trim_x, 3);
 }
 
 }  // namespace

@@ -19,7 +19,7 @@
 #define CTEX_LAYOUT_FIELD(type, field, offset) \
   _Static_assert(offsetof(type, field) == (offset), "offsetof " #type " " #field)
 
-CTEX_LAYOUT_SIZE(ctex_frame_info, 68);
+CTEX_LAYOUT_SIZE(ctex_frame_info, 72);
 CTEX_LAYOUT_FIELD(ctex_frame_info, clip, 0);
 CTEX_LAYOUT_FIELD(ctex_frame_info, index_in_clip, 4);
 CTEX_LAYOUT_FIELD(ctex_frame_info, source_file, 8);
@@ -37,6 +37,7 @@ CTEX_LAYOUT_FIELD(ctex_frame_info, bounds_x1, 52);
 CTEX_LAYOUT_FIELD(ctex_frame_info, bounds_y1, 56);
 CTEX_LAYOUT_FIELD(ctex_frame_info, anchor_x, 60);
 CTEX_LAYOUT_FIELD(ctex_frame_info, anchor_y, 64);
+CTEX_LAYOUT_FIELD(ctex_frame_info, made, 68);
 
 CTEX_LAYOUT_SIZE(ctex_atlas_info, 24);
 CTEX_LAYOUT_FIELD(ctex_atlas_info, page_count, 0);
@@ -75,7 +76,7 @@ CTEX_LAYOUT_FIELD(ctex_resequence_options, start_offset_x, 28);
 CTEX_LAYOUT_FIELD(ctex_resequence_options, start_offset_y, 32);
 CTEX_LAYOUT_FIELD(ctex_resequence_options, start_scale, 36);
 
-CTEX_LAYOUT_SIZE(ctex_sequence_frame, 36);
+CTEX_LAYOUT_SIZE(ctex_sequence_frame, 40);
 CTEX_LAYOUT_FIELD(ctex_sequence_frame, frame, 0);
 CTEX_LAYOUT_FIELD(ctex_sequence_frame, path_index, 4);
 CTEX_LAYOUT_FIELD(ctex_sequence_frame, filled, 8);
@@ -85,6 +86,7 @@ CTEX_LAYOUT_FIELD(ctex_sequence_frame, offset_y, 20);
 CTEX_LAYOUT_FIELD(ctex_sequence_frame, scale, 24);
 CTEX_LAYOUT_FIELD(ctex_sequence_frame, cost, 28);
 CTEX_LAYOUT_FIELD(ctex_sequence_frame, quality, 32);
+CTEX_LAYOUT_FIELD(ctex_sequence_frame, made, 36);
 
 CTEX_LAYOUT_SIZE(ctex_sprite_state, 104);
 CTEX_LAYOUT_FIELD(ctex_sprite_state, frame, 0);
@@ -567,7 +569,7 @@ static void TestBindingQueries(ctex_asset* asset) {
     CHECK(strcmp(text, ctex_version()) == 0);
   }
   ctex_version_numbers(NULL, NULL, NULL);
-  CHECK(ctex_format_version() == 5);
+  CHECK(ctex_format_version() == 6);
 
   /* make_test_asset's graph: clip chains plus bridges and random edges, symmetric. */
   int32_t neighbours[64];

@@ -69,7 +69,7 @@ class GoldenTest : public ::testing::Test {
   }
   const bake::AssetContents& Contents(int format) const { return contents_[format - 1]; }
 
-  static constexpr int kFormats = 5;
+  static constexpr int kFormats = 6;
   static_assert(kFormats == int(kFormatVersion), "a new format adds its golden file");
   std::string golden_[kFormats];
   test::Bytes aligned_[kFormats];
@@ -79,7 +79,7 @@ class GoldenTest : public ::testing::Test {
 };
 
 TEST_F(GoldenTest, OlderFormatsAreRefusedWithTheUpgradeCommand) {
-  for (int format : {1, 2, 3, 4}) {
+  for (int format : {1, 2, 3, 4, 5}) {
     SCOPED_TRACE("format " + std::to_string(format));
     for (Verification v : kLevels) {
       Asset asset;
@@ -105,7 +105,7 @@ TEST_F(GoldenTest, OlderFormatsAreRefusedWithTheUpgradeCommand) {
 
 TEST_F(GoldenTest, NewestAndUpgradedOpenAtBothLevels) {
   for (Verification v : kLevels) {
-    Asset a3, u1, u2, u3, u4, u5;
+    Asset a3, u1, u2, u3, u4, u5, u6;
     const Status s3 = OpenGolden(&a3, v);
     ASSERT_TRUE(s3.IsOk()) << s3.Message();
     ASSERT_TRUE(OpenUpgraded(1, &u1, v).IsOk());
@@ -113,14 +113,17 @@ TEST_F(GoldenTest, NewestAndUpgradedOpenAtBothLevels) {
     ASSERT_TRUE(OpenUpgraded(3, &u3, v).IsOk());
     ASSERT_TRUE(OpenUpgraded(4, &u4, v).IsOk());
     ASSERT_TRUE(OpenUpgraded(5, &u5, v).IsOk());
-    // As README.md says it was made: 48 synthetic frames in 4 clips, 688 runs, the paper's paths.
-    EXPECT_EQ(a3.FormatVersion(), 5u);
+    ASSERT_TRUE(OpenUpgraded(6, &u6, v).IsOk());
+    // As README.md says it was made: 48 synthetic frames in 4 clips, 688 runs, the paper's paths,
+    // no made frames (format 6 by upgrade of format 5).
+    EXPECT_EQ(a3.FormatVersion(), 6u);
+    EXPECT_EQ(a3.MadeFrameCount(), 0);
     EXPECT_EQ(a3.ContinuityWeight(), 0.0f);
     EXPECT_EQ(a3.FrameCount(), 48);
     EXPECT_EQ(a3.ClipCount(), 4);
     EXPECT_EQ(a3.FirstMoveRuns(), 688u);
     EXPECT_GT(a3.StepSlack(), 0.0f);  // baked with the default slack
-    for (const Asset* u : {&u1, &u2, &u3, &u4, &u5}) {
+    for (const Asset* u : {&u1, &u2, &u3, &u4, &u5, &u6}) {
       EXPECT_EQ(u->FormatVersion(), kFormatVersion);
       EXPECT_EQ(u->FrameCount(), 48);
     }
@@ -136,7 +139,8 @@ TEST_F(GoldenTest, NewestAndUpgradedOpenAtBothLevels) {
     EXPECT_EQ(u3.FirstMoveBytes(), a3.FirstMoveBytes());
     EXPECT_EQ(u4.FirstMoveBytes(), a3.FirstMoveBytes());
     EXPECT_EQ(u5.FirstMoveBytes(), a3.FirstMoveBytes());
-    RecordProperty("format_5_first_move_bytes", int(a3.FirstMoveBytes()));
+    EXPECT_EQ(u6.FirstMoveBytes(), a3.FirstMoveBytes());
+    RecordProperty("format_6_first_move_bytes", int(a3.FirstMoveBytes()));
     RecordProperty("upgraded_format_1_first_move_bytes", int(u1.FirstMoveBytes()));
   }
 }
@@ -183,8 +187,8 @@ void ExpectSameSprite(const Asset& a1, const Asset& a2) {
 TEST_F(GoldenTest, SameFramesClipsAndGraph) {
   Asset a3;
   ASSERT_TRUE(OpenGolden(&a3).IsOk());
-  for (int format : {1, 2, 3, 4, 5}) {
-    SCOPED_TRACE("format " + std::to_string(format) + ", upgraded, against format 5");
+  for (int format : {1, 2, 3, 4, 5, 6}) {
+    SCOPED_TRACE("format " + std::to_string(format) + ", upgraded, against format 6");
     Asset upgraded;
     ASSERT_TRUE(OpenUpgraded(format, &upgraded).IsOk());
     ExpectSameSprite(upgraded, a3);
@@ -193,13 +197,14 @@ TEST_F(GoldenTest, SameFramesClipsAndGraph) {
 
 TEST_F(GoldenTest, UpgradeReadsAllAlike) {
   const bake::AssetContents &c1 = Contents(1), &c2 = Contents(2), &c3 = Contents(3),
-                            &c4 = Contents(4), &c5 = Contents(5);
+                            &c4 = Contents(4), &c5 = Contents(5), &c6 = Contents(6);
   EXPECT_EQ(c1.format_version, 1u);
   EXPECT_EQ(c2.format_version, 2u);
   EXPECT_EQ(c3.format_version, 3u);
   EXPECT_EQ(c4.format_version, 4u);
   EXPECT_EQ(c5.format_version, 5u);
-  for (const bake::AssetContents* c : {&c2, &c3, &c4, &c5}) {
+  EXPECT_EQ(c6.format_version, 6u);
+  for (const bake::AssetContents* c : {&c2, &c3, &c4, &c5, &c6}) {
     SCOPED_TRACE("format " + std::to_string(c->format_version));
     EXPECT_EQ(c1.offsets, c->offsets);
     EXPECT_EQ(c1.neighbours, c->neighbours);
@@ -218,6 +223,8 @@ TEST_F(GoldenTest, UpgradeReadsAllAlike) {
   EXPECT_EQ(c4.first_moves.runs, c3.first_moves.runs);
   EXPECT_EQ(c4.first_moves.target_rank, c3.first_moves.target_rank);
   EXPECT_EQ(c5.first_moves.runs, c4.first_moves.runs);
+  EXPECT_EQ(c6.first_moves.runs, c5.first_moves.runs);
+  EXPECT_EQ(c6.path_cost, c5.path_cost);
   // Format 4's directed fields read back as stored, not rebuilt as for formats 1 to 3.
   EXPECT_EQ(c4.path_cost, c5.path_cost);
   ASSERT_EQ(c4.continuity.size(), c5.continuity.size());
@@ -226,9 +233,11 @@ TEST_F(GoldenTest, UpgradeReadsAllAlike) {
   }
   EXPECT_EQ(c1.first_moves.step_slack, 0.0f);
   // The newest format reads as the tools read it (ParseAssetBytes, through the runtime).
-  const bake::AssetContents parsed = bake::ParseAssetBytes(golden_[4], "sprite_v5.ctex");
-  EXPECT_EQ(parsed.first_moves.runs, c5.first_moves.runs);
-  EXPECT_EQ(bake::BuildAssetBytes(parsed), upgraded_bytes_[4]);
+  const bake::AssetContents parsed = bake::ParseAssetBytes(golden_[5], "sprite_v6.ctex");
+  EXPECT_EQ(parsed.first_moves.runs, c6.first_moves.runs);
+  EXPECT_EQ(bake::BuildAssetBytes(parsed), upgraded_bytes_[5]);
+  // Format 5 is format 6 without made frames: upgrading it writes the file that upgrade made.
+  EXPECT_TRUE(upgraded_bytes_[4] == golden_[5]);
   // Older formats knew no continuity: the upgrade takes it from the graph where the graph holds
   // it, which is then the bake's own value (format 4 computed it from the full matrix), and
   // leaves it unknown elsewhere; their tables minimise the embedding weights, as format 4's
@@ -393,7 +402,7 @@ TEST_F(GoldenTest, NewestWalksStayWithinTheSlack) {
   Asset exact, asset;
   ASSERT_TRUE(OpenUpgraded(1, &exact, Verification::kFull).IsOk());
   ASSERT_TRUE(OpenGolden(&asset, Verification::kFull).IsOk());
-  const int off_shortest = ExpectWalksWithinTheSlack(asset, Contents(5), exact);
+  const int off_shortest = ExpectWalksWithinTheSlack(asset, Contents(6), exact);
   EXPECT_GT(off_shortest, 0);
   RecordProperty("walks_off_the_shortest_path", off_shortest);
 }

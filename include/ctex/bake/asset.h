@@ -36,7 +36,7 @@ struct SpriteData {
 /// Format 5: the atlas a bake packs (ctex/bake/atlas.h makes it).
 struct AtlasContents {
   std::vector<AtlasPageData> pages;
-  std::vector<SpriteData> sprites;  ///< one per frame
+  std::vector<SpriteData> sprites;  ///< one per frame: the N drawn, then the M made (format 6)
   int padding = 0;                  ///< transparent pixels around each rect, beyond the extrusion
   int extrude = 0;                  ///< pixels each rect's edge is repeated outward
   bool premultiplied = false;       ///< page colours premultiplied by alpha
@@ -44,6 +44,23 @@ struct AtlasContents {
   int max_page_size = 0;            ///< the largest page side allowed
   /// The pages' PNG bytes go inside the asset (AtlasPage.png) instead of beside it.
   bool embedded = false;
+};
+
+/// Format 6: one made frame (an inbetween, docs/INBETWEENS.md), measured on its step's canvas.
+struct MadeFrameData {
+  int width = 0, height = 0;  ///< the step's canvas, source pixels
+  glm::vec2 anchor{0.0f};     ///< the point held in place (the same for every frame of a step)
+  glm::vec2 centroid{0.0f};
+  float pixel_volume = 0.0f;
+  PixelBox bounds;
+  float cost = 0.0f;  ///< the step into it (from a, or the made frame before), units of the metric
+};
+
+/// Format 6: a step a -> b with made inbetweens: shown a, frames..., b where a path takes it.
+struct MadeStepData {
+  int from = 0, to = 0;
+  float exit_cost = 0.0f;             ///< the step from the last made frame into b
+  std::vector<MadeFrameData> frames;  ///< 1 to 64
 };
 
 /// Format 5: an authored event on a frame.
@@ -112,6 +129,11 @@ struct AssetContents {
   std::vector<std::string> event_names;
   std::vector<FrameEventData> frame_events;
 
+  /// Format 6: the most inbetweens a step was allowed (`--inbetweens`, 0: none made), and the
+  /// steps that have them, sorted by (from, to), each an edge of the graph; their frames are
+  /// numbered N, N + 1, ... in this order.
+  int inbetweens = 0;
+  std::vector<MadeStepData> made_steps;
   float good_threshold = 0.0f;
   float abrupt_threshold = 0.0f;
   std::string threshold_rule;
@@ -134,6 +156,15 @@ struct AssetContents {
   void Validate() const;
   /// Validate's checks of everything but the path tables and thresholds.
   void ValidateExceptPaths() const;
+  /// M: the made frames of every made step.
+  int MadeFrameCount() const;
+  /// N + M: the frames a player may show (the atlas holds one sprite each).
+  int ShownFrameCount() const { return int(frames.size()) + MadeFrameCount(); }
+  /// Frame `frame` in [0, ShownFrameCount()) as a FrameInfo: a drawn one as stored; a made one
+  /// (frame >= N) as ctex::Asset::Frame describes it (its canvas, anchor and measures; clip that
+  /// of the frame its step leaves, index_in_clip -1, no source file, velocity 0). Throws Error
+  /// when out of range. O(steps) for a made frame.
+  FrameInfo ShownFrame(int frame) const;
 };
 
 /// Serialises `contents` (after Validate) into .ctex bytes. Deterministic: the same contents give
