@@ -88,6 +88,13 @@ int RunBake(Args& args) {
     }
   }
   options.atlas = ParseAtlasOptions(args);
+  if (auto v = args.Int("--inbetweens", 0, 64)) options.inbetweens.most = *v;
+  if (auto v = args.Int("--inbetween-steps", 1, 1 << 20)) options.inbetweens.max_steps = *v;
+  if (options.inbetweens.most > 0 && !options.atlas.enabled) {
+    throw UsageError(
+        "bake: --inbetweens needs the atlas (made frames are drawn from it); drop "
+        "--no-atlas or give --inbetweens 0");
+  }
   const RenderOptions render = ParseRenderOptions(args, /*with_fps=*/false);
   BakeInputs inputs;
   if (auto v = args.String("--distances")) inputs.distances_file = *v;
@@ -146,6 +153,11 @@ int RunBake(Args& args) {
   }
   std::printf("thresholds: good < %.4g, abrupt > %.4g (%s)\n", asset.good_threshold,
               asset.abrupt_threshold, asset.threshold_rule.c_str());
+  if (asset.inbetweens > 0) {
+    const MadeStepsReport& made = result.report.inbetweens;
+    std::printf("inbetweens: %d frames for %d of %d costly path steps (%d left as cuts), %.1f s\n",
+                made.frames, made.made, made.candidates, made.refused, made.seconds);
+  }
   if (!asset.frame_events.empty()) {
     std::printf("events: %zu authored (%zu names)\n", asset.frame_events.size(),
                 asset.event_names.size());
@@ -162,7 +174,7 @@ const Command kBakeCommand = {
     "       [--dims auto|N] [--connect auto|grow|bridge] [--distances D.npy] [--good G]\n"
     "       [--abrupt A] [--path-slack S] [--path-order bake|dfs|dfs-nearest|bfs|spt|mst]\n"
     "       [--continuity W] [--continuity-edges N] [--loop CLIP] [--no-loop CLIP]\n"
-    "       [--event CLIP:INDEX=NAME]\n"
+    "       [--event CLIP:INDEX=NAME] [--inbetweens N] [--inbetween-steps K]\n"
     "       [--no-isomap-curve] [--atlas-max-size N] [--atlas-pot] [--premultiplied]\n"
     "       [--atlas-padding N] [--atlas-extrude N] [--embed-atlas] [--no-atlas]\n"
     "       [load options] [render options for .glb inputs]\n"
@@ -173,7 +185,9 @@ const Command kBakeCommand = {
     "      of its next frame (default 10), --loop / --no-loop CLIP (repeatable) override the\n"
     "      detected loop flags (docs/PATHS.md), --event Run:3=footstep (repeatable) authors\n"
     "      an event on a frame, as an input folder's events.json does\n"
-    "      (docs/INPUTS.md)\n" CTEX_ATLAS_OPTIONS_USAGE,
+    "      (docs/INPUTS.md), --inbetweens N draws up to N inbetweens into each costly step\n"
+    "      the paths take (default 0: none), for the K most-used such steps (default 256;\n"
+    "      docs/INBETWEENS.md)\n" CTEX_ATLAS_OPTIONS_USAGE,
     RunBake};
 
 }  // namespace ctex::bake::cli

@@ -39,6 +39,15 @@ int RunInfo(Args& args) {
     max_degree = std::max<std::size_t>(max_degree, a.offsets[i + 1] - a.offsets[i]);
   }
   const double mean_degree = double(edges) / double(n);
+  // Made inbetweens: their frames and the atlas area their rects take beside the drawn ones'.
+  const int made_frames = a.MadeFrameCount();
+  double drawn_area = 0, made_area = 0;
+  if (a.atlas) {
+    for (std::size_t i = 0; i < a.atlas->sprites.size(); ++i) {
+      const SpriteData& sp = a.atlas->sprites[i];
+      (i < n ? drawn_area : made_area) += double(sp.width) * sp.height;
+    }
+  }
   if (json) {
     std::printf("{\n  \"file\": %s,\n  \"file_bytes\": %zu,\n  \"format_version\": %u,\n",
                 JsonString(path).c_str(), file_bytes, a.format_version);
@@ -102,6 +111,10 @@ int RunInfo(Args& args) {
       std::printf("%s%s", e ? ", " : "", JsonString(a.event_names[e]).c_str());
     }
     std::printf("],\n  \"frame_events\": %zu,\n", a.frame_events.size());
+    std::printf(
+        "  \"inbetweens\": {\"most_per_step\": %d, \"steps\": %zu, \"frames\": %d, "
+        "\"drawn_area\": %.0f, \"made_area\": %.0f},\n",
+        a.inbetweens, a.made_steps.size(), made_frames, drawn_area, made_area);
     std::printf("  \"table_bytes\": {");
     for (std::size_t t = 0; t < tables.size(); ++t) {
       std::printf("%s\"%s\": %zu", t ? ", " : "", tables[t].name, tables[t].bytes);
@@ -181,6 +194,15 @@ int RunInfo(Args& args) {
   }
   std::printf("events      %zu authored on frames, %zu names\n", a.frame_events.size(),
               a.event_names.size());
+  if (a.inbetweens == 0) {
+    std::printf("inbetweens  none (baked without --inbetweens)\n");
+  } else {
+    std::printf(
+        "inbetweens  %d frames made for %zu path steps (at most %d a step); their rects "
+        "add %.0f%% to the drawn frames' atlas area\n",
+        made_frames, a.made_steps.size(), a.inbetweens,
+        drawn_area > 0 ? 100.0 * made_area / drawn_area : 0.0);
+  }
   std::printf("tables:\n");
   for (const Table& t : tables) std::printf("  %-12s %s\n", t.name, FormatBytes(t.bytes).c_str());
   return 0;

@@ -190,6 +190,12 @@ void BakeOptions::Validate(int frame_count) const {
   }
   paths.Validate();
   if (atlas.enabled) atlas.Validate();
+  inbetweens.Validate();
+  if (inbetweens.most > 0 && !atlas.enabled) {
+    throw Error(
+        "inbetweens: made frames are drawn from the atlas (they have no source file); "
+        "bake with the atlas or with --inbetweens 0");
+  }
 }
 
 BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSink* progress) {
@@ -230,7 +236,9 @@ BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSi
   FrameSet frames = LoadFrameSet(clips, load, progress);
   clips.clear();  // decoded model frames are large; the frame set holds what is needed
   std::optional<AtlasContents> atlas;
-  if (options.atlas.enabled) {
+  // With inbetweens the atlas is packed after the paths, which say which steps get them.
+  const bool inbetweens = options.inbetweens.most > 0;
+  if (options.atlas.enabled && !inbetweens) {
     StageTimer stage(progress, "atlas", 0);
     atlas = PackAtlas(frames.trimmed, FrameNames(frames), options.atlas);
     frames.trimmed = {};
@@ -246,6 +254,22 @@ BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSi
     distances = ComputeDistances(frames, fitted.distance, progress);
   }
   result.contents = BakeFromDistances(frames, distances, fitted, progress, &result.report);
+  if (inbetweens) {
+    std::vector<TrimmedFrame> made;
+    result.report.inbetweens =
+        AddMadeSteps(frames.trimmed, fitted.inbetweens, &result.contents, &made, progress);
+    std::vector<std::string> names = FrameNames(frames);
+    for (const MadeStepData& step : result.contents.made_steps) {
+      for (std::size_t k = 0; k < step.frames.size(); ++k) {
+        names.push_back("inbetween " + std::to_string(k + 1) + " of " +
+                        names[std::size_t(step.from)] + " -> " + names[std::size_t(step.to)]);
+      }
+    }
+    std::vector<TrimmedFrame> all = std::move(frames.trimmed);
+    for (TrimmedFrame& t : made) all.push_back(std::move(t));
+    StageTimer stage(progress, "atlas", 0);
+    atlas = PackAtlas(all, names, options.atlas);
+  }
   AddFrameEvents(events, &result.contents);
   result.contents.atlas = std::move(atlas);
   StageTimer stage(progress, "asset bytes", 0);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "ctex/bake/edges.h"
@@ -297,36 +298,57 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
   result.agreed = halfway.disagreeing_share <= kMostDisagreeing;
   if (!result.agreed) return result;
   const DrawingOutline from_outline = OutlineOf(from), to_outline = OutlineOf(to);
-  std::vector<RgbaImage> frames;
-  std::vector<double> costs;
-  for (int n = 1; n <= max_inbetweens; ++n) {
-    frames.clear();
-    costs.clear();
+  // n evenly spaced frames and their worst step.
+  struct Try {
+    std::vector<RgbaImage> frames;
+    std::vector<double> costs;
+    double worst = 0;
+  };
+  auto make = [&](int n) {
+    Try t;
     for (int k = 1; k <= n; ++k) {
-      frames.push_back(
+      t.frames.push_back(
           MakeInbetween(from, to, forward, backward, float(k) / float(n + 1), options));
     }
-    double worst = 0;
     const RgbaImage* shown = &from;
-    for (const RgbaImage& frame : frames) {
-      costs.push_back(step_cost(*shown, frame));
-      worst = std::max(worst, costs.back());
+    for (const RgbaImage& frame : t.frames) {
+      t.costs.push_back(step_cost(*shown, frame));
       shown = &frame;
     }
-    costs.push_back(step_cost(*shown, to));
-    worst = std::max(worst, costs.back());
-    if (worst <= good || (n == max_inbetweens && worst < direct)) {
-      result.one_outline = true;
-      for (const RgbaImage& frame : frames) {
-        const double count = OutlineCount(OutlineOf(frame), from_outline, to_outline);
-        if (count < kFewestOutline || count > kMostOutline) result.one_outline = false;
-      }
-      if (!result.one_outline) return result;
-      result.frames = std::move(frames);
-      result.step_costs = std::move(costs);
-      return result;
+    t.costs.push_back(step_cost(*shown, to));
+    for (double c : t.costs) t.worst = std::max(t.worst, c);
+    return t;
+  };
+  // The fewest n with every step good. Steps of an even spacing cost about direct / (n + 1), so
+  // the search starts there and walks down while n - 1 still fits, or up until n fits: two or
+  // three tries instead of n.
+  const int guess =
+      std::clamp(int(std::ceil(direct / std::max(good, 1e-9))) - 1, 1, max_inbetweens);
+  std::optional<Try> chosen;
+  Try t = make(guess);
+  if (t.worst <= good) {
+    for (int n = guess - 1; n >= 1; --n) {
+      Try fewer = make(n);
+      if (fewer.worst > good) break;
+      t = std::move(fewer);
+    }
+    chosen = std::move(t);
+  } else {
+    for (int n = guess + 1; n <= max_inbetweens && t.worst > good; ++n) t = make(n);
+    // Even the most frames are not all good: still better than the cut when below it.
+    if (t.worst <= good || (int(t.frames.size()) == max_inbetweens && t.worst < direct)) {
+      chosen = std::move(t);
     }
   }
+  if (!chosen) return result;
+  result.one_outline = true;
+  for (const RgbaImage& frame : chosen->frames) {
+    const double count = OutlineCount(OutlineOf(frame), from_outline, to_outline);
+    if (count < kFewestOutline || count > kMostOutline) result.one_outline = false;
+  }
+  if (!result.one_outline) return result;
+  result.frames = std::move(chosen->frames);
+  result.step_costs = std::move(chosen->costs);
   return result;
 }
 

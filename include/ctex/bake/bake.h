@@ -18,6 +18,7 @@
 #include "ctex/bake/events.h"
 #include "ctex/bake/frameset.h"
 #include "ctex/bake/graph.h"
+#include "ctex/bake/made_steps.h"
 #include "ctex/bake/path_tables.h"
 #include "ctex/bake/progress.h"
 
@@ -41,6 +42,9 @@ struct BakeOptions {
   /// The atlas pages (AssetContents::atlas), packed from the frames' trimmed source pixels;
   /// atlas.enabled = false bakes an asset without one.
   AtlasOptions atlas;
+  /// Made inbetweens for the costly steps of the baked paths (docs/INBETWEENS.md); most = 0, the
+  /// default, makes none. They need the atlas (made frames have no source file).
+  MadeStepOptions inbetweens;
   /// Authored frame events (`--event Run:3=footstep`), each frame named as Asset::FindFrame
   /// names it; Bake adds those of every input folder's events.json (kEventsFileName) and stores
   /// them all (AssetContents::event_names, frame_events). A frame the bake does not have is a
@@ -95,8 +99,9 @@ struct BakeInputs {
 
 /// What the bake found besides the asset, for a person.
 struct BakeReport {
-  std::string frames;     ///< DescribeFrameSet of the loaded frames
-  int isomap_k_used = 0;  ///< k plain Isomap needed for one component (0 if not computed)
+  std::string frames;          ///< DescribeFrameSet of the loaded frames
+  int isomap_k_used = 0;       ///< k plain Isomap needed for one component (0 if not computed)
+  MadeStepsReport inbetweens;  ///< what the made inbetweens cost (zeros when off)
 };
 
 /// A finished bake.

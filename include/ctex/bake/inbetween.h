@@ -84,9 +84,11 @@ struct StepInbetweens {
 using StepCost = std::function<double(const RgbaImage& shown, const RgbaImage& next)>;
 
 /// Inbetweens for the step from -> to: registers each onto the other (`registered`), checks the
-/// halfway frame's warps agree (`agreed`), then makes n = 1, 2, ...
-/// up to max_inbetweens evenly spaced inbetweens (MakeInbetween) and returns the first n whose
-/// every step costs at most `good` by `step_cost`. When even max_inbetweens do not get there,
+/// halfway frame's warps agree (`agreed`), then looks for the fewest n (up to max_inbetweens)
+/// evenly spaced inbetweens (MakeInbetween) whose every step costs at most `good` by
+/// `step_cost`: it starts at n = ceil(direct / good) - 1 (even steps cost about direct / (n + 1))
+/// and walks down while n - 1 still fits, or up until n fits, so the n returned fits and n - 1
+/// does not (when n > 1). When even max_inbetweens do not get there,
 /// those are returned if their worst step is below the direct step's (fewer, larger steps are
 /// still better than a cut), else none. No frame is made when the direct step already costs at
 /// most `good`, when max_inbetweens is 0, when the registration fails (`registered`), when the

@@ -1,0 +1,271 @@
+// SPDX-License-Identifier: MIT
+// Made inbetweens in the bake: the costly steps of the baked paths, each made on a canvas where
+// the runtime's placement shows its two drawings (docs/INBETWEENS.md, "In the bake").
+#include "ctex/bake/made_steps.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <optional>
+
+#include "ctex/bake/error.h"
+#include "ctex/bake/inbetween.h"
+#include "ctex/bake/path_tables.h"
+#include "helpers.h"
+
+namespace ctex::bake {
+
+namespace {
+
+// Transparent pixels kept around the union of the two drawings: room for the warps' arcs.
+constexpr int kCanvasMargin = 8;
+
+// The runtime's AnchorVelocity (ctex/resequence.h) over the bake's records.
+glm::vec2 AnchorVelocityOf(const AssetContents& a, const std::vector<int>& next, int frame) {
+  const FrameInfo& f = a.frames[std::size_t(frame)];
+  const int n = next[std::size_t(frame)];
+  if (n >= 0 && n != frame) return a.frames[std::size_t(n)].anchor - f.anchor;
+  if (f.index_in_clip > 0) return f.anchor - a.frames[std::size_t(frame - 1)].anchor;
+  return glm::vec2(0.0f);
+}
+
+// The runtime's Asset::ClipShift: the mean anchor minus the clip's mean anchor.
+std::vector<glm::vec2> ClipShifts(const AssetContents& a) {
+  std::vector<glm::vec2> shifts(a.clips.size(), glm::vec2(0.0f));
+  if (a.clips.size() <= 1) return shifts;
+  double sx = 0, sy = 0;
+  for (const FrameInfo& f : a.frames) sx += f.anchor.x, sy += f.anchor.y;
+  const double rx = sx / double(a.frames.size()), ry = sy / double(a.frames.size());
+  for (std::size_t c = 0; c < a.clips.size(); ++c) {
+    double cx = 0, cy = 0;
+    const ClipInfo& clip = a.clips[c];
+    for (int i = clip.first_frame; i < clip.first_frame + clip.frame_count; ++i) {
+      cx += a.frames[std::size_t(i)].anchor.x, cy += a.frames[std::size_t(i)].anchor.y;
+    }
+    shifts[c] = {float(rx - cx / clip.frame_count), float(ry - cy / clip.frame_count)};
+  }
+  return shifts;
+}
+
+// `frame` drawn onto `canvas` with its top-left corner at (x, y).
+void Paste(const RgbaImage& frame, int x, int y, RgbaImage* canvas) {
+  for (int row = 0; row < frame.height; ++row) {
+    const int cy = y + row;
+    if (cy < 0 || cy >= canvas->height) continue;
+    for (int col = 0; col < frame.width; ++col) {
+      const int cx = x + col;
+      if (cx < 0 || cx >= canvas->width) continue;
+      std::copy_n(frame.At(col, row), 4, canvas->At(cx, cy));
+    }
+  }
+}
+
+// A made frame's measures and its pixels trimmed to its coverage: `image` is the crop of its
+// canvas (x0 + image.width by y0 + image.height, from the origin) whose top-left corner is
+// (x0, y0).
+MadeFrameData Measure(const RgbaImage& image, int x0, int y0, glm::vec2 anchor,
+                      TrimmedFrame* trimmed) {
+  MadeFrameData m;
+  m.width = x0 + image.width;
+  m.height = y0 + image.height;
+  m.anchor = anchor;
+  int bx0 = image.width, by0 = image.height, bx1 = 0, by1 = 0;
+  double volume = 0, cx = 0, cy = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const int alpha = image.At(x, y)[3];
+      if (alpha == 0) continue;
+      const double w = alpha / 255.0;
+      volume += w;
+      cx += w * (x + 0.5);
+      cy += w * (y + 0.5);
+      bx0 = std::min(bx0, x), by0 = std::min(by0, y);
+      bx1 = std::max(bx1, x + 1), by1 = std::max(by1, y + 1);
+    }
+  }
+  if (volume == 0) bx0 = by0 = 0, bx1 = by1 = 1;  // never for a made frame (it has an outline)
+  m.pixel_volume = float(volume);
+  if (volume > 0) m.centroid = {float(x0 + cx / volume), float(y0 + cy / volume)};
+  m.bounds = {x0 + bx0, y0 + by0, x0 + bx1, y0 + by1};
+  trimmed->x = x0 + bx0;
+  trimmed->y = y0 + by0;
+  trimmed->image = RgbaImage(bx1 - bx0, by1 - by0);
+  for (int y = by0; y < by1; ++y) {
+    std::copy_n(image.At(bx0, y), std::size_t(bx1 - bx0) * 4, trimmed->image.At(0, y - by0));
+  }
+  return m;
+}
+
+struct MadeStepResult {
+  std::optional<MadeStepData> step;
+  std::vector<TrimmedFrame> pixels;
+};
+
+}  // namespace
+
+void MadeStepOptions::Validate() const {
+  if (most < 0 || most > 64) {
+    throw Error("inbetweens: " + std::to_string(most) + " per step is outside [0, 64]");
+  }
+  if (max_steps < 1 || max_steps > (1 << 20)) {
+    throw Error("inbetween steps: " + std::to_string(max_steps) + " is outside [1, 1048576]");
+  }
+  if (fill_window < 1 || fill_window > 1024) {
+    throw Error("inbetweens: fill window " + std::to_string(fill_window) + " is outside [1, 1024]");
+  }
+}
+
+std::vector<CostlyStep> CostlyPathSteps(const AssetContents& a, int fill_window) {
+  const int n = int(a.frames.size());
+  const std::vector<int> next = NextFrames(a.clips);
+  std::vector<long> uses(a.neighbours.size(), 0);
+  std::vector<std::uint32_t> edge_of(std::size_t(n), 0);
+  for (int from = 0; from < n; ++from) {
+    // The row's edges by neighbour, for counting each target's first move.
+    for (std::uint32_t e = a.offsets[std::size_t(from)]; e < a.offsets[std::size_t(from) + 1];
+         ++e) {
+      edge_of[a.neighbours[e]] = e;
+    }
+    for (int to = 0; to < n; ++to) {
+      if (to == from) continue;
+      const int move = a.FirstMove(from, to);
+      if (move != from) ++uses[edge_of[std::size_t(move)]];
+    }
+  }
+  std::vector<CostlyStep> steps;
+  for (int from = 0; from < n; ++from) {
+    const FrameInfo& f = a.frames[std::size_t(from)];
+    for (std::uint32_t e = a.offsets[std::size_t(from)]; e < a.offsets[std::size_t(from) + 1];
+         ++e) {
+      const int to = int(a.neighbours[e]);
+      const float cost = a.continuity[e];
+      if (uses[e] == 0 || !std::isfinite(cost) || !(cost > a.good_threshold)) continue;
+      const FrameInfo& t = a.frames[std::size_t(to)];
+      if (t.clip == f.clip && to - from > 1 && to - from <= fill_window) continue;  // filled
+      if (a.clips[std::size_t(f.clip)].draw_scale != a.clips[std::size_t(t.clip)].draw_scale) {
+        continue;
+      }
+      const int p = next[std::size_t(from)] >= 0 ? next[std::size_t(from)] : from;
+      steps.push_back({from, to, p, uses[e], cost});
+    }
+  }
+  std::sort(steps.begin(), steps.end(), [](const CostlyStep& x, const CostlyStep& y) {
+    if (x.uses != y.uses) return x.uses > y.uses;
+    return std::make_pair(x.from, x.to) < std::make_pair(y.from, y.to);
+  });
+  return steps;
+}
+
+MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
+                             const MadeStepOptions& options, AssetContents* contents,
+                             std::vector<TrimmedFrame>* made_pixels, ProgressSink* progress) {
+  options.Validate();
+  AssetContents& a = *contents;
+  if (trimmed.size() != a.frames.size()) {
+    throw Error("inbetweens: " + std::to_string(trimmed.size()) + " trimmed frames for " +
+                std::to_string(a.frames.size()) + " frames");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  a.inbetweens = options.most;
+  a.made_steps.clear();
+  MadeStepsReport report;
+  if (options.most == 0) return report;
+  std::vector<CostlyStep> steps = CostlyPathSteps(a, options.fill_window);
+  if (int(steps.size()) > options.max_steps) steps.resize(std::size_t(options.max_steps));
+  report.candidates = int(steps.size());
+  const std::vector<int> next = NextFrames(a.clips);
+  const std::vector<glm::vec2> shifts = ClipShifts(a);
+  const bool ground = a.anchor == AnchorMode::kGround;
+
+  StageTimer stage(progress, "inbetweens", std::int64_t(steps.size()));
+  std::vector<MadeStepResult> results(steps.size());
+  std::atomic<std::int64_t> done{0};
+  std::mutex progress_mutex;
+  internal::ParallelFor(int(steps.size()), [&](int i) {
+    const CostlyStep& step = steps[std::size_t(i)];
+    const FrameInfo& fa = a.frames[std::size_t(step.from)];
+    const FrameInfo& fb = a.frames[std::size_t(step.to)];
+    const TrimmedFrame& tp = trimmed[std::size_t(step.drawn_next)];
+    const TrimmedFrame& tb = trimmed[std::size_t(step.to)];
+    // The made frames' canvas is p's (source pixels of the clip of a): a made pixel at rest lands
+    // where p's pixel there lands, so entering the step moves nothing and the offset's decay
+    // keeps them in place. Their anchor is A_a + v(a), where the drawn motion takes a's anchor
+    // (the first made frame is placed as a jump from a: its correction is then 0). b's pixels go
+    // where the jump out of the last made frame puts b: moved by that anchor minus A_b on the
+    // axes velocity matching corrects, by the clips' alignment difference on the vertical of
+    // ground anchors (which keeps b's row). Whole pixels: b is shown unresampled.
+    const glm::vec2 anchor = fa.anchor + AnchorVelocityOf(a, next, step.from);
+    glm::vec2 shift_b = anchor - fb.anchor;
+    if (ground) shift_b.y = shifts[std::size_t(fb.clip)].y - shifts[std::size_t(fa.clip)].y;
+    const int bx = int(std::lround(shift_b.x)) + tb.x, by = int(std::lround(shift_b.y)) + tb.y;
+    // A b that lands left of or above p's canvas would be cut: the step stays a cut.
+    if (bx < 0 || by < 0) return;
+    // The work is done on the drawings' bounding box with a margin (crop origin x0, y0).
+    const int x0 = std::max(0, std::min(tp.x, bx) - kCanvasMargin);
+    const int y0 = std::max(0, std::min(tp.y, by) - kCanvasMargin);
+    const int x1 = std::max(tp.x + tp.image.width, bx + tb.image.width) + kCanvasMargin;
+    const int y1 = std::max(tp.y + tp.image.height, by + tb.image.height) + kCanvasMargin;
+    RgbaImage from(x1 - x0, y1 - y0), to(x1 - x0, y1 - y0);
+    Paste(tp.image, tp.x - x0, tp.y - y0, &from);
+    Paste(tb.image, bx - x0, by - y0, &to);
+    const double cut = PartialHausdorff(OutlineOf(from), OutlineOf(to));
+    // The set's good threshold as a share of the cut, carried over to the partial Hausdorff.
+    const double scale = cut > 0 ? double(step.cost) / cut : 0.0;
+    if (!(scale > 0)) return;
+    const double good = double(a.good_threshold) / scale;
+    const StepInbetweens made = MakeStepInbetweens(
+        from, to, options.most, good, [](const RgbaImage& shown, const RgbaImage& next_frame) {
+          return PartialHausdorff(OutlineOf(shown), OutlineOf(next_frame));
+        });
+    if (!made.frames.empty()) {
+      MadeStepData data;
+      data.from = step.from;
+      data.to = step.to;
+      data.exit_cost = float(made.step_costs.back() * scale);
+      MadeStepResult& out = results[std::size_t(i)];
+      out.pixels.resize(made.frames.size());
+      for (std::size_t k = 0; k < made.frames.size(); ++k) {
+        MadeFrameData m = Measure(made.frames[k], x0, y0, anchor, &out.pixels[k]);
+        m.cost = float(made.step_costs[k] * scale);
+        data.frames.push_back(m);
+      }
+      out.step = std::move(data);
+    }
+    if (progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      progress->Advance(++done);
+    }
+  });
+  // Sorted by (from, to), the asset's order; frames numbered in that order.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (results[i].step) {
+      order.push_back(i);
+    } else {
+      ++report.refused;
+    }
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return std::make_pair(steps[x].from, steps[x].to) < std::make_pair(steps[y].from, steps[y].to);
+  });
+  for (std::size_t i : order) {
+    report.frames += int(results[i].step->frames.size());
+    a.made_steps.push_back(std::move(*results[i].step));
+    for (TrimmedFrame& t : results[i].pixels) made_pixels->push_back(std::move(t));
+  }
+  report.made = int(a.made_steps.size());
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (progress) {
+    progress->Note("inbetweens: " + std::to_string(report.frames) + " frames made for " +
+                   std::to_string(report.made) + " of " + std::to_string(report.candidates) +
+                   " costly path steps (" + std::to_string(report.refused) + " left as cuts) in " +
+                   internal::FormatNumber(report.seconds) + " s");
+  }
+  return report;
+}
+
+}  // namespace ctex::bake

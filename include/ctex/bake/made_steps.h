@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+// Made inbetweens in the bake (docs/INBETWEENS.md): which steps of the baked paths get them, and
+// making them from the frames' source pixels into AssetContents::made_steps.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ctex/bake/asset.h"
+#include "ctex/bake/frameset.h"
+#include "ctex/bake/progress.h"
+
+namespace ctex::bake {
+
+/// What the bake makes inbetweens for.
+struct MadeStepOptions {
+  /// The most inbetweens one step may get, [0, 64]; 0 makes none (`--inbetweens`).
+  int most = 0;
+  /// The most steps that get them, most-used first, [1, 1 << 20] (`--inbetween-steps`): bounds
+  /// the bake time (a step costs about 0.1 to 1 s) and the atlas area.
+  int max_steps = 256;
+  /// Steps the runtime fills with drawn frames (a jump ahead in the clip within this many frames,
+  /// ResequenceOptions::fill_window) are left alone; [1, 1024].
+  int fill_window = 8;
+
+  /// Throws Error naming the first option out of range.
+  void Validate() const;
+};
+
+/// One step of the baked paths whose continuity error is above the good threshold.
+struct CostlyStep {
+  int from = 0, to = 0;  ///< a -> b, an edge of the graph
+  int drawn_next = 0;    ///< p: the frame drawn after a (Asset::NextFrame), a itself at a clip end
+  long uses = 0;         ///< (source, target) pairs whose first move it is
+  float cost = 0.0f;     ///< its continuity error D(p, b), units of the metric
+};
+
+/// The steps a -> b that the first-move tables of `contents` take (a first move of some target)
+/// whose continuity error is above good (finite), most-used first (ties by (a, b)): those a
+/// drawn frame does not carry on from. Left out: steps Resequence fills with drawn frames (b
+/// ahead of a in its clip, at most fill_window frames) and steps between clips of different draw
+/// scales. O(N^2) first moves.
+std::vector<CostlyStep> CostlyPathSteps(const AssetContents& contents, int fill_window);
+
+/// What AddMadeSteps did, for a person and for `info`.
+struct MadeStepsReport {
+  int candidates = 0;  ///< costly steps considered (at most max_steps)
+  int made = 0;        ///< steps that got inbetweens
+  int frames = 0;      ///< made frames
+  int refused = 0;     ///< steps left as cuts (registration failed, warps disagree, no gain)
+  double seconds = 0;  ///< time spent making them
+};
+
+/// Makes inbetweens for the costly path steps of `contents` (CostlyPathSteps, the first
+/// max_steps) and stores them in contents->made_steps (with contents->inbetweens = most), their
+/// trimmed pixels appended to `made_pixels` in frame order (for the atlas, which must then be
+/// packed from the drawn frames' then these). `trimmed` holds every drawn frame's trimmed source
+/// pixels (LoadOptions::keep_trimmed). Each step a -> b (p drawn after a) puts p and b on one
+/// canvas where p's pixels sit where the drawn motion shows p and b's where the jump out of the
+/// last made frame shows b (velocity matching, clip alignment, ground anchors: docs/INBETWEENS.md),
+/// then MakeStepInbetweens with the partial Hausdorff distance: every step is made at most
+/// good / D(p, b) of the cut's partial Hausdorff distance, the set's good threshold carried over
+/// as a share of the cut. The costs stored are that measure scaled back to the metric's units.
+/// Deterministic whatever the thread count. Throws Error for bad options or sizes.
+MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
+                             const MadeStepOptions& options, AssetContents* contents,
+                             std::vector<TrimmedFrame>* made_pixels,
+                             ProgressSink* progress = nullptr);
+
+}  // namespace ctex::bake
