@@ -27,22 +27,53 @@ std::string Size(int w, int h) {
   return "{\"w\": " + std::to_string(w) + ", \"h\": " + std::to_string(h) + "}";
 }
 
+// A frame's canvas and anchor, drawn (i < N) or made (N + its index among the made frames).
+struct FrameCanvas {
+  int width = 0, height = 0;
+  glm::vec2 anchor{0.0f};
+  int clip = 0;  // a made frame's: that of the frame its step leaves
+};
+
+// Every frame the atlas holds, drawn then made, with its name: a drawn frame as FrameName names
+// it, a made one "<from>-><to>#k" (the k-th inbetween of that step, 1-based).
+struct ExportFrames {
+  std::vector<FrameCanvas> canvases;
+  std::vector<std::string> names;
+};
+
+ExportFrames FramesOf(const AssetContents& a) {
+  ExportFrames out;
+  for (int i = 0; i < int(a.frames.size()); ++i) {
+    const FrameInfo& f = a.frames[std::size_t(i)];
+    out.canvases.push_back({f.source_width, f.source_height, f.anchor, f.clip});
+    out.names.push_back(FrameName(a, i));
+  }
+  for (const MadeStepData& step : a.made_steps) {
+    for (std::size_t k = 0; k < step.frames.size(); ++k) {
+      const MadeFrameData& m = step.frames[k];
+      out.canvases.push_back({m.width, m.height, m.anchor, a.frames[std::size_t(step.from)].clip});
+      out.names.push_back(FrameName(a, step.from) + "->" + FrameName(a, step.to) + "#" +
+                          std::to_string(k + 1));
+    }
+  }
+  return out;
+}
+
 // The members every format gives a frame, after its name: where it is in the page, how it sits
 // in its source canvas, and its anchor as a fraction of that canvas. `pivot` is TexturePacker's
 // spelling, `anchor` PixiJS's (Phaser reads either); both hold the same point.
-std::string FrameMembers(const AssetContents& a, int frame, const std::string& indent) {
+std::string FrameMembers(const AssetContents& a, const FrameCanvas& f, int frame,
+                         const std::string& indent) {
   const SpriteData& s = a.atlas->sprites[std::size_t(frame)];
-  const FrameInfo& f = a.frames[std::size_t(frame)];
-  const bool trimmed =
-      s.trim_x != 0 || s.trim_y != 0 || s.width != f.source_width || s.height != f.source_height;
-  const std::string pivot = "{\"x\": " + JsonNumber(double(f.anchor.x) / f.source_width) +
-                            ", \"y\": " + JsonNumber(double(f.anchor.y) / f.source_height) + "}";
+  const bool trimmed = s.trim_x != 0 || s.trim_y != 0 || s.width != f.width || s.height != f.height;
+  const std::string pivot = "{\"x\": " + JsonNumber(double(f.anchor.x) / f.width) +
+                            ", \"y\": " + JsonNumber(double(f.anchor.y) / f.height) + "}";
   std::string out;
   out += indent + "\"frame\": " + Rect(s.x, s.y, s.width, s.height) + ",\n";
   out += indent + "\"rotated\": false,\n";
   out += indent + "\"trimmed\": " + (trimmed ? "true" : "false") + ",\n";
   out += indent + "\"spriteSourceSize\": " + Rect(s.trim_x, s.trim_y, s.width, s.height) + ",\n";
-  out += indent + "\"sourceSize\": " + Size(f.source_width, f.source_height) + ",\n";
+  out += indent + "\"sourceSize\": " + Size(f.width, f.height) + ",\n";
   out += indent + "\"pivot\": " + pivot + ",\n";
   out += indent + "\"anchor\": " + pivot;
   return out;
@@ -57,13 +88,14 @@ std::string App(const std::string& indent) {
 // TexturePacker's JSON (Hash) for one page: {"frames": {name: {...}}, "meta": {...}}.
 std::string TexturePackerHash(const AssetContents& a, const std::string& image) {
   const AtlasPageData& page = a.atlas->pages[0];
+  const ExportFrames frames = FramesOf(a);
   std::string out = "{\n  \"frames\": {\n";
   bool first = true;
-  for (int i = 0; i < int(a.frames.size()); ++i) {
+  for (int i = 0; i < int(frames.names.size()); ++i) {
     if (!first) out += ",\n";
     first = false;
-    out +=
-        "    " + JsonString(FrameName(a, i)) + ": {\n" + FrameMembers(a, i, "      ") + "\n    }";
+    out += "    " + JsonString(frames.names[std::size_t(i)]) + ": {\n" +
+           FrameMembers(a, frames.canvases[std::size_t(i)], i, "      ") + "\n    }";
   }
   // PixiJS's Spritesheet makes an AnimatedSprite's frame list of each entry.
   out += "\n  },\n  \"animations\": {\n";
@@ -86,6 +118,7 @@ std::string TexturePackerHash(const AssetContents& a, const std::string& image) 
 // Phaser 3's multiatlas (TexturePacker's "Phaser 3" multipack): one entry per page in
 // "textures", each with its image and its frames as an array named by "filename".
 std::string TexturePackerMulti(const AssetContents& a, const std::vector<std::string>& images) {
+  const ExportFrames frames = FramesOf(a);
   std::string out = "{\n  \"textures\": [\n";
   for (std::size_t p = 0; p < a.atlas->pages.size(); ++p) {
     const AtlasPageData& page = a.atlas->pages[p];
@@ -94,12 +127,13 @@ std::string TexturePackerMulti(const AssetContents& a, const std::vector<std::st
     out += "      \"size\": " + Size(page.width, page.height) + ",\n";
     out += "      \"scale\": 1,\n      \"frames\": [\n";
     bool first = true;
-    for (int i = 0; i < int(a.frames.size()); ++i) {
+    for (int i = 0; i < int(frames.names.size()); ++i) {
       if (a.atlas->sprites[std::size_t(i)].page != int(p)) continue;
       if (!first) out += ",\n";
       first = false;
-      out += "        {\n          \"filename\": " + JsonString(FrameName(a, i)) + ",\n" +
-             FrameMembers(a, i, "          ") + "\n        }";
+      out += "        {\n          \"filename\": " + JsonString(frames.names[std::size_t(i)]) +
+             ",\n" + FrameMembers(a, frames.canvases[std::size_t(i)], i, "          ") +
+             "\n        }";
     }
     out += std::string("\n      ]\n    }") + (p + 1 < a.atlas->pages.size() ? ",\n" : "\n");
   }
@@ -111,13 +145,15 @@ std::string TexturePackerMulti(const AssetContents& a, const std::vector<std::st
 // createFromAseprite looks a tag's frames up by), and one frame tag per clip.
 std::string Aseprite(const AssetContents& a, const std::string& image) {
   const AtlasPageData& page = a.atlas->pages[0];
+  const ExportFrames frames = FramesOf(a);
+  const int count = int(frames.names.size());
   std::string out = "{\n  \"frames\": [\n";
-  for (int i = 0; i < int(a.frames.size()); ++i) {
-    const ClipInfo& clip = a.clips[std::size_t(a.frames[std::size_t(i)].clip)];
-    const long duration = std::lround(1000.0 / double(clip.fps));
+  for (int i = 0; i < count; ++i) {
+    const FrameCanvas& f = frames.canvases[std::size_t(i)];
+    const long duration = std::lround(1000.0 / double(a.clips[std::size_t(f.clip)].fps));
     out += "    {\n      \"filename\": " + JsonString(std::to_string(i)) + ",\n" +
-           FrameMembers(a, i, "      ") + ",\n      \"duration\": " + std::to_string(duration) +
-           "\n    }" + (i + 1 < int(a.frames.size()) ? ",\n" : "\n");
+           FrameMembers(a, f, i, "      ") + ",\n      \"duration\": " + std::to_string(duration) +
+           "\n    }" + (i + 1 < count ? ",\n" : "\n");
   }
   out += "  ],\n  \"meta\": {\n" + App("    ") + ",\n";
   out += "    \"image\": " + JsonString(image) + ",\n";

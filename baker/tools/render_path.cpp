@@ -100,15 +100,15 @@ std::vector<RgbaImage> RenderStates(SourceFrames& sources, const AssetContents& 
                                     const RenderPathOptions& options, float origin[2]) {
   if (states.empty()) throw Error("render: no frames to draw");
   for (const SpriteState& s : states) {
-    if (s.frame < 0 || s.frame >= int(contents.frames.size()) ||
-        s.blend_from_frame >= int(contents.frames.size())) {
+    if (s.frame < 0 || s.frame >= contents.ShownFrameCount() ||
+        s.blend_from_frame >= contents.ShownFrameCount()) {
       throw Error("render: a state names a frame outside the asset");
     }
   }
   // The canvas: the source canvases and every placed frame's box (blended ones too).
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   auto include = [&](int frame, glm::vec2 anchor, glm::vec2 position, float scale) {
-    const FrameInfo& f = contents.frames[std::size_t(frame)];
+    const FrameInfo f = contents.ShownFrame(frame);
     x1 = std::max(x1, double(f.source_width));
     y1 = std::max(y1, double(f.source_height));
     double box[4];
@@ -142,10 +142,10 @@ std::vector<RgbaImage> RenderStates(SourceFrames& sources, const AssetContents& 
     std::fill(layer.begin(), layer.end(), 0.0f);
     const bool blend = s.blend_weight > 0.0f && s.blend_from_frame >= 0;
     const float w = blend ? std::clamp(s.blend_weight, 0.0f, 1.0f) : 0.0f;
-    AddPlaced(sources.Load(s.frame), contents.frames[std::size_t(s.frame)], s.anchor, s.position,
-              s.scale, 1.0f - w, ox, oy, width, height, layer);
+    AddPlaced(sources.Load(s.frame), contents.ShownFrame(s.frame), s.anchor, s.position, s.scale,
+              1.0f - w, ox, oy, width, height, layer);
     if (blend) {
-      AddPlaced(sources.Load(s.blend_from_frame), contents.frames[std::size_t(s.blend_from_frame)],
+      AddPlaced(sources.Load(s.blend_from_frame), contents.ShownFrame(s.blend_from_frame),
                 s.blend_from_anchor, s.blend_from_position, s.blend_from_scale, w, ox, oy, width,
                 height, layer);
     }

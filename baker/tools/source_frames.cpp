@@ -27,7 +27,7 @@ SourceFrames::SourceFrames(const AssetContents* contents, std::string asset_path
     : contents_(contents),
       asset_path_(std::move(asset_path)),
       root_(std::move(root)),
-      cache_(contents->frames.size()) {}
+      cache_(std::size_t(contents->ShownFrameCount())) {}
 
 std::string SourceFrames::Resolve(int frame) const {
   if (frame < 0 || frame >= int(contents_->frames.size())) {
@@ -75,7 +75,7 @@ const RgbaImage& SourceFrames::Page(int page) {
 // The frame as a game draws it: its page rect, placed into a transparent source canvas at its
 // trim offset (docs/FORMAT.md, "Drawing").
 void SourceFrames::LoadFromAtlas(int frame, Entry& entry) {
-  const FrameInfo& info = contents_->frames[std::size_t(frame)];
+  const FrameInfo info = contents_->ShownFrame(frame);
   const SpriteData& s = contents_->atlas->sprites[std::size_t(frame)];
   const RgbaImage& page = Page(s.page);
   if (s.x < 0 || s.y < 0 || s.x + s.width > page.width || s.y + s.height > page.height ||
@@ -104,14 +104,18 @@ void SourceFrames::LoadFromAtlas(int frame, Entry& entry) {
 }
 
 const RgbaImage& SourceFrames::Load(int frame) {
-  if (frame < 0 || frame >= int(contents_->frames.size())) {
+  if (frame < 0 || frame >= contents_->ShownFrameCount()) {
     throw Error(asset_path_ + ": frame " + std::to_string(frame) + " out of range");
   }
-  Entry& entry = cache_[frame];
+  Entry& entry = cache_[std::size_t(frame)];
   if (entry.loaded) return entry.image;
   if (FromAtlas()) {
     LoadFromAtlas(frame, entry);
     return entry.image;
+  }
+  if (frame >= int(contents_->frames.size())) {
+    throw Error(asset_path_ + ": made frame " + std::to_string(frame) +
+                " has no source image (it is drawn from the atlas, which the asset lacks)");
   }
   const std::string file = Resolve(frame);
   const FrameInfo& info = contents_->frames[frame];

@@ -32,7 +32,10 @@ ExportFormat ParseExportFormat(std::string_view name);
 // which ctex::Asset::FindFrame resolves back to the frame.
 
 /// The JSON text of `contents`' atlas in `format`; `images[p]` is the file name meta.image gives
-/// page p (relative to the JSON's folder), one per page. Deterministic. Throws Error when the
+/// page p (relative to the JSON's folder), one per page. Made inbetweens (format 6) follow the
+/// drawn frames, in frame order: TexturePacker names one "<from>-><to>#k" ("walk:3->jump:8#1",
+/// the k-th of that step), Aseprite by its frame index N + i as the runtime numbers it; they are in
+/// no animation or frame tag. Deterministic. Throws Error when the
 /// asset has no atlas, when `images` does not hold one name per page, or for kAseprite when the
 /// atlas has several pages (Aseprite's JSON names one image).
 std::string ExportJson(const AssetContents& contents, ExportFormat format,
