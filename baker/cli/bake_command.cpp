@@ -90,6 +90,7 @@ int RunBake(Args& args) {
   options.atlas = ParseAtlasOptions(args);
   if (auto v = args.Int("--inbetweens", 0, 64)) options.inbetweens.most = *v;
   if (auto v = args.Int("--inbetween-steps", 1, 1 << 20)) options.inbetweens.max_steps = *v;
+  if (auto v = args.Float("--inbetween-area", 0.0f, 1000.0f)) options.inbetweens.max_area = *v;
   if (options.inbetweens.most > 0 && !options.atlas.enabled) {
     throw UsageError(
         "bake: --inbetweens needs the atlas (made frames are drawn from it); drop "
@@ -155,8 +156,11 @@ int RunBake(Args& args) {
               asset.abrupt_threshold, asset.threshold_rule.c_str());
   if (asset.inbetweens > 0) {
     const MadeStepsReport& made = result.report.inbetweens;
-    std::printf("inbetweens: %d frames for %d of %d costly path steps (%d left as cuts), %.1f s\n",
-                made.frames, made.made, made.candidates, made.refused, made.seconds);
+    std::printf(
+        "inbetweens: %d frames for %d of %d costly path steps (%d left as cuts), %.1f s; their "
+        "area %.0f%% of the drawn frames'%s\n",
+        made.frames, made.made, made.candidates, made.refused, made.seconds,
+        100.0 * made.area_share, made.stopped_by_area ? " (--inbetween-area stopped them)" : "");
   }
   if (!asset.frame_events.empty()) {
     std::printf("events: %zu authored (%zu names)\n", asset.frame_events.size(),
@@ -175,6 +179,7 @@ const Command kBakeCommand = {
     "       [--abrupt A] [--path-slack S] [--path-order bake|dfs|dfs-nearest|bfs|spt|mst]\n"
     "       [--continuity W] [--continuity-edges N] [--loop CLIP] [--no-loop CLIP]\n"
     "       [--event CLIP:INDEX=NAME] [--inbetweens N] [--inbetween-steps K]\n"
+    "       [--inbetween-area F]\n"
     "       [--no-isomap-curve] [--atlas-max-size N] [--atlas-pot] [--premultiplied]\n"
     "       [--atlas-padding N] [--atlas-extrude N] [--embed-atlas] [--no-atlas]\n"
     "       [load options] [render options for .glb inputs]\n"
@@ -186,7 +191,8 @@ const Command kBakeCommand = {
     "      detected loop flags (docs/PATHS.md), --event Run:3=footstep (repeatable) authors\n"
     "      an event on a frame, as an input folder's events.json does\n"
     "      (docs/INPUTS.md), --inbetweens N draws up to N inbetweens into each costly step\n"
-    "      the paths take (default 0: none), for the K most-used such steps (default 256;\n"
+    "      the paths take (default 0: none), for the K such steps that save most (default 256)\n"
+    "      while their area stays within F times the drawn frames' (default 1;\n"
     "      docs/INBETWEENS.md)\n" CTEX_ATLAS_OPTIONS_USAGE,
     RunBake};
 

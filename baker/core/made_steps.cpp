@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "ctex/bake/error.h"
+#include "ctex/bake/image.h"
 #include "ctex/bake/inbetween.h"
 #include "ctex/bake/path_tables.h"
 #include "helpers.h"
@@ -65,13 +66,13 @@ void Paste(const RgbaImage& frame, int x, int y, RgbaImage* canvas) {
 }
 
 // A made frame's measures and its pixels trimmed to its coverage: `image` is the crop of its
-// canvas (x0 + image.width by y0 + image.height, from the origin) whose top-left corner is
-// (x0, y0).
-MadeFrameData Measure(const RgbaImage& image, int x0, int y0, glm::vec2 anchor,
-                      TrimmedFrame* trimmed) {
+// canvas whose top-left corner is (x0, y0); the canvas is p's (`width` x `height`), grown to hold
+// the crop when b reaches beyond it.
+MadeFrameData Measure(const RgbaImage& image, int x0, int y0, int width, int height,
+                      glm::vec2 anchor, TrimmedFrame* trimmed) {
   MadeFrameData m;
-  m.width = x0 + image.width;
-  m.height = y0 + image.height;
+  m.width = std::max(width, x0 + image.width);
+  m.height = std::max(height, y0 + image.height);
   m.anchor = anchor;
   int bx0 = image.width, by0 = image.height, bx1 = 0, by1 = 0;
   double volume = 0, cx = 0, cy = 0;
@@ -110,6 +111,9 @@ struct MadeStepResult {
 void MadeStepOptions::Validate() const {
   if (most < 0 || most > 64) {
     throw Error("inbetweens: " + std::to_string(most) + " per step is outside [0, 64]");
+  }
+  if (!(max_area >= 0) || !(max_area <= 1000)) {
+    throw Error("inbetween area: " + std::to_string(max_area) + " is outside [0, 1000]");
   }
   if (max_steps < 1 || max_steps > (1 << 20)) {
     throw Error("inbetween steps: " + std::to_string(max_steps) + " is outside [1, 1048576]");
@@ -153,8 +157,12 @@ std::vector<CostlyStep> CostlyPathSteps(const AssetContents& a, int fill_window)
       steps.push_back({from, to, p, uses[e], cost});
     }
   }
-  std::sort(steps.begin(), steps.end(), [](const CostlyStep& x, const CostlyStep& y) {
-    if (x.uses != y.uses) return x.uses > y.uses;
+  // What a step's inbetweens can save over all the paths that take it: its uses times its
+  // excess over good. Largest first (ties by (a, b)).
+  const float good = a.good_threshold;
+  auto gain = [good](const CostlyStep& x) { return double(x.uses) * double(x.cost - good); };
+  std::sort(steps.begin(), steps.end(), [&](const CostlyStep& x, const CostlyStep& y) {
+    if (gain(x) != gain(y)) return gain(x) > gain(y);
     return std::make_pair(x.from, x.to) < std::make_pair(y.from, y.to);
   });
   return steps;
@@ -176,7 +184,6 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
   if (options.most == 0) return report;
   std::vector<CostlyStep> steps = CostlyPathSteps(a, options.fill_window);
   if (int(steps.size()) > options.max_steps) steps.resize(std::size_t(options.max_steps));
-  report.candidates = int(steps.size());
   const std::vector<int> next = NextFrames(a.clips);
   const std::vector<glm::vec2> shifts = ClipShifts(a);
   const bool ground = a.anchor == AnchorMode::kGround;
@@ -185,7 +192,7 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
   std::vector<MadeStepResult> results(steps.size());
   std::atomic<std::int64_t> done{0};
   std::mutex progress_mutex;
-  internal::ParallelFor(int(steps.size()), [&](int i) {
+  auto make_one = [&](int i) {
     const CostlyStep& step = steps[std::size_t(i)];
     const FrameInfo& fa = a.frames[std::size_t(step.from)];
     const FrameInfo& fb = a.frames[std::size_t(step.to)];
@@ -229,7 +236,9 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
       MadeStepResult& out = results[std::size_t(i)];
       out.pixels.resize(made.frames.size());
       for (std::size_t k = 0; k < made.frames.size(); ++k) {
-        MadeFrameData m = Measure(made.frames[k], x0, y0, anchor, &out.pixels[k]);
+        const FrameInfo& fp = a.frames[std::size_t(step.drawn_next)];
+        MadeFrameData m = Measure(made.frames[k], x0, y0, fp.source_width, fp.source_height, anchor,
+                                  &out.pixels[k]);
         m.cost = float(made.step_costs[k] * scale);
         data.frames.push_back(m);
       }
@@ -239,7 +248,78 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
       const std::lock_guard<std::mutex> lock(progress_mutex);
       progress->Advance(++done);
     }
-  });
+  };
+  // Steps between the same drawings placed alike (held drawings: a clip that repeats a pose)
+  // get the same frames: made once, by the first of them in order, and copied.
+  std::vector<std::uint64_t> hashes(trimmed.size());
+  for (std::size_t f = 0; f < trimmed.size(); ++f) {
+    const TrimmedFrame& t = trimmed[f];
+    hashes[f] =
+        HashBytes(t.image.pixels.data(), t.image.pixels.size()) ^
+        (std::uint64_t(std::uint32_t(t.x)) << 32 | std::uint32_t(t.y)) * 0x9E3779B97F4A7C15ull;
+  }
+  auto same_as = [&](std::size_t i, std::size_t j) {
+    const CostlyStep &x = steps[i], &y = steps[j];
+    const FrameInfo &xa = a.frames[std::size_t(x.from)], &ya = a.frames[std::size_t(y.from)];
+    const FrameInfo &xb = a.frames[std::size_t(x.to)], &yb = a.frames[std::size_t(y.to)];
+    return hashes[std::size_t(x.drawn_next)] == hashes[std::size_t(y.drawn_next)] &&
+           hashes[std::size_t(x.to)] == hashes[std::size_t(y.to)] && xa.clip == ya.clip &&
+           xb.clip == yb.clip &&
+           xa.anchor + AnchorVelocityOf(a, next, x.from) ==
+               ya.anchor + AnchorVelocityOf(a, next, y.from) &&
+           xb.anchor == yb.anchor &&
+           a.frames[std::size_t(x.drawn_next)].source_width ==
+               a.frames[std::size_t(y.drawn_next)].source_width &&
+           a.frames[std::size_t(x.drawn_next)].source_height ==
+               a.frames[std::size_t(y.drawn_next)].source_height;
+  };
+  std::vector<std::size_t> original(steps.size());
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    original[i] = i;
+    for (std::size_t j = 0; j < i; ++j) {
+      if (original[j] == j && same_as(i, j)) {
+        original[i] = j;
+        break;
+      }
+    }
+  }
+  // In order, in chunks, until the made frames' area would pass the budget: the steps
+  // kept depend on the order alone, not on thread timing.
+  double drawn_area = 0, made_area = 0;
+  for (const TrimmedFrame& t : trimmed) drawn_area += double(t.image.width) * t.image.height;
+  const double budget = options.max_area * drawn_area;
+  constexpr int kChunk = 8;
+  std::size_t kept = 0;
+  for (std::size_t begin = 0; begin < steps.size() && kept == begin; begin += kChunk) {
+    const std::size_t end = std::min(steps.size(), begin + kChunk);
+    internal::ParallelFor(int(end - begin), [&](int k) {
+      if (original[begin + std::size_t(k)] == begin + std::size_t(k)) make_one(int(begin) + k);
+    });
+    for (std::size_t i = begin; i < end; ++i) {
+      if (original[i] != i) {
+        // A copy of an earlier step's frames, for this step.
+        const MadeStepResult& first = results[original[i]];
+        results[i].pixels = first.pixels;
+        if (first.step) {
+          results[i].step = *first.step;
+          results[i].step->from = steps[i].from;
+          results[i].step->to = steps[i].to;
+        }
+      }
+      double area = 0;
+      for (const TrimmedFrame& t : results[i].pixels) {
+        area += double(t.image.width) * t.image.height;
+      }
+      if (made_area + area > budget) {
+        report.stopped_by_area = true;
+        break;
+      }
+      made_area += area;
+      kept = i + 1;
+    }
+  }
+  results.resize(kept);
+  report.area_share = drawn_area > 0 ? made_area / drawn_area : 0.0;
   // Sorted by (from, to), the asset's order; frames numbered in that order.
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -249,6 +329,7 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
       ++report.refused;
     }
   }
+  report.candidates = int(kept);
   std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
     return std::make_pair(steps[x].from, steps[x].to) < std::make_pair(steps[y].from, steps[y].to);
   });
@@ -263,7 +344,10 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
     progress->Note("inbetweens: " + std::to_string(report.frames) + " frames made for " +
                    std::to_string(report.made) + " of " + std::to_string(report.candidates) +
                    " costly path steps (" + std::to_string(report.refused) + " left as cuts) in " +
-                   internal::FormatNumber(report.seconds) + " s");
+                   internal::FormatNumber(report.seconds) + " s; their area " +
+                   internal::FormatNumber(100 * report.area_share, "%.0f") +
+                   "% of the drawn frames'" +
+                   (report.stopped_by_area ? " (the area budget stopped them)" : ""));
   }
   return report;
 }

@@ -16,9 +16,13 @@ namespace ctex::bake {
 struct MadeStepOptions {
   /// The most inbetweens one step may get, [0, 64]; 0 makes none (`--inbetweens`).
   int most = 0;
-  /// The most steps that get them, most-used first, [1, 1 << 20] (`--inbetween-steps`): bounds
+  /// The most steps that get them, largest gain first, [1, 1 << 20] (`--inbetween-steps`): bounds
   /// the bake time (a step costs about 0.1 to 1 s) and the atlas area.
   int max_steps = 256;
+  /// The made frames' trimmed area at most this times the drawn frames' (`--inbetween-area`),
+  /// [0, 1000]: the steps are made in order until the next would pass it, so the atlas grows
+  /// by about this share at most.
+  double max_area = 1.0;
   /// Steps the runtime fills with drawn frames (a jump ahead in the clip within this many frames,
   /// ResequenceOptions::fill_window) are left alone; [1, 1024].
   int fill_window = 8;
@@ -36,7 +40,8 @@ struct CostlyStep {
 };
 
 /// The steps a -> b that the first-move tables of `contents` take (a first move of some target)
-/// whose continuity error is above good (finite), most-used first (ties by (a, b)): those a
+/// whose continuity error is above good (finite), largest gain first (uses x (cost - good): what
+/// inbetweens can save over every path that takes the step; ties by (a, b)): those a
 /// drawn frame does not carry on from. Left out: steps Resequence fills with drawn frames (b
 /// ahead of a in its clip, at most fill_window frames) and steps between clips of different draw
 /// scales. O(N^2) first moves.
@@ -44,24 +49,27 @@ std::vector<CostlyStep> CostlyPathSteps(const AssetContents& contents, int fill_
 
 /// What AddMadeSteps did, for a person and for `info`.
 struct MadeStepsReport {
-  int candidates = 0;  ///< costly steps considered (at most max_steps)
-  int made = 0;        ///< steps that got inbetweens
-  int frames = 0;      ///< made frames
-  int refused = 0;     ///< steps left as cuts (registration failed, warps disagree, no gain)
-  double seconds = 0;  ///< time spent making them
+  int candidates = 0;     ///< costly steps considered (at most max_steps, within the area budget)
+  int made = 0;           ///< steps that got inbetweens
+  int frames = 0;         ///< made frames
+  int refused = 0;        ///< steps left as cuts (registration failed, warps disagree, no gain)
+  double seconds = 0;     ///< time spent making them
+  double area_share = 0;  ///< made frames' trimmed area over the drawn frames'
+  bool stopped_by_area = false;  ///< the area budget left costly steps without inbetweens
 };
 
 /// Makes inbetweens for the costly path steps of `contents` (CostlyPathSteps, the first
-/// max_steps) and stores them in contents->made_steps (with contents->inbetweens = most), their
-/// trimmed pixels appended to `made_pixels` in frame order (for the atlas, which must then be
-/// packed from the drawn frames' then these). `trimmed` holds every drawn frame's trimmed source
-/// pixels (LoadOptions::keep_trimmed). Each step a -> b (p drawn after a) puts p and b on one
-/// canvas where p's pixels sit where the drawn motion shows p and b's where the jump out of the
-/// last made frame shows b (velocity matching, clip alignment, ground anchors: docs/INBETWEENS.md),
-/// then MakeStepInbetweens with the partial Hausdorff distance: every step is made at most
-/// good / D(p, b) of the cut's partial Hausdorff distance, the set's good threshold carried over
-/// as a share of the cut. The costs stored are that measure scaled back to the metric's units.
-/// Deterministic whatever the thread count. Throws Error for bad options or sizes.
+/// max_steps in order, until the made area would pass max_area) and stores them in
+/// contents->made_steps (with contents->inbetweens = most), their trimmed pixels appended to
+/// `made_pixels` in frame order (for the atlas, which must then be packed from the drawn frames'
+/// then these). `trimmed` holds every drawn frame's trimmed source pixels
+/// (LoadOptions::keep_trimmed). Each step a -> b (p drawn after a) puts p and b on one canvas where
+/// p's pixels sit where the drawn motion shows p and b's where the jump out of the last made frame
+/// shows b (velocity matching, clip alignment, ground anchors: docs/INBETWEENS.md), then
+/// MakeStepInbetweens with the partial Hausdorff distance: every step is made at most good / D(p,
+/// b) of the cut's partial Hausdorff distance, the set's good threshold carried over as a share of
+/// the cut. The costs stored are that measure scaled back to the metric's units. Deterministic
+/// whatever the thread count. Throws Error for bad options or sizes.
 MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
                              const MadeStepOptions& options, AssetContents* contents,
                              std::vector<TrimmedFrame>* made_pixels,

@@ -1,0 +1,199 @@
+// SPDX-License-Identifier: MIT
+// Made inbetweens in the bake (made_steps.h): which steps get them, where their frames sit, and
+// the asset they end up in (verified, shown by the runtime, round-tripped, exported), on a pose
+// sheet: an arm drawn bent at four angles, one drawing per pose.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "ctex/asset.h"
+#include "ctex/bake/bake.h"
+#include "ctex/bake/error.h"
+#include "ctex/bake/made_steps.h"
+#include "ctex/bake/tools/export.h"
+#include "ctex/path.h"
+#include "ctex/player.h"
+#include "ctex/resequence.h"
+#include "test_drawings.h"
+
+namespace ctex::bake {
+namespace {
+
+// Four poses of an arm, each a clip of one frame (a pose sheet), straight alpha.
+BakeInputs ArmSheet() {
+  BakeInputs inputs;
+  for (int pose = 0; pose < 4; ++pose) {
+    ClipSource clip;
+    clip.name = "arm" + std::to_string(pose);
+    clip.origin = "poses";
+    clip.images = {test_drawings::Arm(40.0f * float(pose))};
+    clip.images_have_alpha = true;
+    inputs.clips.push_back(std::move(clip));
+  }
+  return inputs;
+}
+
+BakeOptions SheetOptions(int inbetweens) {
+  BakeOptions options;
+  options.load.working_size = 64;
+  options.isomap_curve = false;
+  options.inbetweens.most = inbetweens;
+  options.inbetweens.max_steps = 12;  // every directed pair of the four poses
+  options.inbetweens.max_area = 8.0;  // four poses: the default budget (their own area) is one step
+  return options;
+}
+
+// The bake of the sheet with up to 6 inbetweens a step, shared by the tests (a few seconds).
+const BakeResult& SheetBake() {
+  static const BakeResult result = Bake(ArmSheet(), SheetOptions(6));
+  return result;
+}
+
+TEST(MadeSteps, OptionsAreChecked) {
+  MadeStepOptions o;
+  o.most = 65;
+  EXPECT_THROW(o.Validate(), Error);
+  o.most = 4;
+  o.max_steps = 0;
+  EXPECT_THROW(o.Validate(), Error);
+  // Made frames are drawn from the atlas: without one the bake refuses them, naming the option.
+  BakeOptions options = SheetOptions(4);
+  options.atlas.enabled = false;
+  try {
+    Bake(ArmSheet(), options);
+    ADD_FAILURE() << "a bake without atlas made inbetweens";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--inbetweens"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MadeSteps, OffByDefaultAndTheSameAssetOtherwise) {
+  const BakeResult off = Bake(ArmSheet(), SheetOptions(0));
+  EXPECT_TRUE(off.contents.made_steps.empty());
+  EXPECT_EQ(off.contents.inbetweens, 0);
+  // Made frames add to the asset; the drawn frames, graph and paths are the bake's own.
+  const AssetContents& on = SheetBake().contents;
+  EXPECT_EQ(on.inbetweens, 6);
+  EXPECT_EQ(on.neighbours, off.contents.neighbours);
+  EXPECT_EQ(on.first_moves.runs, off.contents.first_moves.runs);
+  EXPECT_EQ(on.atlas->sprites.size(), on.frames.size() + std::size_t(on.MadeFrameCount()));
+}
+
+TEST(MadeSteps, EveryMadeStepIsACostlyPathStepMadeCheaper) {
+  const AssetContents& a = SheetBake().contents;
+  ASSERT_FALSE(a.made_steps.empty()) << "no step of the arm sheet got inbetweens";
+  const std::vector<CostlyStep> costly = CostlyPathSteps(a, 8);
+  EXPECT_EQ(SheetBake().report.inbetweens.made, int(a.made_steps.size()));
+  for (const MadeStepData& step : a.made_steps) {
+    SCOPED_TRACE(std::to_string(step.from) + " -> " + std::to_string(step.to));
+    const auto it = std::find_if(costly.begin(), costly.end(), [&](const CostlyStep& c) {
+      return c.from == step.from && c.to == step.to;
+    });
+    ASSERT_NE(it, costly.end()) << "made for a step no path takes at a cost";
+    EXPECT_GT(it->cost, a.good_threshold);
+    // Pose sheets: a single pose has no drawn next frame, so p is a itself.
+    EXPECT_EQ(it->drawn_next, step.from);
+    ASSERT_LE(step.frames.size(), 6u);
+    float worst = step.exit_cost;
+    for (const MadeFrameData& m : step.frames) worst = std::max(worst, m.cost);
+    EXPECT_LT(worst, it->cost) << "the made steps are no better than the cut";
+  }
+}
+
+TEST(MadeSteps, MadeFramesSitWhereTheirStepGoes) {
+  // A pose's made frames are on its own canvas, anchored where its anchor is (a pose has no
+  // drawn motion to carry on), and b is drawn where the jump out of them puts it: its anchor on
+  // theirs (velocity matching). So m_k's centroid lies near the k / (n + 1) point between a's
+  // centroid and b's moved by A_a - A_b.
+  const AssetContents& a = SheetBake().contents;
+  ASSERT_NE(a.anchor, AnchorMode::kGround);  // both axes are matched at a jump
+  for (const MadeStepData& step : a.made_steps) {
+    SCOPED_TRACE(std::to_string(step.from) + " -> " + std::to_string(step.to));
+    const FrameInfo& from = a.frames[std::size_t(step.from)];
+    const FrameInfo& to = a.frames[std::size_t(step.to)];
+    const int n = int(step.frames.size());
+    for (int k = 0; k < n; ++k) {
+      const MadeFrameData& m = step.frames[std::size_t(k)];
+      EXPECT_EQ(m.width, from.source_width);
+      EXPECT_EQ(m.height, from.source_height);
+      EXPECT_EQ(m.anchor, from.anchor);
+      const float t = float(k + 1) / float(n + 1);
+      const glm::vec2 expected = (1 - t) * from.centroid + t * (to.centroid + m.anchor - to.anchor);
+      EXPECT_LT(glm::length(m.centroid - expected), 6.0f)
+          << "m_" << k + 1 << " at (" << m.centroid.x << ", " << m.centroid.y << "), expected ("
+          << expected.x << ", " << expected.y << ")";
+      // Each made frame draws about as much as its poses (one arm, not two, not a ghost).
+      const float mean_volume = 0.5f * (from.pixel_volume + to.pixel_volume);
+      EXPECT_NEAR(m.pixel_volume, mean_volume, 0.25f * mean_volume);
+    }
+  }
+}
+
+TEST(MadeSteps, TheAssetVerifiesAndShowsThemInsideTheirSteps) {
+  const BakeResult& bake = SheetBake();
+  std::vector<std::uint32_t> words((bake.bytes.size() + 3) / 4);
+  std::memcpy(words.data(), bake.bytes.data(), bake.bytes.size());
+  Asset asset;
+  const Status status = asset.Open(words.data(), bake.bytes.size(), Verification::kFull);
+  ASSERT_TRUE(status.IsOk()) << status.Message();
+  ASSERT_EQ(asset.MadeFrameCount(), bake.contents.MadeFrameCount());
+  const MadeStepData& step = bake.contents.made_steps.front();
+  // The table path between the step's poses takes the step; shown, it holds the made frames.
+  std::vector<int> path(std::size_t(asset.MaxPathFrames()));
+  int count = 0;
+  ASSERT_TRUE(FindPath(asset, step.from, step.to, path, &count).IsOk());
+  path.resize(std::size_t(count));
+  ASSERT_EQ(path, (std::vector<int>{step.from, step.to}));
+  std::vector<SequenceFrame> out(
+      std::size_t(ResequenceCapacity(asset, count, ResequenceOptions())));
+  int shown = 0;
+  ASSERT_TRUE(Resequence(asset, path, ResequenceOptions(), out, &shown).IsOk());
+  ASSERT_EQ(shown, 2 + int(step.frames.size()));
+  for (int k = 1; k + 1 < shown; ++k) EXPECT_TRUE(out[std::size_t(k)].made);
+  for (int k = 1; k < shown; ++k) {
+    EXPECT_LT(out[std::size_t(k)].quality, TransitionQuality::kAbrupt) << "step " << k;
+  }
+  // The Player shows them too, each drawn from the atlas.
+  Player player;
+  ASSERT_TRUE(player.Init(asset, PlayerOptions()).IsOk());
+  ASSERT_TRUE(player.Play(step.from).IsOk());
+  ASSERT_TRUE(player.GoTo(step.to).IsOk());
+  int made_shown = 0;
+  for (int tick = 0; tick < 40; ++tick) {
+    SpriteState state;
+    ASSERT_TRUE(player.Update(1.0f / 24.0f, &state).IsOk());
+    if (asset.IsMade(state.frame)) {
+      ++made_shown;
+      EXPECT_GE(asset.Sprite(state.frame).page, 0);
+    }
+  }
+  EXPECT_EQ(made_shown, int(step.frames.size()));
+}
+
+TEST(MadeSteps, TheAssetRoundTripsAndExportsItsMadeFrames) {
+  const BakeResult& bake = SheetBake();
+  const AssetContents parsed = ParseAssetBytes(bake.bytes, "sheet.ctex");
+  ASSERT_EQ(parsed.made_steps.size(), bake.contents.made_steps.size());
+  EXPECT_EQ(BuildAssetBytes(parsed), bake.bytes);
+  // Aseprite names frames by index: the made ones follow the drawn ones.
+  std::vector<std::string> images;
+  for (const AtlasPageData& page : parsed.atlas->pages) images.push_back(page.name);
+  const int total = parsed.ShownFrameCount();
+  if (images.size() == 1) {
+    const std::string aseprite = ExportJson(parsed, ExportFormat::kAseprite, images);
+    EXPECT_NE(aseprite.find("\"filename\": \"" + std::to_string(total - 1) + "\""),
+              std::string::npos);
+    EXPECT_EQ(aseprite.find("\"filename\": \"" + std::to_string(total) + "\""), std::string::npos);
+  }
+  const std::string packer = ExportJson(parsed, ExportFormat::kTexturePacker, images);
+  const MadeStepData& step = parsed.made_steps.front();
+  const std::string first = FrameName(parsed, step.from) + "->" + FrameName(parsed, step.to) + "#1";
+  EXPECT_NE(packer.find("\"" + first + "\""), std::string::npos) << first;
+}
+
+}  // namespace
+}  // namespace ctex::bake
