@@ -12,6 +12,7 @@
 #include "ctex/bake/error.h"
 #include "ctex/bake/file_util.h"
 #include "ctex/bake/npy.h"
+#include "ctex/bake/path_tables.h"
 
 namespace ctex::bake {
 namespace fs = std::filesystem;
@@ -370,6 +371,91 @@ void DrawFilmstrip(const AssetContents& a, SourceFrames& sources, const std::vec
   WriteImage(out, canvas.image(), false);
 }
 
+// The made steps whose cuts cost most, one row each: a, p (the frame drawn after a, which the
+// made frames start from; not shown), m_1 .. m_n, b, every frame drawn with its anchor on one
+// point as the runtime holds anchors across jumps, each labelled with the cost of the step into it.
+constexpr int kMadeStepRows = 48;
+constexpr int kMadeThumb = 96;
+
+void DrawMadeSteps(const AssetContents& a, SourceFrames& sources, const std::vector<int>& rows,
+                   const std::string& out) {
+  // Every drawn or made frame of the rows, as (frame, label) cells; p marked.
+  struct Cell {
+    int frame;
+    std::string label;
+    bool reference;
+  };
+  std::vector<std::vector<Cell>> cells;
+  std::size_t widest = 0;
+  int bx0 = 1 << 30, by0 = 1 << 30, bx1 = -(1 << 30), by1 = -(1 << 30);
+  const std::vector<int> next = NextFrames(a.clips);
+  int first_made = int(a.frames.size());
+  std::vector<int> first_of;
+  for (const MadeStepData& step : a.made_steps) {
+    first_of.push_back(first_made);
+    first_made += int(step.frames.size());
+  }
+  for (int r : rows) {
+    const MadeStepData& step = a.made_steps[std::size_t(r)];
+    std::vector<Cell> row;
+    row.push_back({step.from, FrameName(a, step.from), false});
+    const int p = next[std::size_t(step.from)];
+    if (p >= 0) row.push_back({p, "p (not shown)", true});
+    for (std::size_t k = 0; k < step.frames.size(); ++k) {
+      std::string label(1, 'm');
+      label += std::to_string(k + 1) + "  " + Cost(step.frames[k].cost);
+      row.push_back({first_of[std::size_t(r)] + int(k), label, false});
+    }
+    row.push_back({step.to, FrameName(a, step.to) + "  " + Cost(step.exit_cost), false});
+    for (const Cell& c : row) {
+      const FrameInfo f = a.ShownFrame(c.frame);
+      bx0 = std::min(bx0, int(std::floor(f.bounds.x0 - f.anchor.x)));
+      by0 = std::min(by0, int(std::floor(f.bounds.y0 - f.anchor.y)));
+      bx1 = std::max(bx1, int(std::ceil(f.bounds.x1 - f.anchor.x)));
+      by1 = std::max(by1, int(std::ceil(f.bounds.y1 - f.anchor.y)));
+    }
+    widest = std::max(widest, row.size());
+    cells.push_back(std::move(row));
+  }
+  const double side = std::max(bx1 - bx0, by1 - by0) * 1.1 + 4;
+  const double ccx = (bx0 + bx1) / 2.0, ccy = (by0 + by1) / 2.0;
+  const int cell_w = kMadeThumb + 8, row_h = kMadeThumb + 30;
+  Canvas canvas(int(widest) * cell_w + 24, int(cells.size()) * row_h + 60, kWhite);
+  canvas.Text(12, 12, "Made steps: a, p, made frames, b", kInk, 2);
+  for (std::size_t r = 0; r < cells.size(); ++r) {
+    for (std::size_t i = 0; i < cells[r].size(); ++i) {
+      const Cell& c = cells[r][i];
+      const FrameInfo f = a.ShownFrame(c.frame);
+      const RgbaImage& image = sources.Load(c.frame);
+      RgbaImage thumb(kMadeThumb, kMadeThumb);
+      for (int y = 0; y < kMadeThumb; ++y) {
+        for (int x = 0; x < kMadeThumb; ++x) {
+          // Thumbnail pixel -> anchor-relative -> the frame's own canvas.
+          const double rx = ccx - side / 2 + (x + 0.5) * side / kMadeThumb;
+          const double ry = ccy - side / 2 + (y + 0.5) * side / kMadeThumb;
+          const int sx = int(std::floor(rx + f.anchor.x)), sy = int(std::floor(ry + f.anchor.y));
+          std::uint8_t* d = thumb.At(x, y);
+          const Colour base = c.reference ? Colour{225, 225, 225} : Colour{245, 245, 245};
+          d[0] = base.r, d[1] = base.g, d[2] = base.b, d[3] = 255;
+          if (sx < 0 || sy < 0 || sx >= image.width || sy >= image.height) continue;
+          const std::uint8_t* px = image.At(sx, sy);
+          const float alpha = px[3] / 255.0f;
+          for (int k = 0; k < 3; ++k)
+            d[k] = std::uint8_t(std::lround(px[k] * alpha + d[k] * (1 - alpha)));
+        }
+      }
+      const int x = 12 + int(i) * cell_w, y = 44 + int(r) * row_h;
+      canvas.Blit(thumb, x, y, kMadeThumb, kMadeThumb);
+      canvas.StrokeRect(float(x), float(y), float(x + kMadeThumb), float(y + kMadeThumb),
+                        f.index_in_clip < 0 ? Colour{46, 160, 67} : Colour{170, 170, 170},
+                        f.index_in_clip < 0 ? 2.0f : 1.0f);
+      canvas.Text(x + kMadeThumb / 2.0f, float(y + kMadeThumb + 6), c.label,
+                  c.reference ? kMuted : kInk, 1, Align::kCentre);
+    }
+  }
+  WriteImage(out, canvas.image(), false);
+}
+
 std::string Html(const std::string& text) {
   std::string out;
   for (char c : text) {
@@ -459,6 +545,25 @@ ReportResult WriteReport(const std::string& asset_path, const std::string& out_d
     result.files.push_back(file("figure6_filmstrip.png"));
   }
 
+  // The made steps whose cuts cost most (by the continuity error D(p, b) they replace).
+  std::vector<int> made_rows;
+  for (int i = 0; i < int(a.made_steps.size()); ++i) made_rows.push_back(i);
+  auto cut_cost = [&](int i) {
+    const MadeStepData& step = a.made_steps[std::size_t(i)];
+    const long e = FindEdge(a, step.from, step.to);
+    return e >= 0 ? a.continuity[std::size_t(e)] : 0.0f;
+  };
+  std::stable_sort(made_rows.begin(), made_rows.end(),
+                   [&](int x, int y) { return cut_cost(x) > cut_cost(y); });
+  if (!made_rows.empty() && sources.FromAtlas()) {
+    std::vector<int> drawn(
+        made_rows.begin(),
+        made_rows.begin() +
+            std::min<std::ptrdiff_t>(kMadeStepRows, std::ptrdiff_t(made_rows.size())));
+    DrawMadeSteps(a, sources, drawn, file("made_steps.png"));
+    result.files.push_back(file("made_steps.png"));
+  }
+
   // index.html
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>ctex report: "
@@ -516,6 +621,28 @@ ReportResult WriteReport(const std::string& asset_path, const std::string& out_d
         << " &rarr; " << Html(FrameName(a, t.to)) << "</td><td>" << Cost(t.cost) << "</td><td>"
         << Cost(t.continuity) << "</td><td class=\"" << ctex::TransitionQualityName(t.quality)
         << "\">" << ctex::TransitionQualityName(t.quality) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+  if (!made_rows.empty()) {
+    h << "<h2>Made inbetweens</h2>\n";
+    if (sources.FromAtlas()) {
+      h << "<img src=\"made_steps.png\" alt=\"made steps as strips\">\n<figcaption>The "
+        << std::min<std::size_t>(kMadeStepRows, made_rows.size()) << " made steps whose cuts cost "
+        << "most, of " << made_rows.size() << ": a, p (the frame drawn after a, which the made "
+        << "frames start from; not shown), the made frames (green), b. Under each, the cost of "
+        << "the step into it (units of the metric).</figcaption>\n";
+    }
+    h << "<table>\n<tr><th>step</th><th>frames</th><th>made</th><th>cut D(p, b)</th>"
+         "<th>worst made step</th></tr>\n";
+    for (int i : made_rows) {
+      const MadeStepData& step = a.made_steps[std::size_t(i)];
+      float worst = step.exit_cost;
+      for (const MadeFrameData& m : step.frames) worst = std::max(worst, m.cost);
+      h << "<tr><td>" << step.from << " &rarr; " << step.to << "</td><td>"
+        << Html(FrameName(a, step.from)) << " &rarr; " << Html(FrameName(a, step.to)) << "</td><td>"
+        << step.frames.size() << "</td><td>" << Cost(cut_cost(i)) << "</td><td>" << Cost(worst)
+        << "</td></tr>\n";
     }
     h << "</table>\n";
   }
