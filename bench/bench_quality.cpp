@@ -26,8 +26,19 @@
 //                          A on screen to B on screen (each frame before B shows for one frame
 //                          time of its clip: how GoTo(target, max_seconds) counts)
 //   in_budget              share of transitions that show at most 0.5 s
+// With --inbetweens I.ctex (the default bake of the same frames with --inbetweens N), two more
+// rows compare the same table paths of I shown without and with its made frames
+// (ResequenceOptions::show_inbetweens). Made frames have no row in D, so both rows are scored on
+// a matrix measured anew over every frame I shows, drawn and made alike: each frame drawn from
+// I's atlas on its canvas, then the loader's segmentation and registration and the metric of I
+// (LoadFrameSetFromImages, ComputeDistances), and also by the partial Hausdorff distance at rank
+// 0.9 of the registered frames' edges (units: its own median drawn step). They report the worst
+// step by both measures, the made frames' outline counts (edge pixels over the mean of p's and
+// b's, p drawn after a), made steps above the abrupt threshold derived from the new matrix, and
+// the atlas area the made frames add.
 // Usage: bench_quality --name NAME --paper P.ctex --default D.ctex --distances D.npy
 //                      [--pairs 300] [--seed 12] [--budget 0.5] [--header] [--examples N]
+//                      [--inbetweens I.ctex]
 // Prints markdown table rows (one per method); --header prints the table's header first;
 // --examples prints (to stderr) the first N hard-budget plans that hold a backward step.
 #include <algorithm>
@@ -36,13 +47,18 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "ctex/asset.h"
+#include "ctex/bake/distances.h"
 #include "ctex/bake/error.h"
+#include "ctex/bake/frameset.h"
 #include "ctex/bake/npy.h"
+#include "ctex/bake/path_tables.h"
+#include "ctex/bake/tools/source_frames.h"
 #include "ctex/path.h"
 #include "ctex/player.h"
 #include "ctex/resequence.h"
@@ -57,7 +73,7 @@ constexpr int kFillWindow = 8;
 }
 
 struct Options {
-  std::string name, paper, default_asset, distances;
+  std::string name, paper, default_asset, distances, inbetweens;
   int pairs = 300;
   unsigned seed = 12;
   double budget_seconds = 0.5;
@@ -89,6 +105,8 @@ Options ParseOptions(int argc, char** argv) {
       o.budget_seconds = std::atof(value().c_str());
     } else if (arg == "--examples") {
       o.examples = std::atoi(value().c_str());
+    } else if (arg == "--inbetweens") {
+      o.inbetweens = value();
     } else if (arg == "--header") {
       o.header = true;
     } else {
@@ -253,6 +271,184 @@ void OpenAsset(ctex::AssetFile* file, const std::string& path) {
   if (!s.IsOk()) Fail(path + ": " + s.Message());
 }
 
+// Every frame `asset` shows (drawn, then made), measured anew as one set: drawn from the atlas
+// on its canvas, segmented by alpha, registered and compared by the asset's metric; and the
+// symmetric partial Hausdorff distance (rank 0.9) of the registered frames' edges.
+struct Remeasured {
+  Eigen::MatrixXf metric;   // (N + M) x (N + M)
+  Eigen::MatrixXf partial;  // (N + M) x (N + M), working pixels
+  std::vector<int> edge_pixels;
+};
+
+Remeasured Remeasure(const std::string& path) {
+  const std::unique_ptr<ctex::bake::OpenedAsset> opened = ctex::bake::OpenAsset(path);
+  const ctex::bake::AssetContents& c = opened->contents;
+  ctex::bake::SourceFrames sources(&c, path);
+  if (!sources.FromAtlas()) Fail(path + ": no atlas to draw the made frames from");
+  const int total = c.ShownFrameCount();
+  // One clip per frame: nothing of a clip (its scale, its loop) may differ between the frames.
+  std::vector<std::vector<ctex::bake::RgbaImage>> clips;
+  std::vector<std::string> names;
+  for (int f = 0; f < total; ++f) {
+    clips.push_back({sources.Load(f)});
+    names.push_back(std::to_string(f));
+  }
+  ctex::bake::LoadOptions load;
+  load.working_size = c.load_options.working_size;
+  // Each frame at its clip's draw scale, as the bake registered it (made frames: a's clip's).
+  load.clip_scale_auto = false;
+  for (int f = 0; f < total; ++f) {
+    const float scale = c.clips[std::size_t(c.ShownFrame(f).clip)].draw_scale;
+    if (scale != 1.0f) load.clip_scales.push_back({names[std::size_t(f)], scale});
+  }
+  const ctex::bake::FrameSet frames = ctex::bake::LoadFrameSetFromImages(clips, names, load, true);
+  ctex::bake::DistanceOptions distance;
+  distance.metric = c.metric;
+  distance.canny.sigma = c.canny_sigma;
+  distance.silhouette_edges = c.silhouette_edges.value_or(true);
+  Remeasured r;
+  r.metric = ctex::bake::ComputeDistances(frames, distance);
+  const ctex::bake::EdgeFeatures edges =
+      ctex::bake::ComputeEdgeFeatures(frames, distance.canny, distance.silhouette_edges);
+  auto directed = [&](int i, int j) {
+    const auto& mine = edges.edges[std::size_t(i)];
+    if (mine.empty()) return double(edges.cap);
+    std::vector<float> d;
+    d.reserve(mine.size());
+    for (std::uint32_t u : mine) d.push_back(edges.distance(Eigen::Index(u), Eigen::Index(j)));
+    const std::size_t k = std::min(d.size() - 1, std::size_t(0.9 * double(d.size())));
+    std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(k), d.end());
+    return double(d[k]);
+  };
+  r.partial.resize(total, total);
+  for (int i = 0; i < total; ++i) {
+    r.partial(i, i) = 0;
+    for (int j = i + 1; j < total; ++j) {
+      r.partial(i, j) = r.partial(j, i) = float(std::max(directed(i, j), directed(j, i)));
+    }
+    r.edge_pixels.push_back(int(edges.edges[std::size_t(i)].size()));
+  }
+  return r;
+}
+
+// The rows of --inbetweens: the same table paths of `asset`, shown without and with its made
+// frames, scored on the remeasured matrices.
+void InbetweenRows(const Options& o, const std::vector<std::pair<int, int>>& pairs) {
+  ctex::AssetFile file;
+  OpenAsset(&file, o.inbetweens);
+  const ctex::Asset& asset = file.Get();
+  const Remeasured r = Remeasure(o.inbetweens);
+  const int n = asset.FrameCount();
+  // A shown step's continuity error under `d`: 0 for the drawn next frame, D(next(a), b) after a
+  // drawn frame with a next, D(a, b) otherwise (a clip's end, a made frame).
+  auto step = [&](const Eigen::MatrixXf& d, int a, int b) {
+    const int next = asset.NextFrame(a);
+    if (a < n && b == next) return 0.0;
+    return double(a < n && next >= 0 ? d(next, b) : d(a, b));
+  };
+  // Units: each measure's median drawn step; the p95 and the abrupt threshold of the metric as
+  // the bake derives them, over the drawn frames.
+  auto median_step = [&](const Eigen::MatrixXf& d, double q) {
+    std::vector<double> steps;
+    for (int i = 0; i + 1 < n; ++i) {
+      if (asset.NextFrame(i) == i + 1 && d(i, i + 1) > 0) steps.push_back(d(i, i + 1));
+    }
+    return Quantile(steps, q);
+  };
+  const double unit_metric = median_step(r.metric, 0.5), unit_partial = median_step(r.partial, 0.5);
+  const double p95 = median_step(r.metric, 0.95);
+  std::vector<std::pair<int, int>> ranges;
+  for (int c = 0; c < asset.ClipCount(); ++c) {
+    ranges.push_back({asset.Clip(c).first_frame, asset.Clip(c).frame_count});
+  }
+  const double abrupt =
+      ctex::bake::DeriveThresholds(Eigen::MatrixXf(r.metric.topLeftCorner(n, n)), ranges).abrupt;
+
+  struct Row {
+    std::vector<double> worst_metric, worst_partial, frames, seconds;
+    long steps = 0, above = 0;
+  };
+  auto show = [&](bool inbetweens, int a, int b, Row* row) {
+    ctex::ResequenceOptions options;
+    options.fill_window = kFillWindow;
+    options.show_inbetweens = inbetweens;
+    const std::vector<int> path = TablePath(asset, a, b);
+    std::vector<ctex::SequenceFrame> out(
+        std::size_t(ctex::ResequenceCapacity(asset, int(path.size()), options)));
+    int count = 0;
+    if (!ctex::Resequence(asset, path, options, out, &count).IsOk()) Fail("Resequence failed");
+    double worst_m = 0, worst_p = 0, seconds = 0;
+    for (int k = 1; k < count; ++k) {
+      const int x = out[std::size_t(k - 1)].frame, y = out[std::size_t(k)].frame;
+      seconds += 1.0 / double(asset.Clip(asset.Frame(x).clip).fps);
+      const double m = step(r.metric, x, y);
+      worst_m = std::max(worst_m, m / unit_metric);
+      worst_p = std::max(worst_p, step(r.partial, x, y) / unit_partial);
+      ++row->steps;
+      row->above += m > p95;
+    }
+    row->worst_metric.push_back(worst_m);
+    row->worst_partial.push_back(worst_p);
+    row->frames.push_back(count);
+    row->seconds.push_back(seconds);
+  };
+  Row cut_row, made_row;
+  for (const auto& [a, b] : pairs) {
+    show(false, a, b, &cut_row);
+    show(true, a, b, &made_row);
+  }
+  auto print = [&](const char* method, const Row& t) {
+    std::printf("| %s | %d | %s | %.2f | %.2f | %.2f | %.2f | %.1f%% | %.0f | %.2f |\n",
+                o.name.c_str(), n, method, Quantile(t.worst_metric, 0.5),
+                Quantile(t.worst_metric, 0.9), Quantile(t.worst_partial, 0.5),
+                Quantile(t.worst_partial, 0.9),
+                100.0 * double(t.above) / double(std::max(1L, t.steps)), Quantile(t.frames, 0.5),
+                Quantile(t.seconds, 0.5));
+  };
+  std::printf(
+      "\n| set | frames | method (remeasured from the atlas) | worst_med | worst_p90 | "
+      "partial_med | partial_p90 | above_p95 | frames | seconds |\n"
+      "| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+  print("default", cut_row);
+  print("**default + inbetweens**", made_row);
+
+  // The made frames themselves.
+  std::vector<double> counts;
+  long made_steps_above = 0, made_steps = 0;
+  double drawn_area = 0, made_area = 0;
+  for (int f = 0; f < asset.ShownFrameCount(); ++f) {
+    const ctex::SpriteRect rect = asset.Sprite(f);
+    (f < n ? drawn_area : made_area) += double(rect.width) * double(rect.height);
+  }
+  for (int i = 0; i < asset.MadeStepCount(); ++i) {
+    const ctex::MadeStepRecord s = asset.MadeStep(i);
+    const int p = asset.NextFrame(s.from) >= 0 ? asset.NextFrame(s.from) : s.from;
+    const double sources =
+        0.5 * double(r.edge_pixels[std::size_t(p)] + r.edge_pixels[std::size_t(s.to)]);
+    int shown = s.from;
+    for (int k = 0; k <= s.frame_count; ++k) {
+      const int next = k < s.frame_count ? s.first_frame + k : s.to;
+      if (k < s.frame_count && sources > 0) {
+        counts.push_back(double(r.edge_pixels[std::size_t(next)]) / sources);
+      }
+      ++made_steps;
+      made_steps_above += step(r.metric, shown, next) > abrupt;
+      shown = next;
+    }
+  }
+  long in_range = 0;
+  for (double c : counts) in_range += c >= 0.75 && c <= 1.3;
+  std::printf(
+      "\n%s: %d made frames in %d steps; outline count min %.2f median %.2f max %.2f, %.0f%% in "
+      "[0.75, 1.3]; %ld of %ld made steps above the abrupt threshold; made rects %.0f%% of the "
+      "drawn rects' area\n",
+      o.name.c_str(), asset.MadeFrameCount(), asset.MadeStepCount(),
+      counts.empty() ? 0.0 : *std::min_element(counts.begin(), counts.end()), Quantile(counts, 0.5),
+      counts.empty() ? 0.0 : *std::max_element(counts.begin(), counts.end()),
+      counts.empty() ? 0.0 : 100.0 * double(in_range) / double(counts.size()), made_steps_above,
+      made_steps, drawn_area > 0 ? 100.0 * made_area / drawn_area : 0.0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -350,5 +546,12 @@ int main(int argc, char** argv) {
   row("cut", cut_t);
   row("floor", floor_t);
   row("bottleneck", bottleneck_t);
+  if (!o.inbetweens.empty()) {
+    try {
+      InbetweenRows(o, pairs);
+    } catch (const ctex::bake::Error& e) {
+      Fail(e.what());
+    }
+  }
   return 0;
 }

@@ -7,6 +7,10 @@
 # in WORKDIR (delete a file to redo it); absent sets are skipped.
 # Usage: bench/quality.sh [WORKDIR] [BUILD_DIR]   (defaults /tmp/ctex_quality, build)
 # CTEX_QUALITY_ARGS (optional) is passed on to every bench_quality run, e.g. "--examples 5".
+# CTEX_QUALITY_INBETWEENS=N (optional) also bakes the default asset with --inbetweens N (plus
+# CTEX_QUALITY_INBETWEEN_ARGS, e.g. "--inbetween-area 4") as inbetweens.ctex, prints its bake time,
+# and passes it to bench_quality --inbetweens (the "default + inbetweens" rows).
+# CTEX_QUALITY_SETS (optional): a space-separated list of set names to run (default: all).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data=../shared/data
@@ -44,6 +48,9 @@ sets=(
 first=1
 for entry in "${sets[@]}"; do
   name="${entry%%:*}" input="${entry#*:}"
+  if [ -n "${CTEX_QUALITY_SETS:-}" ] && [[ " $CTEX_QUALITY_SETS " != *" $name "* ]]; then
+    continue
+  fi
   dir="$work/$name"
   mkdir -p "$dir"
   if [ "$input" = builtin ]; then
@@ -70,10 +77,26 @@ for entry in "${sets[@]}"; do
   else
     default="$dir/paper.ctex"  # no --continuity yet: the default bake is the paper's
   fi
+  inbetween_args=()
+  if [ -n "${CTEX_QUALITY_INBETWEENS:-}" ]; then
+    if [ ! -f "$dir/inbetweens.ctex" ]; then
+      start=$(date +%s.%N)
+      # shellcheck disable=SC2086
+      "$bake" bake "$input" -o "$dir/inbetweens.ctex" --distances "$dir/D.npy" \
+        --inbetweens "$CTEX_QUALITY_INBETWEENS" ${CTEX_QUALITY_INBETWEEN_ARGS:-} --quiet
+      end=$(date +%s.%N)
+      start_default=$(date +%s.%N)
+      "$bake" bake "$input" -o "$dir/timing.ctex" --distances "$dir/D.npy" --quiet
+      end_default=$(date +%s.%N)
+      echo "$name: bake with inbetweens $(awk "BEGIN{print $end - $start}") s, default" \
+        "$(awk "BEGIN{print $end_default - $start_default}") s" | tee "$dir/bake_times.txt" >&2
+    fi
+    inbetween_args=(--inbetweens "$dir/inbetweens.ctex")
+  fi
   [ "$prepare_only" = 1 ] && continue
   header=()
   [ "$first" = 1 ] && header=(--header)
   first=0
   "$quality" --name "$name" --paper "$dir/paper.ctex" --default "$default" \
-    --distances "$dir/D.npy" "${header[@]}" ${CTEX_QUALITY_ARGS:-}
+    --distances "$dir/D.npy" "${header[@]}" "${inbetween_args[@]}" ${CTEX_QUALITY_ARGS:-}
 done
