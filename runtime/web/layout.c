@@ -19,6 +19,7 @@ static const int32_t kLayout[] = {
     CTEX_FIELD(ctex_frame_info, pixel_volume),
     CTEX_FIELD(ctex_frame_info, bounds_y1),
     CTEX_FIELD(ctex_frame_info, anchor_x),
+    CTEX_FIELD(ctex_frame_info, made),
     /* ctex_clip_info */
     (int32_t)sizeof(ctex_clip_info),
     CTEX_FIELD(ctex_clip_info, name),

@@ -2,7 +2,10 @@
 // Typings of ctex.js, written by hand (emscripten 3.1.6 emits none). The rules of every call are
 // the C API's (include/ctex/ctex.h); these contracts say what the JS side adds.
 
-/** A frame by index or by name: "clip:index" (0-based within the clip) or "42". */
+/**
+ * A frame by index or by name: "clip:index" (0-based within the clip) or "42". Names are drawn
+ * frames' only: a made frame (an inbetween, index >= Asset.frameCount) goes by its index.
+ */
 export type FrameRef = number | string;
 /** A clip by index or by exact name. */
 export type ClipRef = number | string;
@@ -105,8 +108,11 @@ export interface SpriteRect {
 }
 
 export interface FrameInfo {
+  /** For a made frame, the clip of the frame its step leaves (its fps, draw scale, alignment). */
   clip: number;
+  /** -1 for a made frame. */
   indexInClip: number;
+  /** -1 for a made frame: its pixels are only in the atlas. */
   sourceFile: number;
   subimage: number;
   sourceWidth: number;
@@ -120,13 +126,22 @@ export interface FrameInfo {
   /** The point held in place across jumps (centroid, ground point or pivot), source pixels. */
   anchorX: number;
   anchorY: number;
+  /** A made frame (an inbetween the bake drew, ctex_frame_info.made), not a drawn one. */
+  made: boolean;
 }
 
 export class Asset {
   private constructor();
   /** What the asset was opened from (a URL, a path, or "asset bytes"): the prefix of errors. */
   readonly label: string;
+  /** Drawn frames N: frames [0, N). Every clip, path, name, target and wander is over these. */
   readonly frameCount: number;
+  /** Made frames M (inbetweens the bake drew, `ctex-bake bake --inbetweens`): frames
+   *  [N, N + M), in no clip, shown only inside the steps they were made for, drawn from the
+   *  atlas like any frame. 0 for most assets. */
+  readonly madeFrameCount: number;
+  /** N + M: every SpriteState.frame is below this (sprite() takes all of them). */
+  readonly shownFrameCount: number;
   readonly clips: readonly Clip[];
   readonly thresholds: { readonly good: number; readonly abrupt: number };
   /** Authored event names (frame_event's eventName), by index. */
@@ -137,23 +152,28 @@ export class Asset {
   findFrame(name: FrameRef): number;
   /** The clip of that exact name; -1 when none. */
   findClip(name: ClipRef): number;
-  /** "clip:index" of a frame. Throws CtexError (invalid argument) out of range. */
+  /** True for a made frame: an integer in [frameCount, shownFrameCount). */
+  isMade(frame: number): boolean;
+  /** "clip:index" of a drawn frame. Throws CtexError (invalid argument) out of range and for a
+   *  made frame, which has no name. */
   frameName(frame: number): string;
-  /** The clip index of a frame. */
+  /** The clip index of a frame; for a made frame, the clip of the frame its step leaves. */
   clipOf(frame: FrameRef): number;
-  /** Where a frame is drawn from (the same frozen object each call). CtexError "no atlas" when
-   *  the asset has no atlas, "invalid argument" for a frame not in it. */
+  /** Where a frame, drawn or made, is drawn from (the same frozen object each call). CtexError
+   *  "no atlas" when the asset has no atlas, "invalid argument" for a frame not in it. */
   sprite(frame: FrameRef): SpriteRect;
-  /** The frame's record (ctex_frame_info). */
+  /** The frame's record (ctex_frame_info), drawn or made. */
   frame(frame: FrameRef): FrameInfo;
-  /** The mean anchor over every frame, source pixels: where every clip's aligned anchors rest
-   *  (Asset::ClipShift's reference), the point to place at the game object's position. */
+  /** The mean anchor over every drawn frame, source pixels: where every clip's aligned anchors
+   *  rest (Asset::ClipShift's reference), the point to place at the game object's position. */
   readonly referencePoint: { readonly x: number; readonly y: number };
-  /** The frame drawn after `frame` in its clip; -1 at the end of a clip that does not loop. */
+  /** The frame drawn after `frame` in its clip; -1 at the end of a clip that does not loop. For
+   *  a made frame, the next made frame of its step; -1 after the last. */
   nextFrame(frame: FrameRef): number;
-  /** The graph edge's cost; NaN when the frames are not joined. */
+  /** The graph edge's cost; NaN when the frames are not joined. The stored cost for the steps
+   *  into, within and out of a made step. */
   transitionCost(from: FrameRef, to: FrameRef): number;
-  /** The shortest path from -> to, both included (a new array each call). */
+  /** The shortest path from -> to, both included (a new array each call): drawn frames only. */
   findPath(from: FrameRef, to: FrameRef): Int32Array;
   /** Frees the asset and every player made from it; later calls throw. */
   close(): void;
@@ -192,8 +212,12 @@ export interface WanderOptions {
 
 /** What to draw (ctex_sprite_state); the player's one object, rewritten by every update. */
 export class SpriteState {
+  /** -1 before play. May be a made frame (>= Asset.frameCount, Asset.isMade) while the player
+   *  shows an inbetween: draw it from the atlas (Asset.sprite) like any frame. */
   frame: number;
+  /** For a made frame, the clip of the frame its step leaves. */
   clip: number;
+  /** -1 for a made frame. */
   sourceFile: number;
   subimage: number;
   anchorX: number;

@@ -11,14 +11,18 @@
 //   const state = player.update(dt);                      // the same object every tick
 //   for (const e of player.events()) console.log(e.type, e.frame);
 //
+// Frames [0, asset.frameCount) are the drawn ones (clips, names, paths, targets); an asset baked
+// with inbetweens has asset.madeFrameCount made frames after them, which state.frame shows inside
+// the steps they were made for: asset.sprite(state.frame) draws either from the atlas.
+//
 // Errors: a failed call throws (or load rejects with) a CtexError whose `status` is the runtime's
 // status name ("corrupt asset", "not ready", ...), the same names ctex_status_name gives natively.
 import createCtexWasm from "./ctex_wasm.mjs";
 
 // ---- struct layouts of ctex.h on wasm32 (pointers are 4 bytes). Checked at start-up against
 // ctex_web_layout (layout.c), which the compiler fills in: a drift fails init(), never misreads.
-const FRAME_INFO = 68; // clip 0, index_in_clip 4, source_file 8, subimage 12, source w/h 16/20,
-// centroid 24/28, velocity 32/36, pixel_volume 40, bounds 44..56, anchor 60/64
+const FRAME_INFO = 72; // clip 0, index_in_clip 4, source_file 8, subimage 12, source w/h 16/20,
+// centroid 24/28, velocity 32/36, pixel_volume 40, bounds 44..56, anchor 60/64, made 68
 const CLIP_INFO = 28; // name 0, origin 4, first_frame 8, frame_count 12, fps 16, loops 20,
 // draw_scale 24
 const ATLAS_INFO = 24; // page_count 0, padding 4, extrude 8, premultiplied 12, pot 16, max 20
@@ -38,7 +42,7 @@ const RESEQUENCE_OPTIONS = 40; // fill_skipped 0, fill_window 4, match_velocity 
 
 // The order of layout.c's kLayout.
 const LAYOUT = [
-  FRAME_INFO, 0, 4, 24, 40, 56, 60,
+  FRAME_INFO, 0, 4, 24, 40, 56, 60, 68,
   CLIP_INFO, 0, 4, 8, 12, 16, 20, 24,
   ATLAS_INFO, 0, 12, 20,
   ATLAS_PAGE, 0, 4, 8, 12, 16,
@@ -343,8 +347,13 @@ export class Asset {
 
   _readTables() {
     const rt = this._rt, c = rt.c, h = this._handle, buffer = rt.scratch + 64;
-    /** Frames in the asset. */
+    /** Drawn frames N: every clip, path, name and wander is over frames [0, N). */
     this.frameCount = c.ctex_asset_frame_count(h);
+    /** Made frames M (inbetweens the bake drew, format 6): frames [N, N + M), shown only inside
+     *  the steps they were made for, drawn from the atlas. */
+    this.madeFrameCount = c.ctex_asset_made_frame_count(h);
+    /** N + M: every frame a SpriteState shows is below this. */
+    this.shownFrameCount = this.frameCount + this.madeFrameCount;
     /** The clips: name, origin, firstFrame, frameCount, fps, loops. */
     this.clips = [];
     for (let clip = 0, n = c.ctex_asset_clip_count(h); clip < n; clip++) {
@@ -357,7 +366,8 @@ export class Asset {
       }));
     }
     Object.freeze(this.clips);
-    this._clipOfFrame = new Int32Array(this.frameCount);
+    // Made frames' clips (that of the frame their step leaves) are read on first use: -1 until.
+    this._clipOfFrame = new Int32Array(this.shownFrameCount).fill(-1);
     for (const clip of this.clips) {
       this._clipOfFrame.fill(clip.index, clip.firstFrame, clip.firstFrame + clip.frameCount);
     }
@@ -393,8 +403,8 @@ export class Asset {
       }));
     }
     Object.freeze(this.atlasPages);
-    // Read on first use: opening stays O(clips + pages), not O(frames).
-    this._sprites = new Array(this.frameCount).fill(null);
+    // Read on first use: opening stays O(clips + pages), not O(frames). Made frames too.
+    this._sprites = new Array(this.shownFrameCount).fill(null);
   }
 
   _live() {
@@ -424,22 +434,31 @@ export class Asset {
     return clip;
   }
 
-  /** "clip:index" of a frame (what findFrame reads back). */
+  /** True when `frame` is a made frame (an inbetween), in [frameCount, shownFrameCount). */
+  isMade(frame) {
+    return Number.isInteger(frame) && frame >= this.frameCount && frame < this.shownFrameCount;
+  }
+
+  /** "clip:index" of a drawn frame (what findFrame reads back); made frames have no name. */
   frameName(frame) {
-    const clip = this.clips[this.clipOf(frame)];
-    return `${clip.name}:${frame - clip.firstFrame}`;
+    const index = this._frame(frame, "frameName");
+    const clip = this.clips[this._clipOfFrame[index]];
+    return `${clip.name}:${index - clip.firstFrame}`;
   }
 
-  /** The clip index of a frame. */
+  /** The clip index of a frame; for a made frame, the clip of the frame its step leaves. */
   clipOf(frame) {
-    this._frame(frame, "clipOf");
-    return this._clipOfFrame[frame];
+    const index = this._shown(frame, "clipOf");
+    let clip = this._clipOfFrame[index];
+    if (clip < 0) clip = this._clipOfFrame[index] = this.frame(index).clip;
+    return clip;
   }
 
-  /** Where frame `frame` is drawn from (a frozen SpriteRect, the same object every call). */
+  /** Where frame `frame` (drawn or made) is drawn from (a frozen SpriteRect, the same object
+   *  every call). */
   sprite(frame) {
     const h = this._live();
-    const index = this._frame(frame, "sprite");
+    const index = this._shown(frame, "sprite");
     if (this.atlas.pageCount === 0) {
       throw new CtexError(named(CTEX_NO_ATLAS),
                           `${this.label} has no atlas: bake it without --no-atlas`);
@@ -453,10 +472,10 @@ export class Asset {
     return rect;
   }
 
-  /** The frame's record (ctex_frame_info). */
+  /** The frame's record (ctex_frame_info), drawn or made. */
   frame(frame) {
     const h = this._live(), rt = this._rt, buffer = rt.scratch + 64;
-    rt.check(rt.c.ctex_asset_frame(h, this._frame(frame, "frame"), buffer), "ctex_asset_frame");
+    rt.check(rt.c.ctex_asset_frame(h, this._shown(frame, "frame"), buffer), "ctex_asset_frame");
     const { i32, f32 } = rt.views(), w = buffer >> 2;
     return {
       clip: i32[w], indexInClip: i32[w + 1], sourceFile: i32[w + 2], subimage: i32[w + 3],
@@ -464,14 +483,14 @@ export class Asset {
       centroidY: f32[w + 7], velocityX: f32[w + 8], velocityY: f32[w + 9],
       pixelVolume: f32[w + 10], bounds: { x0: i32[w + 11], y0: i32[w + 12], x1: i32[w + 13],
                                           y1: i32[w + 14] },
-      anchorX: f32[w + 15], anchorY: f32[w + 16],
+      anchorX: f32[w + 15], anchorY: f32[w + 16], made: i32[w + 17] !== 0,
     };
   }
 
   /**
-   * The mean anchor over every frame, source pixels {x, y}: the point every clip's aligned
-   * anchors rest on (Asset::ClipShift's reference), so the one to place at the game object's
-   * position. Computed once.
+   * The mean anchor over every drawn frame, source pixels {x, y}: the point every clip's
+   * aligned anchors rest on (Asset::ClipShift's reference), so the one to place at the game
+   * object's position. Computed once; made frames are not in it (nor in ClipShift).
    */
   get referencePoint() {
     if (this._reference === undefined) {
@@ -489,15 +508,21 @@ export class Asset {
     return this._reference;
   }
 
-  /** The frame drawn after `frame` in its clip; -1 at the end of a clip that does not loop. */
+  /**
+   * The frame drawn after `frame` in its clip; -1 at the end of a clip that does not loop. For a
+   * made frame the next made frame of its step, -1 after the last.
+   */
   nextFrame(frame) {
-    return this._rt.c.ctex_asset_next_frame(this._live(), this._frame(frame, "nextFrame"));
+    return this._rt.c.ctex_asset_next_frame(this._live(), this._shown(frame, "nextFrame"));
   }
 
-  /** The cost of the graph edge from -> to; NaN when they are not joined. */
+  /**
+   * The cost of the graph edge from -> to; NaN when they are not joined. For the steps into,
+   * within and out of a made step, the cost the bake stored.
+   */
   transitionCost(from, to) {
-    return this._rt.c.ctex_asset_transition_cost(this._live(), this._frame(from, "transitionCost"),
-                                                 this._frame(to, "transitionCost"));
+    return this._rt.c.ctex_asset_transition_cost(this._live(), this._shown(from, "transitionCost"),
+                                                 this._shown(to, "transitionCost"));
   }
 
   /** The shortest path from -> to (both included) as an Int32Array (ctex_find_path). */
@@ -516,13 +541,32 @@ export class Asset {
     return rt.i32.slice(start, start + n);
   }
 
-  // A frame given by index or name, as an index; throws for one that is not in the asset.
+  // A drawn frame given by index or name, as an index; throws for one that is not in the asset
+  // (a made frame is no target, has no name and is in no clip).
   _frame(frame, what) {
     const index = typeof frame === "string" ? this.findFrame(frame) : frame;
+    if (this.isMade(index)) {
+      throw new CtexError(named(CTEX_INVALID_ARGUMENT),
+                          `${what}: ${index} is a made frame (an inbetween) of ${this.label}, ` +
+                          `not one of its ${this.frameCount} drawn frames`);
+    }
     if (!Number.isInteger(index) || index < 0 || index >= this.frameCount) {
       throw new CtexError(named(CTEX_INVALID_ARGUMENT),
                           `${what}: ${JSON.stringify(frame)} is not a frame of ${this.label} ` +
                           `(${this.frameCount} frames; names are "clip:index")`);
+    }
+    return index;
+  }
+
+  // A frame a SpriteState may show: drawn (by index or name) or made (by index only).
+  _shown(frame, what) {
+    if (this.isMade(frame)) return frame;
+    const index = typeof frame === "string" ? this.findFrame(frame) : frame;
+    if (!Number.isInteger(index) || index < 0 || index >= this.frameCount) {
+      throw new CtexError(named(CTEX_INVALID_ARGUMENT),
+                          `${what}: ${JSON.stringify(frame)} is not a frame of ${this.label} ` +
+                          `(${this.frameCount} drawn frames, then ${this.madeFrameCount} made; ` +
+                          `names are "clip:index")`);
     }
     return index;
   }

@@ -12,7 +12,8 @@ import type {
 export const CACHE_NAME: "ctex";
 
 /** The texture key of atlas page `page` of the asset loaded under `key`: `${key}:page${page}`.
- *  Its frames are named by the ctex frame index ("0", "1", ...), each the frame's atlas rect. */
+ *  Its frames are named by the ctex frame index ("0", "1", ...), each the frame's atlas rect:
+ *  the drawn frames and the made ones (inbetweens, asset.frameCount .. shownFrameCount - 1). */
 export function pageTextureKey(key: string, page: number): string;
 
 /** What `this.load.ctex` takes besides the key and URL. */
@@ -57,8 +58,8 @@ export interface CtexSprite extends Phaser.GameObjects.Container {
    * `state` field (number | string, which Phaser never reads) holds it, hence the intersection.
    */
   state: SpriteState & (number | string);
-  /** The mean anchor over all frames (mean of trimX + originX, trimY + originY): the point of
-   *  source-pixel space placed at the container's position. */
+  /** The mean anchor over the drawn frames (mean of trimX + originX, trimY + originY): the
+   *  point of source-pixel space placed at the container's position. */
   readonly reference: { readonly x: number; readonly y: number };
   /** True: preUpdate calls step(delta / 1000) every frame; false: the caller calls step. */
   autoUpdate: boolean;

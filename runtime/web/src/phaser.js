@@ -15,7 +15,8 @@
 //   }
 //
 // The asset goes into the custom cache "ctex" (scene.cache.custom.ctex.get(key)); page p is the
-// texture `${key}:page${p}`, with one frame per ctex frame, named by its index ("0", "1", ...).
+// texture `${key}:page${p}`, with one frame per ctex frame, named by its index ("0", "1", ...):
+// the drawn frames and then the made ones (inbetweens, which a SpriteState shows too).
 import * as ctex from "./ctex.js";
 
 /** The name of the custom cache (game.cache.custom[CACHE_NAME]) that holds the opened assets. */
@@ -48,7 +49,8 @@ function info(asset) {
   if (entry === undefined) {
     entry = {
       reference: asset.referencePoint, // placed at the game object's position
-      frameNames: Array.from({ length: asset.frameCount }, (_, f) => String(f)),
+      // Drawn and made frames: state.frame may be either.
+      frameNames: Array.from({ length: asset.shownFrameCount }, (_, f) => String(f)),
       sprites: new Set(), // the live CtexSprites, told when the asset goes
     };
     assetInfo.set(asset, entry);
@@ -276,7 +278,8 @@ function makeClasses(Phaser) {
         }
         pages[file.ctexPage] = texture;
       }
-      for (let f = 0; f < asset.frameCount; f++) {
+      // The made frames (inbetweens) after the drawn ones: state.frame shows both.
+      for (let f = 0; f < asset.shownFrameCount; f++) {
         const r = asset.sprite(f);
         pages[r.page].add(String(f), 0, r.x, r.y, r.width, r.height);
       }

@@ -11,7 +11,7 @@ import type {
   PlayerOptions, SpriteState, WanderOptions,
 } from "./ctex";
 
-/** The mean anchor over all frames, in source pixels: the point placed at the object's 0,0. */
+/** The mean anchor over the drawn frames, source pixels: the point placed at the object's 0,0. */
 export interface Reference {
   readonly x: number;
   readonly y: number;
@@ -48,13 +48,15 @@ export class CtexAsset {
   readonly label: string;
   /** The atlas pages, by page index (premultiplied atlases: alphaMode "premultiplied-alpha"). */
   readonly pages: readonly Texture[];
-  /** One texture per frame, by frame index: its rect on its page (asset.sprite(f)'s x/y/w/h). */
+  /** One texture per frame, by frame index: its rect on its page (asset.sprite(f)'s x/y/w/h);
+   *  asset.shownFrameCount of them, the made frames (inbetweens) after the drawn ones. */
   readonly frames: readonly Texture[];
   /** Sprite.anchor of each frame, interleaved: (originX / width, originY / height) at 2f, 2f+1. */
   readonly anchors: Float32Array;
-  /** The mean of (trimX + originX, trimY + originY) over all frames. */
+  /** The mean of (trimX + originX, trimY + originY) over the drawn frames. */
   readonly reference: Reference;
-  /** The texture of a frame by index or "clip:index"; CtexError for one not in the asset. */
+  /** The texture of a frame by index (drawn or made) or "clip:index"; CtexError for one not in
+   *  the asset. */
   texture(frame: FrameRef): Texture;
   /** Frees the frame textures, the pages the loader made, and closes the asset. Once only. */
   destroy(): Promise<void>;

@@ -11,7 +11,7 @@
 //   app.stage.addChild(sprite);
 //
 // The container's local space is the asset's source pixels (y down) with the reference point (the
-// mean anchor over all frames) at 0,0: place and scale the container, not its children.
+// mean anchor over the drawn frames) at 0,0: place and scale the container, not its children.
 import {
   Container, ExtensionType, ImageSource, LoaderParserPriority, Rectangle, Sprite, Texture, Ticker,
   extensions,
@@ -24,7 +24,8 @@ const { CtexError } = ctex;
 
 /**
  * What Assets.load("x.ctex") resolves to: the ctex.Asset, its atlas pages as textures, one
- * texture per frame (a rect of its page) and the reference point. Shared by every CtexSprite
+ * texture per frame (a rect of its page; the drawn frames, then the made ones, which a
+ * SpriteState shows inside their steps) and the reference point. Shared by every CtexSprite
  * made from it; Assets.unload frees it all.
  */
 export class CtexAsset {
@@ -51,7 +52,7 @@ export class CtexAsset {
                      `${page.width}x${page.height} (rebake, or clear the cache)`);
       }
     });
-    const n = asset.frameCount;
+    const n = asset.shownFrameCount; // made frames (inbetweens) too: state.frame may be one
     const frames = new Array(n);
     // Anchors as Sprite.anchor takes them (fractions of the rect), so a tick reads no rect.
     const anchors = new Float32Array(2 * n);
@@ -67,19 +68,21 @@ export class CtexAsset {
     }
     this.frames = Object.freeze(frames);
     this.anchors = anchors;
-    // Where each clip's aligned anchors rest (Asset::ClipShift): the point placed at 0,0.
+    // Where each clip's aligned anchors rest (Asset::ClipShift, over the drawn frames): the
+    // point placed at 0,0.
     this.reference = asset.referencePoint;
     this._release = null;
     this._destroyed = false;
   }
 
-  /** The texture of a frame (index or "clip:index"). */
+  /** The texture of a frame (index, drawn or made, or "clip:index"). */
   texture(frame) {
     const index = typeof frame === "string" ? this.asset.findFrame(frame) : frame;
-    const texture = this.frames[index];
+    const texture = Number.isInteger(index) ? this.frames[index] : undefined;
     if (texture === undefined) {
       throw new CtexError("invalid argument", `${this.label}: ${JSON.stringify(frame)} is not a ` +
-                                              `frame (${this.frames.length} frames)`);
+                          `frame (${this.asset.frameCount} drawn frames, then ` +
+                          `${this.asset.madeFrameCount} made)`);
     }
     return texture;
   }

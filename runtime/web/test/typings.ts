@@ -87,6 +87,9 @@ async function core(): Promise<void> {
   const request: number = player.gotoWithin("run:3", 0.4);
   const state: ctex.SpriteState = player.update(1 / 60);
   const rect: ctex.SpriteRect = asset.sprite(state.frame);
+  // A made frame (an inbetween) on screen: drawn from the atlas like any frame.
+  const made: boolean = asset.isMade(state.frame) && asset.frame(state.frame).made;
+  const counts: number = asset.frameCount + asset.madeFrameCount - asset.shownFrameCount;
   const path: Int32Array = asset.findPath(0, 1);
   for (const e of player.events()) {
     const type: ctex.EventTypeName = e.type;
@@ -100,7 +103,8 @@ async function core(): Promise<void> {
       console.log(status);
     }
   }
-  console.log(request, rect.originX, path.length, asset.atlasPages[0]?.png, ctex.version().format);
+  console.log(request, rect.originX, path.length, asset.atlasPages[0]?.png, ctex.version().format,
+              made, counts);
   player.destroy();
   asset.close();
 }
