@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # The web runtime under node (node_test.mjs): the package built by runtime/web against the native
-# runtime (script_native, over the C API) on an asset of the built-in set. Skipped, with the
+# runtime (script_native, over the C API) on an asset of the built-in set, and on the same set
+# baked with made frames (inbetweens). Skipped, with the
 # reason, where there is no web build (no emscripten, the sanitizer build) or no node.
 find_program(CTEX_NODE node)
 set(web_skip "${CTEX_WEB_SKIP}")
@@ -37,8 +38,15 @@ add_test(NAME ctex_web_bake COMMAND ctex-bake bake ${web_data}/frames -o ${web_d
 set_tests_properties(ctex_web_frames PROPERTIES FIXTURES_SETUP ctex_web_frames)
 set_tests_properties(ctex_web_bake PROPERTIES FIXTURES_REQUIRED ctex_web_frames
                                               FIXTURES_SETUP ctex_web_asset)
+# The same frames with made frames (inbetweens) for a few of the costliest steps: ~10 s on two
+# cores (every costly step, --inbetween-steps 256, takes minutes).
+add_test(NAME ctex_web_bake_made
+         COMMAND ctex-bake bake ${web_data}/frames -o ${web_data}/made/sprite.ctex --inbetweens 4
+                 --inbetween-steps 16 --quiet)
+set_tests_properties(ctex_web_bake_made PROPERTIES FIXTURES_REQUIRED ctex_web_frames
+                                                   FIXTURES_SETUP ctex_web_asset TIMEOUT 300)
 add_test(NAME ctex_web_node
          COMMAND ${CTEX_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/node_test.mjs)
 set_tests_properties(ctex_web_node PROPERTIES
   FIXTURES_REQUIRED ctex_web_asset TIMEOUT 300
-  ENVIRONMENT "CTEX_WEB_PACKAGE=${CTEX_WEB_PACKAGE};CTEX_WEB_ASSET=${web_data}/sprite.ctex;CTEX_WEB_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/script.txt;CTEX_SCRIPT_NATIVE=$<TARGET_FILE:script_native>;CTEX_WEB_TMP=${web_data}/tmp;CTEX_GOLDEN=${PROJECT_SOURCE_DIR}/tests/golden")
+  ENVIRONMENT "CTEX_WEB_PACKAGE=${CTEX_WEB_PACKAGE};CTEX_WEB_ASSET=${web_data}/sprite.ctex;CTEX_WEB_MADE_ASSET=${web_data}/made/sprite.ctex;CTEX_WEB_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/script.txt;CTEX_SCRIPT_NATIVE=$<TARGET_FILE:script_native>;CTEX_WEB_TMP=${web_data}/tmp;CTEX_GOLDEN=${PROJECT_SOURCE_DIR}/tests/golden")

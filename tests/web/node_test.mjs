@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The web runtime under node, against the native runtime on the same assets (tests/web/
 // CMakeLists.txt runs it under ctest). Environment: CTEX_WEB_PACKAGE (the built npm package),
-// CTEX_WEB_ASSET (an asset of the built-in set), CTEX_WEB_SCRIPT (script.txt), CTEX_SCRIPT_NATIVE
-// (script_native), CTEX_WEB_TMP (a scratch folder), CTEX_GOLDEN (tests/golden).
+// CTEX_WEB_ASSET (an asset of the built-in set), CTEX_WEB_MADE_ASSET (the same set baked with
+// made frames: --inbetweens), CTEX_WEB_SCRIPT (script.txt), CTEX_SCRIPT_NATIVE (script_native),
+// CTEX_WEB_TMP (a scratch folder), CTEX_GOLDEN (tests/golden).
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
 import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
@@ -26,6 +27,7 @@ const native = env("CTEX_SCRIPT_NATIVE");
 const tmp = env("CTEX_WEB_TMP");
 mkdirSync(tmp, { recursive: true });
 const assetBytes = new Uint8Array(readFileSync(assetPath));
+const madePath = env("CTEX_WEB_MADE_ASSET");
 
 test("the scripted run is the native run, tick by tick", async () => {
   const script = readFileSync(env("CTEX_WEB_SCRIPT"), "utf8");
@@ -105,7 +107,11 @@ test("damaged and older assets are rejected with the native status and message",
       return true;
     });
   }
-  assert.ok(rejected >= cases.length - 6, `only ${rejected} of ${cases.length} were rejected`);
+  // A flipped byte often lands in a value the format leaves unchecked (an embedding coordinate,
+  // a path cost, a frame's bounds): those open in both. Every other damage is refused.
+  const flips = cases.filter(([name]) => name.startsWith("byte-")).length;
+  assert.ok(rejected >= cases.length - flips + 3,
+            `only ${rejected} of ${cases.length} were rejected (${flips} flipped bytes)`);
   const older = lines[cases.findIndex(([name]) => name === "older-format")].split("\t")[1];
   assert.equal(older, "older asset format");
   // The runtime still works after all that.
@@ -188,6 +194,177 @@ test("findPath is the native path", async () => {
   assert.equal(path[0], asset.findFrame("walk:0"));
   assert.equal(path[path.length - 1], asset.findFrame("jump:20"));
   asset.close();
+});
+
+// ---- made frames (inbetweens): frames N .. N + M - 1 of the asset baked with --inbetweens ----
+
+// The made steps a -> m_1 .. m_n -> b, found through the C API alone: nextFrame chains a step's
+// made frames, and transitionCost is finite only into m_1 from a and out of m_n into b.
+function madeSteps(asset) {
+  const n = asset.frameCount, steps = [];
+  for (let m = n; m < asset.shownFrameCount; m++) {
+    if (m > n && asset.nextFrame(m - 1) === m) continue; // not its step's first
+    let last = m;
+    while (asset.nextFrame(last) >= 0) last = asset.nextFrame(last);
+    const from = [], to = [];
+    for (let f = 0; f < n; f++) {
+      if (Number.isFinite(asset.transitionCost(f, m))) from.push(f);
+      if (Number.isFinite(asset.transitionCost(last, f))) to.push(f);
+    }
+    assert.equal(from.length, 1, `made frame ${m}: steps into it from ${from}`);
+    assert.equal(to.length, 1, `made frame ${last}: steps out of it to ${to}`);
+    steps.push({ from: from[0], to: to[0], first: m, last });
+  }
+  return steps;
+}
+
+// Asset.frame and Asset.sprite of every frame, drawn and made, as script_native --frames prints
+// the C API's records.
+function frameLines(asset) {
+  const lines = [`frames ${asset.frameCount} made ${asset.madeFrameCount}`];
+  const f32 = new Float32Array(1), u32 = new Uint32Array(f32.buffer);
+  const hex = (value) => {
+    f32[0] = value;
+    return u32[0].toString(16).padStart(8, "0");
+  };
+  for (let f = 0; f < asset.shownFrameCount; f++) {
+    const i = asset.frame(f), r = asset.sprite(f);
+    lines.push(`f ${f} made ${i.made ? 1 : 0} clip ${i.clip} in ${i.indexInClip} ` +
+               `src ${i.sourceFile} size ${i.sourceWidth}x${i.sourceHeight} ` +
+               `anchor ${hex(i.anchorX)} ${hex(i.anchorY)} next ${asset.nextFrame(f)} ` +
+               `page ${r.page} rect ${r.x} ${r.y} ${r.width} ${r.height} ` +
+               `trim ${r.trimX} ${r.trimY} origin ${hex(r.originX)} ${hex(r.originY)}`);
+  }
+  lines.push("past invalid argument");
+  return lines;
+}
+
+// A valid rect: non-empty, inside its page, its trimmed place inside the frame's canvas.
+function checkRect(asset, frame) {
+  const r = asset.sprite(frame), info = asset.frame(frame);
+  const page = asset.atlasPages[r.page];
+  assert.ok(page, `frame ${frame}: page ${r.page}`);
+  assert.ok(r.width > 0 && r.height > 0, `frame ${frame}: an empty rect`);
+  assert.ok(r.x >= 0 && r.y >= 0 && r.x + r.width <= page.width && r.y + r.height <= page.height,
+            `frame ${frame}: rect outside its page`);
+  assert.ok(r.trimX >= 0 && r.trimY >= 0 && r.trimX + r.width <= info.sourceWidth &&
+            r.trimY + r.height <= info.sourceHeight, `frame ${frame}: trim outside its canvas`);
+  assert.ok(r.u0 < r.u1 && r.v0 < r.v1, `frame ${frame}: uv`);
+}
+
+test("made frames: the counts, records and rects are the C API's", async () => {
+  const asset = await ctex.load(madePath, { verification: "full" });
+  const native = execFileSync(env("CTEX_SCRIPT_NATIVE"), ["--frames", madePath],
+                              { encoding: "utf8" }).trimEnd().split("\n");
+  assert.deepEqual(frameLines(asset), native);
+  const n = asset.frameCount, m = asset.madeFrameCount;
+  assert.ok(m > 0, "the asset baked with --inbetweens has no made frames");
+  assert.equal(native[0], `frames ${n} made ${m}`);
+  assert.equal(asset.shownFrameCount, n + m);
+  assert.equal(asset.isMade(n - 1), false);
+  assert.equal(asset.isMade(n), true);
+  assert.equal(asset.isMade(n + m - 1), true);
+  assert.equal(asset.isMade(n + m), false);
+  assert.equal(asset.isMade(n + 0.5), false);
+  for (let f = n; f < n + m; f++) {
+    const info = asset.frame(f);
+    assert.equal(info.made, true);
+    assert.equal(info.indexInClip, -1);
+    assert.equal(info.sourceFile, -1);
+    assert.equal(asset.clipOf(f), info.clip);
+    assert.ok(info.clip >= 0 && info.clip < asset.clips.length);
+    checkRect(asset, f);
+  }
+  assert.equal(asset.frame(0).made, false);
+  // Names, targets and paths are drawn frames only.
+  assert.equal(asset.findFrame(n), -1);
+  assert.equal(asset.findFrame(String(n)), -1);
+  assert.throws(() => asset.frameName(n), (e) => e.status === "invalid argument" &&
+                                                  /made frame/.test(e.message));
+  assert.throws(() => asset.sprite(n + m), (e) => e.status === "invalid argument");
+  assert.throws(() => asset.frame(n + m), (e) => e.status === "invalid argument");
+  assert.throws(() => asset.findPath(0, n), (e) => e.status === "invalid argument");
+  const player = new ctex.Player(asset);
+  assert.throws(() => player.play(n), (e) => e.status === "invalid argument" &&
+                                             /made frame/.test(e.message));
+  player.play(0);
+  assert.throws(() => player.goto(n + m - 1), /made frame/);
+  assert.throws(() => player.wander([0, 1, n]), /made frame/);
+  asset.close();
+  // The asset without them.
+  const plain = await ctex.load(assetBytes);
+  assert.equal(plain.madeFrameCount, 0);
+  assert.equal(plain.shownFrameCount, plain.frameCount);
+  assert.equal(plain.isMade(plain.frameCount), false);
+  assert.equal(plain.frame(0).made, false);
+  plain.close();
+});
+
+test("the player shows a made step's frames between its ends, each with a valid rect", async () => {
+  const asset = await ctex.load(madePath);
+  const steps = madeSteps(asset);
+  assert.ok(steps.length > 0);
+  const player = new ctex.Player(asset);
+  let shown = 0;
+  for (const step of steps) {
+    player.play(step.from);
+    const request = player.goto(step.to);
+    const frames = [step.from];
+    let transitions = 0, arrived = false;
+    for (let tick = 0; tick < 600 && !arrived; tick++) {
+      const s = player.update(1 / 60);
+      if (s.frame !== frames[frames.length - 1]) frames.push(s.frame);
+      if (asset.isMade(s.frame)) {
+        shown++;
+        // Drawn as any frame: its clip's (the step's first frame's) fps and placement.
+        assert.equal(s.clip, asset.clipOf(step.from));
+        assert.equal(s.sourceFile, -1);
+        assert.ok(Number.isFinite(s.positionX) && Number.isFinite(s.positionY) && s.scale > 0);
+        checkRect(asset, s.frame);
+      }
+      for (const e of player.events()) {
+        if (e.type === "transition") {
+          transitions++;
+          assert.equal(e.frame, step.first, "a made step's transition is reported at m_1");
+        }
+        if (e.type === "arrived" && e.request === request) arrived = true;
+      }
+    }
+    assert.ok(arrived, `${step.from} -> ${step.to} never arrived`);
+    const expected = [step.from];
+    for (let f = step.first; f <= step.last; f++) expected.push(f);
+    expected.push(step.to);
+    assert.deepEqual(frames, expected, `the frames shown for ${step.from} -> ${step.to}`);
+    assert.equal(transitions, 1, `${step.from} -> ${step.to}: one transition`);
+  }
+  assert.ok(shown >= steps.length);
+  asset.close();
+});
+
+test("the scripted run on the asset with made frames is the native run", async () => {
+  const asset = await ctex.load(madePath);
+  // script.txt, then each made step taken (and one cut short by a request, which the player
+  // finishes before it plans anew).
+  const lines = [readFileSync(env("CTEX_WEB_SCRIPT"), "utf8")];
+  const steps = madeSteps(asset);
+  for (const step of steps) lines.push(`play ${step.from}`, `goto ${step.to}`, "tick 12");
+  const longest = steps.reduce((a, b) => (b.last - b.first > a.last - a.first ? b : a));
+  lines.push(`play ${longest.from}`, `goto ${longest.to}`, "tick 6", "gotoclip jump", "tick 60",
+             `play ${longest.from}`, `goto ${longest.to}`, "tick 6", "wander wave 99", "tick 60");
+  const scriptPath = join(tmp, "made-script.txt");
+  writeFileSync(scriptPath, lines.join("\n") + "\n");
+  const web = runScript(ctex, asset, lines.join("\n"));
+  const n = asset.frameCount;
+  asset.close();
+  const nativeLog = execFileSync(native, [madePath, scriptPath], { encoding: "utf8" })
+                        .trimEnd().split("\n");
+  const madeTicks = nativeLog.filter((l) => l.startsWith("t ") && Number(l.split(" ")[3]) >= n);
+  assert.ok(madeTicks.length >= steps.length, `only ${madeTicks.length} ticks show made frames`);
+  for (let i = 0; i < Math.max(web.length, nativeLog.length); i++) {
+    if (web[i] !== nativeLog[i]) {
+      assert.fail(`line ${i + 1} differs:\n  native: ${nativeLog[i]}\n  web:    ${web[i]}`);
+    }
+  }
 });
 
 // Allocation: with a young generation of a few MiB, a tick that allocated even 16 bytes would

@@ -5,6 +5,8 @@
  *
  *   script_native ASSET.ctex SCRIPT       the log of the script (format: script.mjs)
  *   script_native --open FILE...          one line per file: its ctex_asset_open status name
+ *   script_native --frames ASSET.ctex     the frame counts, then one line per frame, drawn and
+ *                                         made: its ctex_frame_info and ctex_sprite_rect
  *
  * Script lines ('#' starts a comment): play F | goto F | gotowithin F SECONDS | gotoclip CLIP |
  * queue F | wander CLIP SEED | speed S | arrival MODE | tick N (N updates of 1/60 s each).
@@ -65,10 +67,51 @@ static int OpenStatuses(int argc, char** argv) {
   return 0;
 }
 
+/* What node_test.mjs prints from Asset.frame and Asset.sprite for the same asset. */
+static int PrintFrames(const char* path) {
+  size_t size = 0;
+  unsigned char* bytes = ReadFile(path, &size);
+  ctex_asset* asset = NULL;
+  const char* message = NULL;
+  if (!bytes || ctex_asset_open(bytes, size, CTEX_VERIFY_STRUCTURE, &asset, &message) != CTEX_OK) {
+    fprintf(stderr, "script_native: cannot open %s\n", path);
+    free(bytes);
+    return 1;
+  }
+  const int32_t drawn = ctex_asset_frame_count(asset);
+  const int32_t made = ctex_asset_made_frame_count(asset);
+  printf("frames %d made %d\n", drawn, made);
+  for (int32_t f = 0; f < drawn + made; ++f) {
+    ctex_frame_info info;
+    ctex_sprite_rect r;
+    if (ctex_asset_frame(asset, f, &info) != CTEX_OK ||
+        ctex_asset_sprite(asset, f, &r) != CTEX_OK) {
+      printf("f %d: no record\n", f);
+      continue;
+    }
+    printf(
+        "f %d made %d clip %d in %d src %d size %dx%d anchor %08x %08x next %d page %d rect %d %d "
+        "%d %d trim %d %d origin %08x %08x\n",
+        f, info.made, info.clip, info.index_in_clip, info.source_file, info.source_width,
+        info.source_height, Bits(info.anchor_x), Bits(info.anchor_y),
+        ctex_asset_next_frame(asset, f), r.page, r.x, r.y, r.width, r.height, r.trim_x, r.trim_y,
+        Bits(r.origin_x), Bits(r.origin_y));
+  }
+  /* Past the made frames: refused. */
+  ctex_frame_info info;
+  printf("past %s\n", ctex_status_name(ctex_asset_frame(asset, drawn + made, &info)));
+  ctex_asset_close(asset);
+  free(bytes);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc >= 2 && strcmp(argv[1], "--open") == 0) return OpenStatuses(argc, argv);
+  if (argc == 3 && strcmp(argv[1], "--frames") == 0) return PrintFrames(argv[2]);
   if (argc != 3) {
-    fprintf(stderr, "usage: script_native ASSET.ctex SCRIPT | script_native --open FILE...\n");
+    fprintf(stderr,
+            "usage: script_native ASSET.ctex SCRIPT | script_native --open FILE... | "
+            "script_native --frames ASSET.ctex\n");
     return 2;
   }
   size_t size = 0;
