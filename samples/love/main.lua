@@ -17,6 +17,14 @@ typedef int32_t ctex_status;
 typedef struct ctex_asset ctex_asset;
 typedef struct ctex_player ctex_player;
 
+typedef struct ctex_frame_info {
+  int32_t clip, index_in_clip, source_file, subimage, source_width, source_height;
+  float centroid_x, centroid_y, velocity_x, velocity_y, pixel_volume;
+  int32_t bounds_x0, bounds_y0, bounds_x1, bounds_y1;
+  float anchor_x, anchor_y;
+  int32_t made;
+} ctex_frame_info;
+
 typedef struct ctex_clip_info {
   const char* name;
   const char* origin;
@@ -74,7 +82,9 @@ ctex_status ctex_asset_open_file(const char* path, int verification, ctex_asset*
                                  const char** message);
 void ctex_asset_close(ctex_asset* asset);
 int32_t ctex_asset_frame_count(const ctex_asset* asset);
+int32_t ctex_asset_made_frame_count(const ctex_asset* asset);
 int32_t ctex_asset_clip_count(const ctex_asset* asset);
+ctex_status ctex_asset_frame(const ctex_asset* asset, int32_t frame, ctex_frame_info* out);
 ctex_status ctex_asset_clip(const ctex_asset* asset, int32_t clip, ctex_clip_info* out);
 int32_t ctex_asset_find_clip(const ctex_asset* asset, const char* name);
 ctex_status ctex_asset_atlas(const ctex_asset* asset, ctex_atlas_info* out);
@@ -118,8 +128,8 @@ end
 -- mismatch means this cdef no longer mirrors the header.
 local function CheckLayout()
   local sizes = {
-    ctex_clip_info = 40, ctex_atlas_info = 24, ctex_atlas_page = 32, ctex_sprite_rect = 60,
-    ctex_event = 48, ctex_sprite_state = 104, ctex_wander_options = 24,
+    ctex_frame_info = 72, ctex_clip_info = 40, ctex_atlas_info = 24, ctex_atlas_page = 32,
+    ctex_sprite_rect = 60, ctex_event = 48, ctex_sprite_state = 104, ctex_wander_options = 24,
   }
   if ffi.abi("64bit") then
     for name, size in pairs(sizes) do
@@ -234,8 +244,8 @@ function love.load(args)
     if layout then error("ffi.cdef out of date: " .. layout) end
     app.ctex = LoadLibrary(app.options.lib)
     local C = app.ctex
-    if C.ctex_format_version() ~= 5 then
-      error("libctex reads format " .. C.ctex_format_version() .. ", this sample knows 5")
+    if C.ctex_format_version() ~= 6 then
+      error("libctex reads format " .. C.ctex_format_version() .. ", this sample knows 6")
     end
     app.script = app.options.keys and ReadKeys(app.options.keys) or {}
     app.script_pos = 1
@@ -246,7 +256,11 @@ function love.load(args)
       error(app.options.asset .. ": " .. ffi.string(message[0]))
     end
     app.asset = out[0]
+    -- Drawn frames 0 .. N-1, then the made frames (inbetweens the bake drew) N .. N+M-1, which
+    -- the player shows inside the steps they were made for. Made frames are only in the atlas.
     app.frame_count = C.ctex_asset_frame_count(app.asset)
+    app.made_count = C.ctex_asset_made_frame_count(app.asset)
+    app.shown_count = app.frame_count + app.made_count
     app.clip_count = C.ctex_asset_clip_count(app.asset)
     app.clips = {}
     for c = 0, app.clip_count - 1 do
@@ -261,6 +275,7 @@ function love.load(args)
     local atlas = ffi.new("ctex_atlas_info")
     Check(C.ctex_asset_atlas(app.asset, atlas), "atlas")
     if atlas.page_count == 0 then
+      -- (The bake refuses --inbetweens without an atlas: made frames always have one.)
       error(app.options.asset .. " has no atlas pages: rebake it with ctex-bake bake")
     end
     app.premultiplied = atlas.premultiplied ~= 0
@@ -283,20 +298,30 @@ function love.load(args)
       app.pages[p] = image
     end
 
-    -- One quad per frame, and the reference point R: the mean anchor (origin + trim) over every
-    -- frame, where each clip's aligned anchors rest (Asset::ClipShift).
+    -- One quad per frame, drawn and made, and the reference point R: the mean anchor (origin +
+    -- trim) over every drawn frame, where each clip's aligned anchors rest (Asset::ClipShift).
     app.sprites, app.quads = {}, {}
     local rx, ry, tall = 0, 0, 0
-    for f = 0, app.frame_count - 1 do
+    local info = ffi.new("ctex_frame_info")
+    for f = 0, app.shown_count - 1 do
       local r = ffi.new("ctex_sprite_rect")
       Check(C.ctex_asset_sprite(app.asset, f, r), "sprite")
       app.sprites[f] = r
       local image = app.pages[r.page]
       app.quads[f] = love.graphics.newQuad(r.x, r.y, r.width, r.height, image:getWidth(),
                                            image:getHeight())
-      rx = rx + r.origin_x + r.trim_x
-      ry = ry + r.origin_y + r.trim_y
-      tall = math.max(tall, r.origin_y)  -- how far the sprite reaches above its anchor
+      if f < app.frame_count then
+        rx = rx + r.origin_x + r.trim_x
+        ry = ry + r.origin_y + r.trim_y
+        tall = math.max(tall, r.origin_y)  -- how far the sprite reaches above its anchor
+      else
+        -- ctex_frame_info.made is the field format 6 appended: read back, it checks the cdef.
+        Check(C.ctex_asset_frame(app.asset, f, info), "frame")
+        if info.made ~= 1 or info.source_file ~= -1 then
+          error(string.format("frame %d: made %d, source file %d: ffi.cdef out of date", f,
+                              info.made, info.source_file))
+        end
+      end
     end
     app.ref_x, app.ref_y = rx / app.frame_count, ry / app.frame_count
     -- The character about half the window's height.
@@ -327,14 +352,23 @@ function love.load(args)
     app.facing = 1
     app.x = love.graphics.getWidth() * 0.5
     app.ground = love.graphics.getHeight() * 0.8
-    log("ctex %s, %s: %d frames in %d clips, %d atlas pages", ffi.string(C.ctex_version()),
-        app.options.asset, app.frame_count, app.clip_count, atlas.page_count)
+    log("ctex %s, %s: %d frames in %d clips, %d atlas pages%s", ffi.string(C.ctex_version()),
+        app.options.asset, app.frame_count, app.clip_count, atlas.page_count,
+        app.made_count > 0 and string.format(", %d made frames", app.made_count) or "")
     for _, name in ipairs({ "idle", "walk", "run", "jump" }) do
       local c = app.clip_of[name]
       log("clip %s = %s", name, c >= 0 and app.clips[c].name or "(none: walk, faster)")
     end
   end)
   if not ok then fail(tostring(err)) end
+end
+
+-- The frame on screen as the log and the HUD name it: "clip:index", or "made:K" for made frame
+-- N + K (an inbetween: in no clip; the state's clip is that of the frame its step leaves).
+local function FrameLabel(s)
+  if s.frame >= app.frame_count then return string.format("made:%d", s.frame - app.frame_count) end
+  local clip = app.clips[s.clip]
+  return string.format("%s:%d", clip.name, s.frame - clip.first)
 end
 
 local function Held(key)
@@ -432,8 +466,7 @@ local function Step(dt)
   end
   local s = app.state
   if s.frame ~= previous.frame or s.clip ~= previous.clip then
-    local clip = app.clips[s.clip]
-    log("tick %d clip %s frame %s:%d", app.tick, clip.name, clip.name, s.frame - clip.first)
+    log("tick %d clip %s frame %s", app.tick, app.clips[s.clip].name, FrameLabel(s))
   end
   -- The game object moves; the drawn motion stays in the sprite (root motion in place).
   local pace = ({ walk = 120, run = 260 })[app.mode] or 0
@@ -510,11 +543,9 @@ function love.draw()
   end
   love.graphics.setBlendMode("alpha")
   if hud then
-    local clip = app.clips[s.clip]
     love.graphics.setColor(0.85, 0.87, 0.9, 1)
     love.graphics.print(string.format(
-        "%s  %s:%d  %s\narrows walk, shift runs, space jumps, nothing: idle (wander)",
-        app.mode or "", clip.name, s.frame - clip.first,
-        s.blend_weight > 0 and "crossfade" or ""), 12, 12)
+        "%s  %s  %s\narrows walk, shift runs, space jumps, nothing: idle (wander)",
+        app.mode or "", FrameLabel(s), s.blend_weight > 0 and "crossfade" or ""), 12, 12)
   end
 end

@@ -26,7 +26,8 @@ if ! timeout 300 xvfb-run -a -s "-screen 0 1024x768x24" love "$sample" "$asset" 
 fi
 [ -s "$shot" ] || { echo "FAIL: no screenshot"; cat "$out/stderr.txt"; exit 1; }
 
-# ---- the log: "tick T mode M facing F", "tick T clip C frame C:I", "tick T event E A->B" ----
+# ---- the log: "tick T mode M facing F", "tick T clip C frame C:I" (or "frame made:K", made
+# frame N + K, an inbetween), "tick T event E A->B" ----
 # The first tick at or after $1 whose line matches $2, or nothing.
 first_after() {
   awk -v from="$1" -v re="$2" '$1 == "tick" && $2 + 0 >= from && $0 ~ re { print $2; exit }' "$log"
@@ -72,6 +73,12 @@ else
   [ -z "$strays" ] || fail "the wander left clip $idle: $strays"
 fi
 grep -q "^screenshot " "$log" || fail "no screenshot line"
+# Made frames (an asset baked with --inbetweens): logged as "frame made:K", K in [0, M) of the
+# start line's "M made frames"; none without them.
+made=$(sed -n 's/^ctex .*, \([0-9]*\) made frames$/\1/p' "$log")
+bad_made=$(awk -v m="${made:-0}" '$1 == "tick" && $6 ~ /^made:/ {
+  k = substr($6, 6); if ((k !~ /^[0-9]+$/ || k + 0 >= m + 0) && n++ < 3) print }' "$log")
+[ -z "$bad_made" ] || fail "made frames outside [0, ${made:-0}): $bad_made"
 
 # ---- the screenshot: the sprite drawn inside the window, not blank ----
 background=$(convert "$shot" -format "%[pixel:p{0,0}]" info:)
