@@ -6,11 +6,13 @@
 //   - its log of states ("tick T ..." lines) is the LÖVE run's, line for line: the native run,
 //   - the character is in the expected mode and clip after each key (as run_test.sh checks LÖVE),
 //   - the screenshot shows the character drawn on stage, inside the canvas;
+// then has each page draw a made frame (an inbetween) of the demo's asset, baked with
+// --inbetweens: the engine's texture of that frame on screen, the character drawn;
 // then loads each page with bad assets (a 404, a page that is not an asset, an older format, a
 // truncated file) and checks each is a clear error on the page and its console, the page running.
 //
 //   node browser_test.mjs --chromium PATH --package DIR --asset-dir DIR --native-log LOG
-//                         --golden DIR --out DIR
+//                         --golden DIR --demo-dir DIR --out DIR
 import { copyFileSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import { join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -28,7 +30,7 @@ function parseArgs(argv) {
     const name = argv[i].replace(/^--/, "").replace(/-([a-z])/g, (_, c) => c.toUpperCase());
     options[name] = argv[i + 1];
   }
-  for (const name of ["chromium", "package", "assetDir", "nativeLog", "golden", "out"]) {
+  for (const name of ["chromium", "package", "assetDir", "nativeLog", "golden", "demoDir", "out"]) {
     if (!options[name]) throw new Error(`browser_test.mjs: --${name} is missing`);
   }
   return options;
@@ -54,7 +56,7 @@ const good = readFileSync(join(options.assetDir, "sprite.ctex"));
 writeFileSync(join(bad, "truncated.ctex"), good.subarray(0, good.length >> 1));
 
 const server = makeServer({ packageDir: options.package, assetDir: options.assetDir,
-                            extra: [["/bad/", bad]] });
+                            extra: [["/bad/", bad], ["/demo/", options.demoDir]] });
 await new Promise((done) => server.listen(0, "127.0.0.1", done));
 const origin = `http://127.0.0.1:${server.address().port}`;
 
@@ -225,6 +227,63 @@ for (const engine of ["phaser", "pixi"]) {
   check(/nosuch:3/.test(said) && /NoSuchClip/.test(said) && /invalid argument/.test(said),
         `${engine}: the bad verbs' console errors do not name them: ${said}`);
 
+  await page.close();
+}
+
+// ---- made frames: each page draws one (the demo's asset has inbetweens) ----
+// The page loads the demo's asset and stops at once (ticks=0); then, in the page, a made step
+// a -> m_1 .. m_n -> b is found through the asset's API (nextFrame chains made frames,
+// transitionCost is finite only into m_1 from a and out of m_n into b), the sprite plays a and
+// goes to b, and is stepped until m_1 is on screen.
+for (const engine of ["phaser", "pixi"]) {
+  const { page, demo, consoleErrors, pageErrors } =
+      await play(`/${engine}.html?asset=/demo/sprite.ctex&ticks=0`);
+  check(demo.error === null, `${engine} made: the page reported ${demo.error}`);
+  check(demo.log.some((line) => / 480 frames in 4 clips, 1 atlas pages, \d+ made frames$/
+                                    .test(line)), `${engine} made: no start line with made frames`);
+  const shown = await page.evaluate(async () => {
+    const sprite = window.ctexDemo.sprite, asset = sprite.asset, n = asset.frameCount;
+    if (asset.madeFrameCount === 0) return { error: "the demo's asset has no made frames" };
+    const first = n;
+    let last = first;
+    while (asset.nextFrame(last) >= 0) last = asset.nextFrame(last);
+    let from = -1, to = -1;
+    for (let f = 0; f < n; f++) {
+      if (Number.isFinite(asset.transitionCost(f, first))) from = f;
+      if (Number.isFinite(asset.transitionCost(last, f))) to = f;
+    }
+    if (from < 0 || to < 0) return { error: `made frame ${first}: no step found (${from}, ${to})` };
+    sprite.player.play(from);
+    sprite.goto(to);
+    let s = sprite.step(0);
+    for (let tick = 0; tick < 120 && s.frame !== first; tick++) s = sprite.step(1 / 60);
+    // Two animation frames: the engine renders the state step drew.
+    await new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)));
+    // The image on screen shows that frame's texture: Phaser's frame "f" of its page, PixiJS's
+    // CtexAsset.frames[f].
+    const image = sprite.frameImage ?? sprite.children[0];
+    const texture = sprite.frameImage ? image.frame.name
+                                      : (image.texture === sprite.loaded.frames[s.frame] ?
+                                         String(s.frame) : image.texture.label);
+    const r = asset.sprite(s.frame);
+    return { from, to, first, last, frame: s.frame, made: asset.isMade(s.frame),
+             texture, visible: image.visible, width: r.width, height: r.height };
+  });
+  console.log(`${engine} made: ${JSON.stringify(shown)}`);
+  check(!shown.error, `${engine} made: ${shown.error}`);
+  check(shown.made && shown.frame === shown.first,
+        `${engine} made: frame ${shown.frame} on screen, not made frame ${shown.first}`);
+  check(shown.visible && shown.texture === String(shown.frame),
+        `${engine} made: the image shows ${shown.texture}, not frame ${shown.frame}`);
+  const png = await page.screenshot({ type: "png" });
+  writeFileSync(join(options.out, `${engine}-made.png`), png);
+  const drawn = await drawnPixels(page, png);
+  const w = drawn.x1 - drawn.x0 + 1, h = drawn.y1 - drawn.y0 + 1;
+  console.log(`${engine} made: ${drawn.count} pixels drawn in ${w}x${h}+${drawn.x0}+${drawn.y0}`);
+  check(drawn.count >= 1500 && h >= 60 && w >= 20,
+        `${engine} made: the made frame drawn as ${drawn.count} pixels in ${w}x${h}`);
+  check(consoleErrors.length === 0, `${engine} made: console errors: ${consoleErrors.join(" | ")}`);
+  check(pageErrors.length === 0, `${engine} made: uncaught: ${pageErrors.join(" | ")}`);
   await page.close();
 }
 

@@ -3,7 +3,8 @@
 // (samples/love/main.lua) over a CtexSprite of ctex-web/phaser or ctex-web/pixi. Arrows walk,
 // shift runs, space jumps, nothing pressed idles without end (Player.wander over the Idle clip).
 // It writes the LÖVE sample's log lines ("tick T mode M facing F", "tick T event E A->B",
-// "tick T clip C frame C:I"), so a scripted run can be compared with the native one line by line.
+// "tick T clip C frame C:I", or "tick T clip C frame made:K" for made frame N + K, an inbetween),
+// so a scripted run can be compared with the native one line by line.
 
 /** The key script: one "TICK KEY down|up" per line ('#' starts a comment), ticks ascending. */
 export function parseKeyScript(text) {
@@ -57,6 +58,21 @@ export async function fetchKeyScript(url) {
   } catch (error) {
     throw new Error(`${url}: ${error.message}`);
   }
+}
+
+/**
+ * What the log and the HUD call the frame on screen: "clip:index", or "made:K" for made frame
+ * N + K (an inbetween the bake drew: in no clip; s.clip is the clip its step leaves).
+ */
+export function frameLabel(asset, s) {
+  if (asset.isMade(s.frame)) return `made:${s.frame - asset.frameCount}`;
+  const clip = asset.clips[s.clip];
+  return `${clip.name}:${s.frame - clip.firstFrame}`;
+}
+
+/** The start line's tail (as the LÖVE sample's): the made frames, when the asset has any. */
+export function madeNote(asset) {
+  return asset.madeFrameCount > 0 ? `, ${asset.madeFrameCount} made frames` : "";
 }
 
 const ARRIVAL_LOOP_CLIP = "loop-clip";
@@ -199,8 +215,8 @@ export class Character {
     if (wanted !== this.mode) this.enter(wanted);
     const s = this.sprite.step(dt);
     if (s.frame !== this.lastFrame || s.clip !== this.lastClip) {
-      const clip = this.asset.clips[s.clip];
-      this.log(`tick ${this.tick} clip ${clip.name} frame ${clip.name}:${s.frame - clip.firstFrame}`);
+      const clip = this.asset.clips[s.clip].name;
+      this.log(`tick ${this.tick} clip ${clip} frame ${frameLabel(this.asset, s)}`);
     }
     this.lastFrame = s.frame;
     this.lastClip = s.clip;

@@ -6,7 +6,9 @@
 import * as Phaser from "phaser";
 import * as ctex from "ctex-web";
 import { CACHE_NAME, installCtex } from "ctex-web/phaser";
-import { Character, fetchKeyScript, readDemoParams } from "./character.js";
+import {
+  Character, fetchKeyScript, frameLabel, madeNote, readDemoParams,
+} from "./character.js";
 
 const WIDTH = 800;
 const HEIGHT = 600;
@@ -85,7 +87,7 @@ class DemoScene extends Phaser.Scene {
     // The character about half the window's height.
     this.zoom = Math.max(0.2, Math.min(3, 0.45 * HEIGHT / Math.max(tall, 1)));
     log(`ctex ${ctex.version().library}, ${this.options.asset}: ${asset.frameCount} frames in ` +
-        `${asset.clips.length} clips, ${asset.atlas.pageCount} atlas pages`);
+        `${asset.clips.length} clips, ${asset.atlas.pageCount} atlas pages${madeNote(asset)}`);
 
     if (!this.scripted) {
       this.add.graphics().lineStyle(1, 0x4d5766, 1).lineBetween(0, GROUND, WIDTH, GROUND);
@@ -156,8 +158,7 @@ class DemoScene extends Phaser.Scene {
   }
 
   showHud(s) {
-    const clip = this.sprite.asset.clips[s.clip];
-    const where = clip ? `${clip.name}:${s.frame - clip.firstFrame}` : "";
+    const where = s.frame >= 0 ? frameLabel(this.sprite.asset, s) : "";
     this.hud.setText(`${this.character.mode ?? ""}  ${where}  ` +
                      `${s.blendWeight > 0 ? "crossfade" : ""}\n${HELP}`);
   }

@@ -6,7 +6,9 @@
 import * as ctex from "ctex-web";
 import { CtexSprite } from "ctex-web/pixi";
 import { Application, Assets, Graphics, Text } from "pixi.js";
-import { Character, fetchKeyScript, readDemoParams } from "./character.js";
+import {
+  Character, fetchKeyScript, frameLabel, madeNote, readDemoParams,
+} from "./character.js";
 
 const WIDTH = 800, HEIGHT = 600;
 const GROUND = 0.8 * HEIGHT;
@@ -57,7 +59,7 @@ async function main() {
   if (!loaded?.asset) throw new Error(`${options.asset}: did not load as a ctex asset`);
   const asset = loaded.asset;
   log(`ctex ${ctex.version().library}, ${options.asset}: ${asset.frameCount} frames in ` +
-      `${asset.clips.length} clips, ${asset.atlas.pageCount} atlas pages`);
+      `${asset.clips.length} clips, ${asset.atlas.pageCount} atlas pages${madeNote(asset)}`);
 
   // The character about half the window's height: `tall` is how far a frame reaches above its
   // anchor.
@@ -109,8 +111,8 @@ async function main() {
       }
       place();
       if (hud) {
-        const s = sprite.state, clip = asset.clips[s.clip];
-        const text = `${character.mode ?? ""}  ${clip.name}:${s.frame - clip.firstFrame}  ` +
+        const s = sprite.state;
+        const text = `${character.mode ?? ""}  ${frameLabel(asset, s)}  ` +
                      `${s.blendWeight > 0 ? "crossfade" : ""}\n${HELP}`;
         if (hud.text !== text) hud.text = text;
       }
