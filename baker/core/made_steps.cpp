@@ -228,7 +228,11 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
         from, to, options.most, good, [](const RgbaImage& shown, const RgbaImage& next_frame) {
           return PartialHausdorff(OutlineOf(shown), OutlineOf(next_frame));
         });
-    if (!made.frames.empty()) {
+    // A made step must not be abrupt: when even one of its steps is, by the estimate in the
+    // metric's units, the step stays a cut (its crossfade hint says what it is).
+    bool abrupt = false;
+    for (double c : made.step_costs) abrupt = abrupt || c * scale > double(a.abrupt_threshold);
+    if (!made.frames.empty() && !abrupt) {
       MadeStepData data;
       data.from = step.from;
       data.to = step.to;
