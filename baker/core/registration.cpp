@@ -227,36 +227,6 @@ struct LevelContext {
   int block = 8;       // level pixels per square side
 };
 
-// Sum of squared feature differences of the block around lattice point (i, j) (cell x cell
-// level pixels centred on its rest position) rotated by (c, s) about that position and moved to
-// `centre` (finest pixels). `has_content` gets whether the source block holds anything to match.
-double BlockCost(const LevelContext& ctx, const Lattice& l, int i, int j, float c, float s,
-                 glm::vec2 centre, bool* has_content) {
-  const FeatureImage& src = *ctx.source;
-  const glm::vec2 rest_point = l.Rest(i, j);
-  const int half = ctx.block / 2;
-  const int x0 = std::max(0, i * ctx.block - half), y0 = std::max(0, j * ctx.block - half);
-  const int x1 = std::min(i * ctx.block + ctx.block - half, src.width);
-  const int y1 = std::min(j * ctx.block + ctx.block - half, src.height);
-  double cost = 0, content = 0;
-  float t[kChannels];
-  for (int y = y0; y < y1; ++y) {
-    for (int x = x0; x < x1; ++x) {
-      const glm::vec2 rest((float(x) + 0.5f) * ctx.scale, (float(y) + 0.5f) * ctx.scale);
-      const glm::vec2 q = Rotate(rest - rest_point, c, s) + centre;
-      Sample(*ctx.target, q.x / ctx.scale, q.y / ctx.scale, t);
-      const float* v = src.At(x, y);
-      for (int k = 0; k < kChannels; ++k) {
-        const float d = t[k] - v[k];
-        cost += double(d) * d;
-        content += v[k];
-      }
-    }
-  }
-  if (has_content) *has_content = content > 1e-3;
-  return cost;
-}
-
 // A point's push: its move (finest pixels) and how distinct its best match was.
 struct Push {
   glm::vec2 move{0.0f};
@@ -283,25 +253,174 @@ constexpr int kSettleRounds = 16;
 // A push whose confidence is below this fraction of the level's median is not taken.
 constexpr float kWeakMatch = 0.25f;
 
+// A push's block sampled once: where each of its pixels lands in the target at the centre
+// candidate and its source features, and a copy of the target under every candidate (zero off
+// the canvas). The candidates then differ only by whole level pixels, so they share each pixel's
+// bilinear weights and their sums need no bounds checks. Reused across pushes (one per thread).
+struct PushScratch {
+  int pixels = 0;                // block pixels
+  int wx0 = 0, wy0 = 0, ww = 0;  // the window's top-left level pixel and width
+  std::vector<int> tap;          // per pixel: index of its top-left tap at the centre candidate
+  std::vector<float> place;      // per pixel: (u, v), level pixel centres at k + 0.5, minus 0.5
+  std::vector<float> source;     // per pixel: kChannels features
+  std::vector<float> window;     // ww x wh x kChannels
+};
+
+// Samples the block around lattice point (i, j) (cell x cell level pixels centred on its rest
+// position) rotated by (c, s) about that position and moved to `centre` (finest pixels), for
+// candidates up to `radius` level pixels away. Returns whether the source block holds anything
+// to match.
+bool SampleBlock(const LevelContext& ctx, const Lattice& l, int i, int j, float c, float s,
+                 glm::vec2 centre, int radius, PushScratch& b) {
+  const FeatureImage& src = *ctx.source;
+  const FeatureImage& dst = *ctx.target;
+  const glm::vec2 rest_point = l.Rest(i, j);
+  const int half = ctx.block / 2;
+  const int x0 = std::max(0, i * ctx.block - half), y0 = std::max(0, j * ctx.block - half);
+  const int x1 = std::min(i * ctx.block + ctx.block - half, src.width);
+  const int y1 = std::min(j * ctx.block + ctx.block - half, src.height);
+  b.pixels = std::max(0, x1 - x0) * std::max(0, y1 - y0);
+  b.tap.resize(std::size_t(b.pixels));
+  b.place.resize(std::size_t(b.pixels) * 2);
+  b.source.resize(std::size_t(b.pixels) * kChannels);
+  double content = 0;
+  int low_x = 0, low_y = 0, high_x = 0, high_y = 0, n = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x, ++n) {
+      const glm::vec2 rest((float(x) + 0.5f) * ctx.scale, (float(y) + 0.5f) * ctx.scale);
+      const glm::vec2 q = Rotate(rest - rest_point, c, s) + centre;
+      const float u = q.x / ctx.scale - 0.5f, v = q.y / ctx.scale - 0.5f;
+      b.place[2 * std::size_t(n)] = u;
+      b.place[2 * std::size_t(n) + 1] = v;
+      const int tx = int(std::floor(u)), ty = int(std::floor(v));
+      low_x = n ? std::min(low_x, tx) : tx;
+      low_y = n ? std::min(low_y, ty) : ty;
+      high_x = n ? std::max(high_x, tx) : tx;
+      high_y = n ? std::max(high_y, ty) : ty;
+      const float* f = src.At(x, y);
+      for (int k = 0; k < kChannels; ++k) {
+        b.source[std::size_t(n) * kChannels + k] = f[k];
+        content += f[k];
+      }
+    }
+  }
+  if (!(content > 1e-3)) return false;
+  // One pixel of slack each side: a sub-pixel candidate's floor may round across a border.
+  b.wx0 = low_x - radius - 1;
+  b.wy0 = low_y - radius - 1;
+  b.ww = high_x - low_x + 2 * radius + 4;
+  const int wh = high_y - low_y + 2 * radius + 4;
+  b.window.assign(std::size_t(b.ww) * wh * kChannels, 0.0f);
+  const int cx0 = std::max(b.wx0, 0), cx1 = std::min(b.wx0 + b.ww, dst.width);
+  for (int r = 0; r < wh; ++r) {
+    const int ty = b.wy0 + r;
+    if (ty < 0 || ty >= dst.height || cx0 >= cx1) continue;
+    std::copy(dst.At(cx0, ty), dst.At(cx0, ty) + std::size_t(cx1 - cx0) * kChannels,
+              &b.window[(std::size_t(r) * b.ww + (cx0 - b.wx0)) * kChannels]);
+  }
+  for (int p = 0; p < b.pixels; ++p) {
+    const int tx = int(std::floor(b.place[2 * std::size_t(p)])) - b.wx0;
+    const int ty = int(std::floor(b.place[2 * std::size_t(p) + 1])) - b.wy0;
+    b.tap[std::size_t(p)] = (ty * b.ww + tx) * kChannels;
+  }
+  return true;
+}
+
+// Sum of squared feature differences of the sampled block at every whole-pixel candidate within
+// kRadius, row-major into `costs` ((2 kRadius + 1)^2). Each pixel's target is interpolated along
+// x for the candidate rows, then along y, on contiguous runs of interleaved channels, so the
+// compiler vectorises the inner loops.
+template <int kRadius>
+void CandidateCosts(const PushScratch& b, double* costs) {
+  constexpr int kSide = 2 * kRadius + 1, kRun = kSide * kChannels;
+  const int stride = b.ww * kChannels;
+  std::array<float, kSide * kRun> sums{};
+  for (int p = 0; p < b.pixels; ++p) {
+    const float u = b.place[2 * std::size_t(p)], v = b.place[2 * std::size_t(p) + 1];
+    const float ax = u - std::floor(u), ay = v - std::floor(v);
+    std::array<float, kRun> want;
+    for (int m = 0; m < kRun; ++m) want[m] = b.source[std::size_t(p) * kChannels + m % kChannels];
+    const float* row = b.window.data() + b.tap[std::size_t(p)] - kRadius * (stride + kChannels);
+    std::array<float, kRun> above, below;
+    for (int m = 0; m < kRun; ++m) above[m] = row[m] + ax * (row[m + kChannels] - row[m]);
+    for (int k = 0; k < kSide; ++k) {
+      row += stride;
+      for (int m = 0; m < kRun; ++m) below[m] = row[m] + ax * (row[m + kChannels] - row[m]);
+      float* sum = &sums[std::size_t(k) * kRun];
+      for (int m = 0; m < kRun; ++m) {
+        const float d = above[m] + ay * (below[m] - above[m]) - want[m];
+        sum[m] += d * d;
+      }
+      above = below;
+    }
+  }
+  for (int k = 0; k < kSide * kSide; ++k) {
+    double cost = 0;
+    for (int c = 0; c < kChannels; ++c) cost += double(sums[std::size_t(k) * kChannels + c]);
+    costs[k] = cost;
+  }
+}
+
+// The same sum at one sub-pixel move (dx, dy) (level pixels) within the sampled radius.
+double MovedCost(const PushScratch& b, float dx, float dy) {
+  const int stride = b.ww * kChannels;
+  float sums[kChannels] = {};
+  for (int p = 0; p < b.pixels; ++p) {
+    const float u = b.place[2 * std::size_t(p)] + dx, v = b.place[2 * std::size_t(p) + 1] + dy;
+    const float fu = std::floor(u), fv = std::floor(v);
+    const float ax = u - fu, ay = v - fv;
+    const float* t =
+        &b.window[((std::size_t(int(fv) - b.wy0) * b.ww) + (int(fu) - b.wx0)) * kChannels];
+    for (int c = 0; c < kChannels; ++c) {
+      const float top = t[c] + ax * (t[c + kChannels] - t[c]);
+      const float bottom = t[stride + c] + ax * (t[stride + c + kChannels] - t[stride + c]);
+      const float d = top + ay * (bottom - top) - b.source[std::size_t(p) * kChannels + c];
+      sums[c] += d * d;
+    }
+  }
+  double cost = 0;
+  for (int c = 0; c < kChannels; ++c) cost += double(sums[c]);
+  return cost;
+}
+
+constexpr int kMaxRadius = 8;  // RegistrationOptions::search_radius at most
+
+void CandidateCosts(const PushScratch& b, int radius, double* costs) {
+  switch (radius) {
+    case 1:
+      return CandidateCosts<1>(b, costs);
+    case 2:
+      return CandidateCosts<2>(b, costs);
+    case 3:
+      return CandidateCosts<3>(b, costs);
+    case 4:
+      return CandidateCosts<4>(b, costs);
+    case 5:
+      return CandidateCosts<5>(b, costs);
+    case 6:
+      return CandidateCosts<6>(b, costs);
+    case 7:
+      return CandidateCosts<7>(b, costs);
+    default:
+      return CandidateCosts<kMaxRadius>(b, costs);
+  }
+}
+
 // The best sub-pixel move of lattice point (i, j), its block turned by `angle`. Its confidence is
 // how much better the best candidate is than the mean one, per block pixel: a flat fill or an
 // empty block has none, an outline or a spot much.
-Push PushPoint(const LevelContext& ctx, const Lattice& l, int i, int j, float angle, int radius) {
+Push PushPoint(const LevelContext& ctx, const Lattice& l, int i, int j, float angle, int radius,
+               PushScratch& scratch) {
   const float c = std::cos(angle), s = std::sin(angle);
   const glm::vec2 centre = l.points[l.Point(i, j)];
-  bool has_content = false;
-  const double here = BlockCost(ctx, l, i, j, c, s, centre, &has_content);
-  if (!has_content) return Push{};  // nothing to match: the neighbours carry it
-  const int side = 2 * radius + 1;
-  std::vector<double> costs(std::size_t(side) * side);
-  for (int dy = -radius; dy <= radius; ++dy) {
-    for (int dx = -radius; dx <= radius; ++dx) {
-      const glm::vec2 moved = centre + glm::vec2(float(dx), float(dy)) * ctx.scale;
-      costs[std::size_t(dy + radius) * side + (dx + radius)] =
-          dx == 0 && dy == 0 ? here : BlockCost(ctx, l, i, j, c, s, moved, nullptr);
-    }
+  if (!SampleBlock(ctx, l, i, j, c, s, centre, radius, scratch)) {
+    return Push{};  // nothing to match: the neighbours carry it
   }
-  const auto [low, high] = std::minmax_element(costs.begin(), costs.end());
+  const int side = 2 * radius + 1, count = side * side;
+  std::array<double, (2 * kMaxRadius + 1) * (2 * kMaxRadius + 1)> costs;
+  CandidateCosts(scratch, radius, costs.data());
+  const double here = costs[std::size_t(radius) * side + radius];
+  const auto [low, high] = std::minmax_element(costs.begin(), costs.begin() + count);
   const double charge = kDamping * (*high - *low) / double(radius * radius);
   for (int dy = -radius; dy <= radius; ++dy) {
     for (int dx = -radius; dx <= radius; ++dx) {
@@ -322,8 +441,8 @@ Push PushPoint(const LevelContext& ctx, const Lattice& l, int i, int j, float an
     }
   }
   double mean = 0;
-  for (double cost : costs) mean += cost;
-  mean /= double(costs.size());
+  for (int k = 0; k < count; ++k) mean += costs[std::size_t(k)];
+  mean /= double(count);
   const float confidence = float((mean - best) / double(ctx.block * ctx.block));
   auto at = [&](int dx, int dy) { return costs[std::size_t(dy + radius) * side + (dx + radius)]; };
   auto parabola = [](double minus, double mid, double plus) {
@@ -343,8 +462,8 @@ Push PushPoint(const LevelContext& ctx, const Lattice& l, int i, int j, float an
   // The parabola is a model of the cost, not the cost: keep the refinement only if it is better.
   const glm::vec2 refined = whole + glm::vec2(float(fx), float(fy));
   if (fx != 0 || fy != 0) {
-    const double cost = BlockCost(ctx, l, i, j, c, s, centre + refined * ctx.scale, nullptr) +
-                        charge * double(glm::dot(refined, refined));
+    const double cost =
+        MovedCost(scratch, refined.x, refined.y) + charge * double(glm::dot(refined, refined));
     if (cost < best) return Push{refined * ctx.scale, confidence};
   }
   return Push{whole * ctx.scale, confidence};
@@ -378,11 +497,16 @@ float Iterate(const LevelContext& ctx, Lattice& l, int radius,
   const int point_count = int(l.points.size());
   std::vector<glm::vec2> pushed(l.points);
   std::vector<Push> pushes(l.points.size());
-#pragma omp parallel for schedule(dynamic, 8) if (point_count >= kParallelPoints)
-  for (int p = 0; p < point_count; ++p) {
-    if (!touched[std::size_t(p)]) continue;
-    const float angle = std::atan2(turn[p].y, turn[p].x);
-    pushes[p] = PushPoint(ctx, l, p % (l.columns + 1), p / (l.columns + 1), angle, radius);
+#pragma omp parallel if (point_count >= kParallelPoints)
+  {
+    PushScratch scratch;
+#pragma omp for schedule(dynamic, 8)
+    for (int p = 0; p < point_count; ++p) {
+      if (!touched[std::size_t(p)]) continue;
+      const float angle = std::atan2(turn[p].y, turn[p].x);
+      pushes[p] =
+          PushPoint(ctx, l, p % (l.columns + 1), p / (l.columns + 1), angle, radius, scratch);
+    }
   }
   // Points whose best match is not distinct (a flat fill, a faint rim) are not pushed: their
   // squares' other corners carry them, instead of noise.
