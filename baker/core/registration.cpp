@@ -253,6 +253,9 @@ constexpr int kSettleRounds = 16;
 // A push whose confidence is below this fraction of the level's median is not taken.
 constexpr float kWeakMatch = 0.25f;
 
+// Floats readable past a push window's end (CandidateCosts' padded runs).
+constexpr int kRunSlack = 16;
+
 // A push's block sampled once: where each of its pixels lands in the target at the centre
 // candidate and its source features, and a copy of the target under every candidate (zero off
 // the canvas). The candidates then differ only by whole level pixels, so they share each pixel's
@@ -310,7 +313,8 @@ bool SampleBlock(const LevelContext& ctx, const Lattice& l, int i, int j, float 
   b.wy0 = low_y - radius - 1;
   b.ww = high_x - low_x + 2 * radius + 4;
   const int wh = high_y - low_y + 2 * radius + 4;
-  b.window.assign(std::size_t(b.ww) * wh * kChannels, 0.0f);
+  // The tail: CandidateCosts reads whole vectors past the last row's last candidate.
+  b.window.assign(std::size_t(b.ww) * wh * kChannels + kRunSlack, 0.0f);
   const int cx0 = std::max(b.wx0, 0), cx1 = std::min(b.wx0 + b.ww, dst.width);
   for (int r = 0; r < wh; ++r) {
     const int ty = b.wy0 + r;
@@ -332,7 +336,10 @@ bool SampleBlock(const LevelContext& ctx, const Lattice& l, int i, int j, float 
 // compiler vectorises the inner loops.
 template <int kRadius>
 void CandidateCosts(const PushScratch& b, double* costs) {
-  constexpr int kSide = 2 * kRadius + 1, kRun = kSide * kChannels;
+  constexpr int kSide = 2 * kRadius + 1;
+  // Runs padded to whole vectors of 8: no scalar remainder; the padding lanes are not read.
+  constexpr int kRun = (kSide * kChannels + 7) / 8 * 8;
+  static_assert(kRun - kSide * kChannels + kChannels <= kRunSlack);
   const int stride = b.ww * kChannels;
   std::array<float, kSide * kRun> sums{};
   for (int p = 0; p < b.pixels; ++p) {
@@ -354,10 +361,13 @@ void CandidateCosts(const PushScratch& b, double* costs) {
       above = below;
     }
   }
-  for (int k = 0; k < kSide * kSide; ++k) {
-    double cost = 0;
-    for (int c = 0; c < kChannels; ++c) cost += double(sums[std::size_t(k) * kChannels + c]);
-    costs[k] = cost;
+  for (int k = 0; k < kSide; ++k) {
+    for (int m = 0; m < kSide; ++m) {
+      double cost = 0;
+      for (int c = 0; c < kChannels; ++c)
+        cost += double(sums[std::size_t(k) * kRun + m * kChannels + c]);
+      costs[k * kSide + m] = cost;
+    }
   }
 }
 
