@@ -257,16 +257,18 @@ constexpr float kWeakMatch = 0.25f;
 constexpr int kRunSlack = 16;
 
 // A push's block sampled once: where each of its pixels lands in the target at the centre
-// candidate and its source features, and a copy of the target under every candidate (zero off
-// the canvas). The candidates then differ only by whole level pixels, so they share each pixel's
-// bilinear weights and their sums need no bounds checks. Reused across pushes (one per thread).
+// candidate and its source features. The candidates differ from it by whole level pixels, so
+// they share each pixel's bilinear weights; and the target under all of them is one window,
+// read in place when it lies inside the level image or else from a copy (zero off the canvas),
+// so no sum needs bounds checks. Reused across pushes (one per thread).
 struct PushScratch {
-  int pixels = 0;                // block pixels
-  int wx0 = 0, wy0 = 0, ww = 0;  // the window's top-left level pixel and width
-  std::vector<int> tap;          // per pixel: index of its top-left tap at the centre candidate
-  std::vector<float> place;      // per pixel: (u, v), level pixel centres at k + 0.5, minus 0.5
-  std::vector<float> source;     // per pixel: kChannels features
-  std::vector<float> window;     // ww x wh x kChannels
+  int pixels = 0;                 // block pixels
+  const float* target = nullptr;  // the window's top-left float
+  int stride = 0;                 // floats per window row
+  std::vector<int> tap;           // per pixel: its top-left tap at the centre candidate, floats
+  std::vector<float> fraction;    // per pixel: the weights (x, y) of its right and lower taps
+  std::vector<float> source;      // per pixel: kChannels features
+  std::vector<float> window;      // the copy, when the window leaves the image
 };
 
 // Samples the block around lattice point (i, j) (cell x cell level pixels centred on its rest
@@ -283,23 +285,12 @@ bool SampleBlock(const LevelContext& ctx, const Lattice& l, int i, int j, float 
   const int x1 = std::min(i * ctx.block + ctx.block - half, src.width);
   const int y1 = std::min(j * ctx.block + ctx.block - half, src.height);
   b.pixels = std::max(0, x1 - x0) * std::max(0, y1 - y0);
-  b.tap.resize(std::size_t(b.pixels));
-  b.place.resize(std::size_t(b.pixels) * 2);
+  b.tap.resize(std::size_t(b.pixels) * 2);  // the taps' pixel (x, y) until the window is known
+  b.fraction.resize(std::size_t(b.pixels) * 2);
   b.source.resize(std::size_t(b.pixels) * kChannels);
   double content = 0;
-  int low_x = 0, low_y = 0, high_x = 0, high_y = 0, n = 0;
-  for (int y = y0; y < y1; ++y) {
+  for (int y = y0, n = 0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x, ++n) {
-      const glm::vec2 rest((float(x) + 0.5f) * ctx.scale, (float(y) + 0.5f) * ctx.scale);
-      const glm::vec2 q = Rotate(rest - rest_point, c, s) + centre;
-      const float u = q.x / ctx.scale - 0.5f, v = q.y / ctx.scale - 0.5f;
-      b.place[2 * std::size_t(n)] = u;
-      b.place[2 * std::size_t(n) + 1] = v;
-      const int tx = int(std::floor(u)), ty = int(std::floor(v));
-      low_x = n ? std::min(low_x, tx) : tx;
-      low_y = n ? std::min(low_y, ty) : ty;
-      high_x = n ? std::max(high_x, tx) : tx;
-      high_y = n ? std::max(high_y, ty) : ty;
       const float* f = src.At(x, y);
       for (int k = 0; k < kChannels; ++k) {
         b.source[std::size_t(n) * kChannels + k] = f[k];
@@ -308,27 +299,63 @@ bool SampleBlock(const LevelContext& ctx, const Lattice& l, int i, int j, float 
     }
   }
   if (!(content > 1e-3)) return false;
-  // One pixel of slack each side: a sub-pixel candidate's floor may round across a border.
-  b.wx0 = low_x - radius - 1;
-  b.wy0 = low_y - radius - 1;
-  b.ww = high_x - low_x + 2 * radius + 4;
-  const int wh = high_y - low_y + 2 * radius + 4;
-  // The tail: CandidateCosts reads whole vectors past the last row's last candidate.
-  b.window.assign(std::size_t(b.ww) * wh * kChannels + kRunSlack, 0.0f);
-  const int cx0 = std::max(b.wx0, 0), cx1 = std::min(b.wx0 + b.ww, dst.width);
-  for (int r = 0; r < wh; ++r) {
-    const int ty = b.wy0 + r;
-    if (ty < 0 || ty >= dst.height || cx0 >= cx1) continue;
-    std::copy(dst.At(cx0, ty), dst.At(cx0, ty) + std::size_t(cx1 - cx0) * kChannels,
-              &b.window[(std::size_t(r) * b.ww + (cx0 - b.wx0)) * kChannels]);
+  // Level coordinates by a multiply: the scale is a power of two, so this is exact division.
+  const float inverse = 1.0f / ctx.scale;
+  for (int y = y0; y < y1; ++y) {
+    const std::size_t n0 = std::size_t(y - y0) * (x1 - x0);
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t n = n0 + (x - x0);
+      const glm::vec2 rest((float(x) + 0.5f) * ctx.scale, (float(y) + 0.5f) * ctx.scale);
+      const glm::vec2 q = Rotate(rest - rest_point, c, s) + centre;
+      const float u = q.x * inverse - 0.5f, v = q.y * inverse - 0.5f;
+      const float fu = std::floor(u), fv = std::floor(v);
+      b.fraction[2 * n] = u - fu;
+      b.fraction[2 * n + 1] = v - fv;
+      b.tap[2 * n] = int(fu);
+      b.tap[2 * n + 1] = int(fv);
+    }
+  }
+  int low_x = b.tap[0], low_y = b.tap[1], high_x = low_x, high_y = low_y;
+  for (int n = 1; n < b.pixels; ++n) {
+    low_x = std::min(low_x, b.tap[2 * std::size_t(n)]);
+    high_x = std::max(high_x, b.tap[2 * std::size_t(n)]);
+    low_y = std::min(low_y, b.tap[2 * std::size_t(n) + 1]);
+    high_y = std::max(high_y, b.tap[2 * std::size_t(n) + 1]);
+  }
+  // One pixel of slack each side: a sub-pixel move may step a tap across a border.
+  const int wx0 = low_x - radius - 1, wy0 = low_y - radius - 1;
+  const int ww = high_x - low_x + 2 * radius + 4, wh = high_y - low_y + 2 * radius + 4;
+  // In place needs a row below the window: the padded runs read a little past its end.
+  if (wx0 >= 0 && wy0 >= 0 && wx0 + ww <= dst.width && wy0 + wh < dst.height) {
+    b.target = dst.At(wx0, wy0);
+    b.stride = dst.width * kChannels;
+  } else {
+    b.window.assign(std::size_t(ww) * wh * kChannels + kRunSlack, 0.0f);
+    const int cx0 = std::max(wx0, 0), cx1 = std::min(wx0 + ww, dst.width);
+    for (int r = 0; r < wh; ++r) {
+      const int ty = wy0 + r;
+      if (ty < 0 || ty >= dst.height || cx0 >= cx1) continue;
+      std::copy(dst.At(cx0, ty), dst.At(cx0, ty) + std::size_t(cx1 - cx0) * kChannels,
+                &b.window[(std::size_t(r) * ww + (cx0 - wx0)) * kChannels]);
+    }
+    b.target = b.window.data();
+    b.stride = ww * kChannels;
   }
   for (int p = 0; p < b.pixels; ++p) {
-    const int tx = int(std::floor(b.place[2 * std::size_t(p)])) - b.wx0;
-    const int ty = int(std::floor(b.place[2 * std::size_t(p) + 1])) - b.wy0;
-    b.tap[std::size_t(p)] = (ty * b.ww + tx) * kChannels;
+    const int tx = b.tap[2 * std::size_t(p)] - wx0, ty = b.tap[2 * std::size_t(p) + 1] - wy0;
+    b.tap[std::size_t(p)] = ty * b.stride + tx * kChannels;
   }
   return true;
 }
+
+// 1 where a lane of an interleaved run holds channel c, else 0: runs of a pixel's features are
+// then sums of products, which vectorise (a lane index modulo 3 does not).
+template <int kRun>
+constexpr std::array<std::array<float, kRun>, kChannels> kLanes = [] {
+  std::array<std::array<float, kRun>, kChannels> lanes{};
+  for (int m = 0; m < kRun; ++m) lanes[m % kChannels][m] = 1.0f;
+  return lanes;
+}();
 
 // Sum of squared feature differences of the sampled block at every whole-pixel candidate within
 // kRadius, row-major into `costs` ((2 kRadius + 1)^2). Each pixel's target is interpolated along
@@ -340,14 +367,16 @@ void CandidateCosts(const PushScratch& b, double* costs) {
   // Runs padded to whole vectors of 8: no scalar remainder; the padding lanes are not read.
   constexpr int kRun = (kSide * kChannels + 7) / 8 * 8;
   static_assert(kRun - kSide * kChannels + kChannels <= kRunSlack);
-  const int stride = b.ww * kChannels;
+  const int stride = b.stride;
   std::array<float, kSide * kRun> sums{};
   for (int p = 0; p < b.pixels; ++p) {
-    const float u = b.place[2 * std::size_t(p)], v = b.place[2 * std::size_t(p) + 1];
-    const float ax = u - std::floor(u), ay = v - std::floor(v);
-    std::array<float, kRun> want;
-    for (int m = 0; m < kRun; ++m) want[m] = b.source[std::size_t(p) * kChannels + m % kChannels];
-    const float* row = b.window.data() + b.tap[std::size_t(p)] - kRadius * (stride + kChannels);
+    const float ax = b.fraction[2 * std::size_t(p)], ay = b.fraction[2 * std::size_t(p) + 1];
+    const float* f = &b.source[std::size_t(p) * kChannels];
+    std::array<float, kRun> want{};
+    for (int c = 0; c < kChannels; ++c) {
+      for (int m = 0; m < kRun; ++m) want[m] += f[c] * kLanes<kRun>[c][m];
+    }
+    const float* row = b.target + b.tap[std::size_t(p)] - kRadius * (stride + kChannels);
     std::array<float, kRun> above, below;
     for (int m = 0; m < kRun; ++m) above[m] = row[m] + ax * (row[m + kChannels] - row[m]);
     for (int k = 0; k < kSide; ++k) {
@@ -371,16 +400,18 @@ void CandidateCosts(const PushScratch& b, double* costs) {
   }
 }
 
-// The same sum at one sub-pixel move (dx, dy) (level pixels) within the sampled radius.
-double MovedCost(const PushScratch& b, float dx, float dy) {
-  const int stride = b.ww * kChannels;
+// The same sum at the candidate (whole_x, whole_y) moved by (fx, fy), each in [-0.5, 0.5] and
+// 0 where the candidate is at the radius: every tap stays inside the window.
+double MovedCost(const PushScratch& b, int whole_x, int whole_y, float fx, float fy) {
+  const int stride = b.stride;
+  const float* target = b.target + whole_y * stride + whole_x * kChannels;
   float sums[kChannels] = {};
   for (int p = 0; p < b.pixels; ++p) {
-    const float u = b.place[2 * std::size_t(p)] + dx, v = b.place[2 * std::size_t(p) + 1] + dy;
-    const float fu = std::floor(u), fv = std::floor(v);
-    const float ax = u - fu, ay = v - fv;
-    const float* t =
-        &b.window[((std::size_t(int(fv) - b.wy0) * b.ww) + (int(fu) - b.wx0)) * kChannels];
+    float ax = b.fraction[2 * std::size_t(p)] + fx, ay = b.fraction[2 * std::size_t(p) + 1] + fy;
+    const int sx = int(ax >= 1.0f) - int(ax < 0.0f), sy = int(ay >= 1.0f) - int(ay < 0.0f);
+    ax -= float(sx);
+    ay -= float(sy);
+    const float* t = target + b.tap[std::size_t(p)] + sy * stride + sx * kChannels;
     for (int c = 0; c < kChannels; ++c) {
       const float top = t[c] + ax * (t[c + kChannels] - t[c]);
       const float bottom = t[stride + c] + ax * (t[stride + c + kChannels] - t[stride + c]);
@@ -472,8 +503,8 @@ Push PushPoint(const LevelContext& ctx, const Lattice& l, int i, int j, float an
   // The parabola is a model of the cost, not the cost: keep the refinement only if it is better.
   const glm::vec2 refined = whole + glm::vec2(float(fx), float(fy));
   if (fx != 0 || fy != 0) {
-    const double cost =
-        MovedCost(scratch, refined.x, refined.y) + charge * double(glm::dot(refined, refined));
+    const double cost = MovedCost(scratch, best_dx, best_dy, float(fx), float(fy)) +
+                        charge * double(glm::dot(refined, refined));
     if (cost < best) return Push{refined * ctx.scale, confidence};
   }
   return Push{whole * ctx.scale, confidence};
