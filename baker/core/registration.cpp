@@ -379,6 +379,8 @@ void CandidateCosts(const PushScratch& b, double* costs) {
     const float* row = b.target + b.tap[std::size_t(p)] - kRadius * (stride + kChannels);
     std::array<float, kRun> above, below;
     for (int m = 0; m < kRun; ++m) above[m] = row[m] + ax * (row[m + kChannels] - row[m]);
+      // Unrolled, the candidate rows' sums stay in vector registers across the block.
+#pragma GCC unroll 17
     for (int k = 0; k < kSide; ++k) {
       row += stride;
       for (int m = 0; m < kRun; ++m) below[m] = row[m] + ax * (row[m + kChannels] - row[m]);
