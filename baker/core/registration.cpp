@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -287,7 +288,7 @@ bool SampleBlock(const LevelContext& ctx, const Lattice& l, int i, int j, float 
   b.pixels = std::max(0, x1 - x0) * std::max(0, y1 - y0);
   b.tap.resize(std::size_t(b.pixels) * 2);  // the taps' pixel (x, y) until the window is known
   b.fraction.resize(std::size_t(b.pixels) * 2);
-  b.source.resize(std::size_t(b.pixels) * kChannels);
+  b.source.resize(std::size_t(b.pixels) * kChannels + 1);  // MovedCost reads one float past
   double content = 0;
   for (int y = y0, n = 0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x, ++n) {
@@ -366,7 +367,7 @@ void CandidateCosts(const PushScratch& b, double* costs) {
   constexpr int kSide = 2 * kRadius + 1;
   // Runs padded to whole vectors of 8: no scalar remainder; the padding lanes are not read.
   constexpr int kRun = (kSide * kChannels + 7) / 8 * 8;
-  static_assert(kRun - kSide * kChannels + kChannels <= kRunSlack);
+  static_assert(kRun - kSide * kChannels + kChannels <= kRunSlack && kChannels == 3);
   const int stride = b.stride;
   std::array<float, kSide * kRun> sums{};
   for (int p = 0; p < b.pixels; ++p) {
@@ -402,24 +403,32 @@ void CandidateCosts(const PushScratch& b, double* costs) {
   }
 }
 
+// Four floats as one short vector (GCC and Clang): a pixel's channels and the next pixel's first.
+using Float4 = float __attribute__((vector_size(16)));
+
+Float4 Load4(const float* p) {
+  Float4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
 // The same sum at the candidate (whole_x, whole_y) moved by (fx, fy), each in [-0.5, 0.5] and
 // 0 where the candidate is at the radius: every tap stays inside the window.
 double MovedCost(const PushScratch& b, int whole_x, int whole_y, float fx, float fy) {
   const int stride = b.stride;
   const float* target = b.target + whole_y * stride + whole_x * kChannels;
-  float sums[kChannels] = {};
+  Float4 sums{};  // the fourth lane sums the next pixels' first channel, and is not read
   for (int p = 0; p < b.pixels; ++p) {
     float ax = b.fraction[2 * std::size_t(p)] + fx, ay = b.fraction[2 * std::size_t(p) + 1] + fy;
     const int sx = int(ax >= 1.0f) - int(ax < 0.0f), sy = int(ay >= 1.0f) - int(ay < 0.0f);
     ax -= float(sx);
     ay -= float(sy);
     const float* t = target + b.tap[std::size_t(p)] + sy * stride + sx * kChannels;
-    for (int c = 0; c < kChannels; ++c) {
-      const float top = t[c] + ax * (t[c + kChannels] - t[c]);
-      const float bottom = t[stride + c] + ax * (t[stride + c + kChannels] - t[stride + c]);
-      const float d = top + ay * (bottom - top) - b.source[std::size_t(p) * kChannels + c];
-      sums[c] += d * d;
-    }
+    const Float4 t00 = Load4(t), t10 = Load4(t + kChannels);
+    const Float4 t01 = Load4(t + stride), t11 = Load4(t + stride + kChannels);
+    const Float4 top = t00 + ax * (t10 - t00), bottom = t01 + ax * (t11 - t01);
+    const Float4 d = top + ay * (bottom - top) - Load4(&b.source[std::size_t(p) * kChannels]);
+    sums += d * d;
   }
   double cost = 0;
   for (int c = 0; c < kChannels; ++c) cost += double(sums[c]);
