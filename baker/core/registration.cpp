@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -227,36 +228,6 @@ struct LevelContext {
   int block = 8;       // level pixels per square side
 };
 
-// Sum of squared feature differences of the block around lattice point (i, j) (cell x cell
-// level pixels centred on its rest position) rotated by (c, s) about that position and moved to
-// `centre` (finest pixels). `has_content` gets whether the source block holds anything to match.
-double BlockCost(const LevelContext& ctx, const Lattice& l, int i, int j, float c, float s,
-                 glm::vec2 centre, bool* has_content) {
-  const FeatureImage& src = *ctx.source;
-  const glm::vec2 rest_point = l.Rest(i, j);
-  const int half = ctx.block / 2;
-  const int x0 = std::max(0, i * ctx.block - half), y0 = std::max(0, j * ctx.block - half);
-  const int x1 = std::min(i * ctx.block + ctx.block - half, src.width);
-  const int y1 = std::min(j * ctx.block + ctx.block - half, src.height);
-  double cost = 0, content = 0;
-  float t[kChannels];
-  for (int y = y0; y < y1; ++y) {
-    for (int x = x0; x < x1; ++x) {
-      const glm::vec2 rest((float(x) + 0.5f) * ctx.scale, (float(y) + 0.5f) * ctx.scale);
-      const glm::vec2 q = Rotate(rest - rest_point, c, s) + centre;
-      Sample(*ctx.target, q.x / ctx.scale, q.y / ctx.scale, t);
-      const float* v = src.At(x, y);
-      for (int k = 0; k < kChannels; ++k) {
-        const float d = t[k] - v[k];
-        cost += double(d) * d;
-        content += v[k];
-      }
-    }
-  }
-  if (has_content) *has_content = content > 1e-3;
-  return cost;
-}
-
 // A point's push: its move (finest pixels) and how distinct its best match was.
 struct Push {
   glm::vec2 move{0.0f};
@@ -283,25 +254,225 @@ constexpr int kSettleRounds = 16;
 // A push whose confidence is below this fraction of the level's median is not taken.
 constexpr float kWeakMatch = 0.25f;
 
+// Floats readable past a push window's end (CandidateCosts' padded runs).
+constexpr int kRunSlack = 16;
+
+// A push's block sampled once: where each of its pixels lands in the target at the centre
+// candidate and its source features. The candidates differ from it by whole level pixels, so
+// they share each pixel's bilinear weights; and the target under all of them is one window,
+// read in place when it lies inside the level image or else from a copy (zero off the canvas),
+// so no sum needs bounds checks. Reused across pushes (one per thread).
+struct PushScratch {
+  int pixels = 0;                 // block pixels
+  const float* target = nullptr;  // the window's top-left float
+  int stride = 0;                 // floats per window row
+  std::vector<int> tap;           // per pixel: its top-left tap at the centre candidate, floats
+  std::vector<float> fraction;    // per pixel: the weights (x, y) of its right and lower taps
+  std::vector<float> source;      // per pixel: kChannels features
+  std::vector<float> window;      // the copy, when the window leaves the image
+};
+
+// Samples the block around lattice point (i, j) (cell x cell level pixels centred on its rest
+// position) rotated by (c, s) about that position and moved to `centre` (finest pixels), for
+// candidates up to `radius` level pixels away. Returns whether the source block holds anything
+// to match.
+bool SampleBlock(const LevelContext& ctx, const Lattice& l, int i, int j, float c, float s,
+                 glm::vec2 centre, int radius, PushScratch& b) {
+  const FeatureImage& src = *ctx.source;
+  const FeatureImage& dst = *ctx.target;
+  const glm::vec2 rest_point = l.Rest(i, j);
+  const int half = ctx.block / 2;
+  const int x0 = std::max(0, i * ctx.block - half), y0 = std::max(0, j * ctx.block - half);
+  const int x1 = std::min(i * ctx.block + ctx.block - half, src.width);
+  const int y1 = std::min(j * ctx.block + ctx.block - half, src.height);
+  b.pixels = std::max(0, x1 - x0) * std::max(0, y1 - y0);
+  b.tap.resize(std::size_t(b.pixels) * 2);  // the taps' pixel (x, y) until the window is known
+  b.fraction.resize(std::size_t(b.pixels) * 2);
+  b.source.resize(std::size_t(b.pixels) * kChannels + 1);  // MovedCost reads one float past
+  double content = 0;
+  for (int y = y0, n = 0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x, ++n) {
+      const float* f = src.At(x, y);
+      for (int k = 0; k < kChannels; ++k) {
+        b.source[std::size_t(n) * kChannels + k] = f[k];
+        content += f[k];
+      }
+    }
+  }
+  if (!(content > 1e-3)) return false;
+  // Level coordinates by a multiply: the scale is a power of two, so this is exact division.
+  const float inverse = 1.0f / ctx.scale;
+  for (int y = y0; y < y1; ++y) {
+    const std::size_t n0 = std::size_t(y - y0) * (x1 - x0);
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t n = n0 + (x - x0);
+      const glm::vec2 rest((float(x) + 0.5f) * ctx.scale, (float(y) + 0.5f) * ctx.scale);
+      const glm::vec2 q = Rotate(rest - rest_point, c, s) + centre;
+      const float u = q.x * inverse - 0.5f, v = q.y * inverse - 0.5f;
+      const float fu = std::floor(u), fv = std::floor(v);
+      b.fraction[2 * n] = u - fu;
+      b.fraction[2 * n + 1] = v - fv;
+      b.tap[2 * n] = int(fu);
+      b.tap[2 * n + 1] = int(fv);
+    }
+  }
+  int low_x = b.tap[0], low_y = b.tap[1], high_x = low_x, high_y = low_y;
+  for (int n = 1; n < b.pixels; ++n) {
+    low_x = std::min(low_x, b.tap[2 * std::size_t(n)]);
+    high_x = std::max(high_x, b.tap[2 * std::size_t(n)]);
+    low_y = std::min(low_y, b.tap[2 * std::size_t(n) + 1]);
+    high_y = std::max(high_y, b.tap[2 * std::size_t(n) + 1]);
+  }
+  // One pixel of slack each side: a sub-pixel move may step a tap across a border.
+  const int wx0 = low_x - radius - 1, wy0 = low_y - radius - 1;
+  const int ww = high_x - low_x + 2 * radius + 4, wh = high_y - low_y + 2 * radius + 4;
+  // In place needs a row below the window: the padded runs read a little past its end.
+  if (wx0 >= 0 && wy0 >= 0 && wx0 + ww <= dst.width && wy0 + wh < dst.height) {
+    b.target = dst.At(wx0, wy0);
+    b.stride = dst.width * kChannels;
+  } else {
+    b.window.assign(std::size_t(ww) * wh * kChannels + kRunSlack, 0.0f);
+    const int cx0 = std::max(wx0, 0), cx1 = std::min(wx0 + ww, dst.width);
+    for (int r = 0; r < wh; ++r) {
+      const int ty = wy0 + r;
+      if (ty < 0 || ty >= dst.height || cx0 >= cx1) continue;
+      std::copy(dst.At(cx0, ty), dst.At(cx0, ty) + std::size_t(cx1 - cx0) * kChannels,
+                &b.window[(std::size_t(r) * ww + (cx0 - wx0)) * kChannels]);
+    }
+    b.target = b.window.data();
+    b.stride = ww * kChannels;
+  }
+  for (int p = 0; p < b.pixels; ++p) {
+    const int tx = b.tap[2 * std::size_t(p)] - wx0, ty = b.tap[2 * std::size_t(p) + 1] - wy0;
+    b.tap[std::size_t(p)] = ty * b.stride + tx * kChannels;
+  }
+  return true;
+}
+
+// 1 where a lane of an interleaved run holds channel c, else 0: runs of a pixel's features are
+// then sums of products, which vectorise (a lane index modulo 3 does not).
+template <int kRun>
+constexpr std::array<std::array<float, kRun>, kChannels> kLanes = [] {
+  std::array<std::array<float, kRun>, kChannels> lanes{};
+  for (int m = 0; m < kRun; ++m) lanes[m % kChannels][m] = 1.0f;
+  return lanes;
+}();
+
+// Sum of squared feature differences of the sampled block at every whole-pixel candidate within
+// kRadius, row-major into `costs` ((2 kRadius + 1)^2). Each pixel's target is interpolated along
+// x for the candidate rows, then along y, on contiguous runs of interleaved channels, so the
+// compiler vectorises the inner loops.
+template <int kRadius>
+void CandidateCosts(const PushScratch& b, double* costs) {
+  constexpr int kSide = 2 * kRadius + 1;
+  // Runs padded to whole vectors of 8: no scalar remainder; the padding lanes are not read.
+  constexpr int kRun = (kSide * kChannels + 7) / 8 * 8;
+  static_assert(kRun - kSide * kChannels + kChannels <= kRunSlack && kChannels == 3);
+  const int stride = b.stride;
+  std::array<float, kSide * kRun> sums{};
+  for (int p = 0; p < b.pixels; ++p) {
+    const float ax = b.fraction[2 * std::size_t(p)], ay = b.fraction[2 * std::size_t(p) + 1];
+    const float* f = &b.source[std::size_t(p) * kChannels];
+    std::array<float, kRun> want{};
+    for (int c = 0; c < kChannels; ++c) {
+      for (int m = 0; m < kRun; ++m) want[m] += f[c] * kLanes<kRun>[c][m];
+    }
+    const float* row = b.target + b.tap[std::size_t(p)] - kRadius * (stride + kChannels);
+    std::array<float, kRun> above, below;
+    for (int m = 0; m < kRun; ++m) above[m] = row[m] + ax * (row[m + kChannels] - row[m]);
+      // Unrolled, the candidate rows' sums stay in vector registers across the block.
+#pragma GCC unroll 17
+    for (int k = 0; k < kSide; ++k) {
+      row += stride;
+      for (int m = 0; m < kRun; ++m) below[m] = row[m] + ax * (row[m + kChannels] - row[m]);
+      float* sum = &sums[std::size_t(k) * kRun];
+      for (int m = 0; m < kRun; ++m) {
+        const float d = above[m] + ay * (below[m] - above[m]) - want[m];
+        sum[m] += d * d;
+      }
+      above = below;
+    }
+  }
+  for (int k = 0; k < kSide; ++k) {
+    for (int m = 0; m < kSide; ++m) {
+      double cost = 0;
+      for (int c = 0; c < kChannels; ++c)
+        cost += double(sums[std::size_t(k) * kRun + m * kChannels + c]);
+      costs[k * kSide + m] = cost;
+    }
+  }
+}
+
+// Four floats as one short vector (GCC and Clang): a pixel's channels and the next pixel's first.
+using Float4 = float __attribute__((vector_size(16)));
+
+Float4 Load4(const float* p) {
+  Float4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// The same sum at the candidate (whole_x, whole_y) moved by (fx, fy), each in [-0.5, 0.5] and
+// 0 where the candidate is at the radius: every tap stays inside the window.
+double MovedCost(const PushScratch& b, int whole_x, int whole_y, float fx, float fy) {
+  const int stride = b.stride;
+  const float* target = b.target + whole_y * stride + whole_x * kChannels;
+  Float4 sums{};  // the fourth lane sums the next pixels' first channel, and is not read
+  for (int p = 0; p < b.pixels; ++p) {
+    float ax = b.fraction[2 * std::size_t(p)] + fx, ay = b.fraction[2 * std::size_t(p) + 1] + fy;
+    const int sx = int(ax >= 1.0f) - int(ax < 0.0f), sy = int(ay >= 1.0f) - int(ay < 0.0f);
+    ax -= float(sx);
+    ay -= float(sy);
+    const float* t = target + b.tap[std::size_t(p)] + sy * stride + sx * kChannels;
+    const Float4 t00 = Load4(t), t10 = Load4(t + kChannels);
+    const Float4 t01 = Load4(t + stride), t11 = Load4(t + stride + kChannels);
+    const Float4 top = t00 + ax * (t10 - t00), bottom = t01 + ax * (t11 - t01);
+    const Float4 d = top + ay * (bottom - top) - Load4(&b.source[std::size_t(p) * kChannels]);
+    sums += d * d;
+  }
+  double cost = 0;
+  for (int c = 0; c < kChannels; ++c) cost += double(sums[c]);
+  return cost;
+}
+
+constexpr int kMaxRadius = 8;  // RegistrationOptions::search_radius at most
+
+void CandidateCosts(const PushScratch& b, int radius, double* costs) {
+  switch (radius) {
+    case 1:
+      return CandidateCosts<1>(b, costs);
+    case 2:
+      return CandidateCosts<2>(b, costs);
+    case 3:
+      return CandidateCosts<3>(b, costs);
+    case 4:
+      return CandidateCosts<4>(b, costs);
+    case 5:
+      return CandidateCosts<5>(b, costs);
+    case 6:
+      return CandidateCosts<6>(b, costs);
+    case 7:
+      return CandidateCosts<7>(b, costs);
+    default:
+      return CandidateCosts<kMaxRadius>(b, costs);
+  }
+}
+
 // The best sub-pixel move of lattice point (i, j), its block turned by `angle`. Its confidence is
 // how much better the best candidate is than the mean one, per block pixel: a flat fill or an
 // empty block has none, an outline or a spot much.
-Push PushPoint(const LevelContext& ctx, const Lattice& l, int i, int j, float angle, int radius) {
+Push PushPoint(const LevelContext& ctx, const Lattice& l, int i, int j, float angle, int radius,
+               PushScratch& scratch) {
   const float c = std::cos(angle), s = std::sin(angle);
   const glm::vec2 centre = l.points[l.Point(i, j)];
-  bool has_content = false;
-  const double here = BlockCost(ctx, l, i, j, c, s, centre, &has_content);
-  if (!has_content) return Push{};  // nothing to match: the neighbours carry it
-  const int side = 2 * radius + 1;
-  std::vector<double> costs(std::size_t(side) * side);
-  for (int dy = -radius; dy <= radius; ++dy) {
-    for (int dx = -radius; dx <= radius; ++dx) {
-      const glm::vec2 moved = centre + glm::vec2(float(dx), float(dy)) * ctx.scale;
-      costs[std::size_t(dy + radius) * side + (dx + radius)] =
-          dx == 0 && dy == 0 ? here : BlockCost(ctx, l, i, j, c, s, moved, nullptr);
-    }
+  if (!SampleBlock(ctx, l, i, j, c, s, centre, radius, scratch)) {
+    return Push{};  // nothing to match: the neighbours carry it
   }
-  const auto [low, high] = std::minmax_element(costs.begin(), costs.end());
+  const int side = 2 * radius + 1, count = side * side;
+  std::array<double, (2 * kMaxRadius + 1) * (2 * kMaxRadius + 1)> costs;
+  CandidateCosts(scratch, radius, costs.data());
+  const double here = costs[std::size_t(radius) * side + radius];
+  const auto [low, high] = std::minmax_element(costs.begin(), costs.begin() + count);
   const double charge = kDamping * (*high - *low) / double(radius * radius);
   for (int dy = -radius; dy <= radius; ++dy) {
     for (int dx = -radius; dx <= radius; ++dx) {
@@ -322,8 +493,8 @@ Push PushPoint(const LevelContext& ctx, const Lattice& l, int i, int j, float an
     }
   }
   double mean = 0;
-  for (double cost : costs) mean += cost;
-  mean /= double(costs.size());
+  for (int k = 0; k < count; ++k) mean += costs[std::size_t(k)];
+  mean /= double(count);
   const float confidence = float((mean - best) / double(ctx.block * ctx.block));
   auto at = [&](int dx, int dy) { return costs[std::size_t(dy + radius) * side + (dx + radius)]; };
   auto parabola = [](double minus, double mid, double plus) {
@@ -343,7 +514,7 @@ Push PushPoint(const LevelContext& ctx, const Lattice& l, int i, int j, float an
   // The parabola is a model of the cost, not the cost: keep the refinement only if it is better.
   const glm::vec2 refined = whole + glm::vec2(float(fx), float(fy));
   if (fx != 0 || fy != 0) {
-    const double cost = BlockCost(ctx, l, i, j, c, s, centre + refined * ctx.scale, nullptr) +
+    const double cost = MovedCost(scratch, best_dx, best_dy, float(fx), float(fy)) +
                         charge * double(glm::dot(refined, refined));
     if (cost < best) return Push{refined * ctx.scale, confidence};
   }
@@ -378,11 +549,16 @@ float Iterate(const LevelContext& ctx, Lattice& l, int radius,
   const int point_count = int(l.points.size());
   std::vector<glm::vec2> pushed(l.points);
   std::vector<Push> pushes(l.points.size());
-#pragma omp parallel for schedule(dynamic, 8) if (point_count >= kParallelPoints)
-  for (int p = 0; p < point_count; ++p) {
-    if (!touched[std::size_t(p)]) continue;
-    const float angle = std::atan2(turn[p].y, turn[p].x);
-    pushes[p] = PushPoint(ctx, l, p % (l.columns + 1), p / (l.columns + 1), angle, radius);
+#pragma omp parallel if (point_count >= kParallelPoints)
+  {
+    PushScratch scratch;
+#pragma omp for schedule(dynamic, 8)
+    for (int p = 0; p < point_count; ++p) {
+      if (!touched[std::size_t(p)]) continue;
+      const float angle = std::atan2(turn[p].y, turn[p].x);
+      pushes[p] =
+          PushPoint(ctx, l, p % (l.columns + 1), p / (l.columns + 1), angle, radius, scratch);
+    }
   }
   // Points whose best match is not distinct (a flat fill, a faint rim) are not pushed: their
   // squares' other corners carry them, instead of noise.
