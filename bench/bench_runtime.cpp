@@ -344,7 +344,7 @@ void BM_Resequence(benchmark::State& state, FixtureGetter get) {
     paths.push_back(p);
   }
   std::vector<ctex::SequenceFrame> out(
-      std::size_t(ctex::ResequenceCapacity(f.asset.MaxPathFrames(), {})));
+      std::size_t(ctex::ResequenceCapacity(f.asset, f.asset.MaxPathFrames(), {})));
   std::size_t i = 0;
   for (auto _ : state) {
     int count = 0;

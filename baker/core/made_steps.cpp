@@ -224,10 +224,26 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
     const double scale = cut > 0 ? double(step.cost) / cut : 0.0;
     if (!(scale > 0)) return;
     const double good = double(a.good_threshold) / scale;
-    const StepInbetweens made = MakeStepInbetweens(
-        from, to, options.most, good, [](const RgbaImage& shown, const RgbaImage& next_frame) {
-          return PartialHausdorff(OutlineOf(shown), OutlineOf(next_frame));
-        });
+    // Each frame is measured as the step into it and as the step out of it, and the search for
+    // n tries several spacings: outlines are kept by content (the canvas is the step's own).
+    std::vector<std::pair<std::uint64_t, DrawingOutline>> outlines;
+    auto outline = [&outlines](const RgbaImage& image) -> const DrawingOutline& {
+      const std::uint64_t key = HashBytes(image.pixels.data(), image.pixels.size());
+      for (const auto& [k, o] : outlines) {
+        if (k == key) return o;
+      }
+      if (outlines.size() >= 16) outlines.erase(outlines.begin() + 2);  // keep from and to
+      outlines.emplace_back(key, OutlineOf(image));
+      return outlines.back().second;
+    };
+    const StepInbetweens made =
+        MakeStepInbetweens(from, to, options.most, good,
+                           [&outline](const RgbaImage& shown, const RgbaImage& next_frame) {
+                             // Copies: the next look-up may move the kept ones.
+                             const DrawingOutline a_outline = outline(shown);
+                             const DrawingOutline b_outline = outline(next_frame);
+                             return PartialHausdorff(a_outline, b_outline);
+                           });
     // A made step must not be abrupt: when even one of its steps is, by the estimate in the
     // metric's units, the step stays a cut (its crossfade hint says what it is).
     bool abrupt = false;
