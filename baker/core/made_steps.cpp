@@ -101,9 +101,13 @@ MadeFrameData Measure(const RgbaImage& image, int x0, int y0, int width, int hei
   return m;
 }
 
+// Why a step stays a cut (MadeStepsReport's counts).
+enum class Refusal { kNone, kPlacement, kRegistration, kDisagreement, kOutline, kAbrupt, kNoGain };
+
 struct MadeStepResult {
   std::optional<MadeStepData> step;
   std::vector<TrimmedFrame> pixels;
+  Refusal refusal = Refusal::kNone;
 };
 
 }  // namespace
@@ -210,7 +214,10 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
     if (ground) shift_b.y = shifts[std::size_t(fb.clip)].y - shifts[std::size_t(fa.clip)].y;
     const int bx = int(std::lround(shift_b.x)) + tb.x, by = int(std::lround(shift_b.y)) + tb.y;
     // A b that lands left of or above p's canvas would be cut: the step stays a cut.
-    if (bx < 0 || by < 0) return;
+    if (bx < 0 || by < 0) {
+      results[std::size_t(i)].refusal = Refusal::kPlacement;
+      return;
+    }
     // The work is done on the drawings' bounding box with a margin (crop origin x0, y0).
     const int x0 = std::max(0, std::min(tp.x, bx) - kCanvasMargin);
     const int y0 = std::max(0, std::min(tp.y, by) - kCanvasMargin);
@@ -222,7 +229,10 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
     const double cut = PartialHausdorff(OutlineOf(from), OutlineOf(to));
     // The set's good threshold as a share of the cut, carried over to the partial Hausdorff.
     const double scale = cut > 0 ? double(step.cost) / cut : 0.0;
-    if (!(scale > 0)) return;
+    if (!(scale > 0)) {
+      results[std::size_t(i)].refusal = Refusal::kNoGain;
+      return;
+    }
     const double good = double(a.good_threshold) / scale;
     // Each frame is measured as the step into it and as the step out of it, and the search for
     // n tries several spacings: outlines are kept by content (the canvas is the step's own).
@@ -248,7 +258,14 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
     // metric's units, the step stays a cut (its crossfade hint says what it is).
     bool abrupt = false;
     for (double c : made.step_costs) abrupt = abrupt || c * scale > double(a.abrupt_threshold);
-    if (!made.frames.empty() && !abrupt) {
+    Refusal& refusal = results[std::size_t(i)].refusal;
+    refusal = !made.registered      ? Refusal::kRegistration
+              : !made.agreed        ? Refusal::kDisagreement
+              : !made.one_outline   ? Refusal::kOutline
+              : made.frames.empty() ? Refusal::kNoGain
+              : abrupt              ? Refusal::kAbrupt
+                                    : Refusal::kNone;
+    if (refusal == Refusal::kNone) {
       MadeStepData data;
       data.from = step.from;
       data.to = step.to;
@@ -347,6 +364,27 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
       order.push_back(i);
     } else {
       ++report.refused;
+      switch (results[i].refusal) {
+        case Refusal::kPlacement:
+          ++report.refused_placement;
+          break;
+        case Refusal::kRegistration:
+          ++report.refused_registration;
+          break;
+        case Refusal::kDisagreement:
+          ++report.refused_disagreement;
+          break;
+        case Refusal::kOutline:
+          ++report.refused_outline;
+          break;
+        case Refusal::kAbrupt:
+          ++report.refused_abrupt;
+          break;
+        case Refusal::kNoGain:
+        case Refusal::kNone:
+          ++report.refused_no_gain;
+          break;
+      }
     }
   }
   report.candidates = int(kept);
@@ -363,9 +401,14 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
   if (progress) {
     progress->Note("inbetweens: " + std::to_string(report.frames) + " frames made for " +
                    std::to_string(report.made) + " of " + std::to_string(report.candidates) +
-                   " costly path steps (" + std::to_string(report.refused) + " left as cuts) in " +
-                   internal::FormatNumber(report.seconds) + " s; their area " +
-                   internal::FormatNumber(100 * report.area_share, "%.0f") +
+                   " costly path steps (" + std::to_string(report.refused) +
+                   " left as cuts: " + std::to_string(report.refused_registration) +
+                   " not registered, " + std::to_string(report.refused_disagreement) +
+                   " warps disagree, " + std::to_string(report.refused_outline) +
+                   " not one outline, " + std::to_string(report.refused_abrupt) + " abrupt, " +
+                   std::to_string(report.refused_no_gain + report.refused_placement) +
+                   " no gain or off the canvas) in " + internal::FormatNumber(report.seconds) +
+                   " s; their area " + internal::FormatNumber(100 * report.area_share, "%.0f") +
                    "% of the drawn frames'" +
                    (report.stopped_by_area ? " (the area budget stopped them)" : ""));
   }

@@ -372,8 +372,9 @@ void DrawFilmstrip(const AssetContents& a, SourceFrames& sources, const std::vec
 }
 
 // The made steps whose cuts cost most, one row each: a, p (the frame drawn after a, which the
-// made frames start from; not shown), m_1 .. m_n, b, every frame drawn with its anchor on one
-// point as the runtime holds anchors across jumps, each labelled with the cost of the step into it.
+// made frames start from; not shown), m_1 .. m_n, b, every frame placed as the runtime holds it
+// across jumps (anchors on one point; for ground anchors each clip's own row), each labelled
+// with the cost of the step into it.
 constexpr int kMadeStepRows = 48;
 constexpr int kMadeThumb = 96;
 
@@ -384,6 +385,25 @@ void DrawMadeSteps(const AssetContents& a, SourceFrames& sources, const std::vec
     int frame;
     std::string label;
     bool reference;
+  };
+  // The point of each frame held in place: its anchor, on both axes as velocity matching holds
+  // it, but for ground anchors at the row its clip draws it on (ClipShift's vertical).
+  std::vector<float> shift_y(a.clips.size(), 0.0f);
+  if (a.anchor == AnchorMode::kGround && a.clips.size() > 1) {
+    double all = 0;
+    for (const FrameInfo& f : a.frames) all += f.anchor.y;
+    all /= double(a.frames.size());
+    for (std::size_t c = 0; c < a.clips.size(); ++c) {
+      double sum = 0;
+      for (int i = 0; i < a.clips[c].frame_count; ++i) {
+        sum += a.frames[std::size_t(a.clips[c].first_frame + i)].anchor.y;
+      }
+      shift_y[c] = float(all - sum / a.clips[c].frame_count);
+    }
+  }
+  auto held = [&](const FrameInfo& f) {
+    return glm::vec2(f.anchor.x,
+                     a.anchor == AnchorMode::kGround ? -shift_y[std::size_t(f.clip)] : f.anchor.y);
   };
   std::vector<std::vector<Cell>> cells;
   std::size_t widest = 0;
@@ -409,10 +429,11 @@ void DrawMadeSteps(const AssetContents& a, SourceFrames& sources, const std::vec
     row.push_back({step.to, FrameName(a, step.to) + "  " + Cost(step.exit_cost), false});
     for (const Cell& c : row) {
       const FrameInfo f = a.ShownFrame(c.frame);
-      bx0 = std::min(bx0, int(std::floor(f.bounds.x0 - f.anchor.x)));
-      by0 = std::min(by0, int(std::floor(f.bounds.y0 - f.anchor.y)));
-      bx1 = std::max(bx1, int(std::ceil(f.bounds.x1 - f.anchor.x)));
-      by1 = std::max(by1, int(std::ceil(f.bounds.y1 - f.anchor.y)));
+      const glm::vec2 h = held(f);
+      bx0 = std::min(bx0, int(std::floor(f.bounds.x0 - h.x)));
+      by0 = std::min(by0, int(std::floor(f.bounds.y0 - h.y)));
+      bx1 = std::max(bx1, int(std::ceil(f.bounds.x1 - h.x)));
+      by1 = std::max(by1, int(std::ceil(f.bounds.y1 - h.y)));
     }
     widest = std::max(widest, row.size());
     cells.push_back(std::move(row));
@@ -426,6 +447,7 @@ void DrawMadeSteps(const AssetContents& a, SourceFrames& sources, const std::vec
     for (std::size_t i = 0; i < cells[r].size(); ++i) {
       const Cell& c = cells[r][i];
       const FrameInfo f = a.ShownFrame(c.frame);
+      const glm::vec2 h = held(f);
       const RgbaImage& image = sources.Load(c.frame);
       RgbaImage thumb(kMadeThumb, kMadeThumb);
       for (int y = 0; y < kMadeThumb; ++y) {
@@ -433,7 +455,7 @@ void DrawMadeSteps(const AssetContents& a, SourceFrames& sources, const std::vec
           // Thumbnail pixel -> anchor-relative -> the frame's own canvas.
           const double rx = ccx - side / 2 + (x + 0.5) * side / kMadeThumb;
           const double ry = ccy - side / 2 + (y + 0.5) * side / kMadeThumb;
-          const int sx = int(std::floor(rx + f.anchor.x)), sy = int(std::floor(ry + f.anchor.y));
+          const int sx = int(std::floor(rx + h.x)), sy = int(std::floor(ry + h.y));
           std::uint8_t* d = thumb.At(x, y);
           const Colour base = c.reference ? Colour{225, 225, 225} : Colour{245, 245, 245};
           d[0] = base.r, d[1] = base.g, d[2] = base.b, d[3] = 255;

@@ -49,12 +49,18 @@ std::vector<CostlyStep> CostlyPathSteps(const AssetContents& contents, int fill_
 
 /// What AddMadeSteps did, for a person and for `info`.
 struct MadeStepsReport {
-  int candidates = 0;     ///< costly steps considered (at most max_steps, within the area budget)
-  int made = 0;           ///< steps that got inbetweens
-  int frames = 0;         ///< made frames
-  int refused = 0;        ///< steps left as cuts (registration failed, warps disagree, no gain)
-  double seconds = 0;     ///< time spent making them
-  double area_share = 0;  ///< made frames' trimmed area over the drawn frames'
+  int candidates = 0;  ///< costly steps considered (at most max_steps, within the area budget)
+  int made = 0;        ///< steps that got inbetweens
+  int frames = 0;      ///< made frames
+  int refused = 0;     ///< steps left as cuts, the sum of the reasons below
+  int refused_registration = 0;  ///< a registration did not fit (StepInbetweens::registered)
+  int refused_disagreement = 0;  ///< the warps disagree (a view change, a part that appears)
+  int refused_outline = 0;       ///< a made frame draws two outlines or too few
+  int refused_abrupt = 0;        ///< even the made steps would be abrupt
+  int refused_no_gain = 0;       ///< no spacing beats the cut
+  int refused_placement = 0;     ///< b lands off p's canvas
+  double seconds = 0;            ///< time spent making them
+  double area_share = 0;         ///< made frames' trimmed area over the drawn frames'
   bool stopped_by_area = false;  ///< the area budget left costly steps without inbetweens
 };
 
