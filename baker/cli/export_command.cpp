@@ -41,8 +41,10 @@ int RunExport(Args& args) {
   }
   const ExportedFiles written = ExportAtlas(path, a, format, *out);
   if (quiet) return 0;
-  std::printf("wrote %s: %s, %zu frames, %zu clips, %zu page%s%s\n", written.json.c_str(),
-              ExportFormatName(format), a.frames.size(), a.clips.size(), pages,
+  const std::string made =
+      a.made_steps.empty() ? "" : " and " + std::to_string(a.MadeFrameCount()) + " made";
+  std::printf("wrote %s: %s, %zu frames%s, %zu clips, %zu page%s%s\n", written.json.c_str(),
+              ExportFormatName(format), a.frames.size(), made.c_str(), a.clips.size(), pages,
               pages == 1 ? "" : "s",
               format == ExportFormat::kTexturePacker && pages > 1 ? " (multiatlas)" : "");
   for (const std::string& page : written.pages) std::printf("wrote page %s\n", page.c_str());

@@ -6,19 +6,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "ctex/asset.h"
+#include "ctex/bake/asset_files.h"
 #include "ctex/bake/bake.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/made_steps.h"
 #include "ctex/bake/tools/export.h"
+#include "ctex/bake/tools/render_path.h"
+#include "ctex/bake/tools/source_frames.h"
 #include "ctex/path.h"
 #include "ctex/player.h"
 #include "ctex/resequence.h"
 #include "test_drawings.h"
+#include "test_images.h"
 
 namespace ctex::bake {
 namespace {
@@ -193,6 +199,54 @@ TEST(MadeSteps, TheAssetRoundTripsAndExportsItsMadeFrames) {
   const MadeStepData& step = parsed.made_steps.front();
   const std::string first = FrameName(parsed, step.from) + "->" + FrameName(parsed, step.to) + "#1";
   EXPECT_NE(packer.find("\"" + first + "\""), std::string::npos) << first;
+}
+
+// Where a rendered frame draws: the mean position of the pixels that differ from the background.
+glm::vec2 InkCentre(const RgbaImage& image) {
+  double sx = 0, sy = 0, n = 0;
+  const std::uint8_t* bg = image.At(0, 0);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.At(x, y);
+      if (std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) < 30) continue;
+      sx += x, sy += y, n += 1;
+    }
+  }
+  return n > 0 ? glm::vec2(float(sx / n), float(sy / n)) : glm::vec2(-1.0f);
+}
+
+TEST(MadeSteps, RenderPathDrawsThemFromTheAtlas) {
+  // As `ctex-bake render-path` does: the asset and its pages on disk, the Player's states drawn
+  // from the atlas. Every made frame draws the arm, between where a and b draw it.
+  const std::string dir = test::ScratchDir("made_steps_render");
+  const std::string path = dir + "/sheet.ctex";
+  WriteAssetFiles(path, SheetBake().contents);
+  const std::unique_ptr<OpenedAsset> opened = OpenAsset(path);
+  const MadeStepData& step = opened->contents.made_steps.front();
+  const std::vector<SpriteState> states =
+      PlayPath(opened->view(), {step.from, step.to}, PlayerOptions(), 24.0f, 2);
+  SourceFrames sources(&opened->contents, path);
+  ASSERT_TRUE(sources.FromAtlas());
+  float origin[2];
+  const std::vector<RgbaImage> frames =
+      RenderStates(sources, opened->contents, states, RenderPathOptions(), origin);
+  ASSERT_EQ(frames.size(), states.size());
+  glm::vec2 from_centre(-1.0f), to_centre(-1.0f);
+  std::vector<glm::vec2> made_centres;
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    const glm::vec2 c = InkCentre(frames[k]);
+    ASSERT_GE(c.x, 0.0f) << "state " << k << " (frame " << states[k].frame << ") draws nothing";
+    if (states[k].frame == step.from) from_centre = c;
+    if (states[k].frame == step.to) to_centre = c;
+    if (opened->view().IsMade(states[k].frame)) made_centres.push_back(c);
+  }
+  ASSERT_EQ(made_centres.size(), step.frames.size());
+  for (const glm::vec2& c : made_centres) {
+    for (int axis = 0; axis < 2; ++axis) {
+      EXPECT_GE(c[axis], std::min(from_centre[axis], to_centre[axis]) - 4.0f);
+      EXPECT_LE(c[axis], std::max(from_centre[axis], to_centre[axis]) + 4.0f);
+    }
+  }
 }
 
 }  // namespace
