@@ -223,6 +223,23 @@ FrameInfo AssetContents::ShownFrame(int frame) const {
               " drawn and " + std::to_string(MadeFrameCount()) + " made frames)");
 }
 
+std::vector<glm::vec2> AssetContents::ClipShifts() const {
+  std::vector<glm::vec2> shifts(clips.size(), glm::vec2(0.0f));
+  if (clips.size() <= 1) return shifts;
+  double sx = 0, sy = 0;
+  for (const FrameInfo& f : frames) sx += f.anchor.x, sy += f.anchor.y;
+  const double rx = sx / double(frames.size()), ry = sy / double(frames.size());
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    double cx = 0, cy = 0;
+    const ClipInfo& clip = clips[c];
+    for (int i = clip.first_frame; i < clip.first_frame + clip.frame_count; ++i) {
+      cx += frames[std::size_t(i)].anchor.x, cy += frames[std::size_t(i)].anchor.y;
+    }
+    shifts[c] = {float(rx - cx / clip.frame_count), float(ry - cy / clip.frame_count)};
+  }
+  return shifts;
+}
+
 std::string BuildAssetBytes(const AssetContents& a) {
   a.Validate();
   namespace s = ctex::schema;

@@ -34,24 +34,6 @@ glm::vec2 AnchorVelocityOf(const AssetContents& a, const std::vector<int>& next,
   return glm::vec2(0.0f);
 }
 
-// The runtime's Asset::ClipShift: the mean anchor minus the clip's mean anchor.
-std::vector<glm::vec2> ClipShifts(const AssetContents& a) {
-  std::vector<glm::vec2> shifts(a.clips.size(), glm::vec2(0.0f));
-  if (a.clips.size() <= 1) return shifts;
-  double sx = 0, sy = 0;
-  for (const FrameInfo& f : a.frames) sx += f.anchor.x, sy += f.anchor.y;
-  const double rx = sx / double(a.frames.size()), ry = sy / double(a.frames.size());
-  for (std::size_t c = 0; c < a.clips.size(); ++c) {
-    double cx = 0, cy = 0;
-    const ClipInfo& clip = a.clips[c];
-    for (int i = clip.first_frame; i < clip.first_frame + clip.frame_count; ++i) {
-      cx += a.frames[std::size_t(i)].anchor.x, cy += a.frames[std::size_t(i)].anchor.y;
-    }
-    shifts[c] = {float(rx - cx / clip.frame_count), float(ry - cy / clip.frame_count)};
-  }
-  return shifts;
-}
-
 // `frame` drawn onto `canvas` with its top-left corner at (x, y).
 void Paste(const RgbaImage& frame, int x, int y, RgbaImage* canvas) {
   for (int row = 0; row < frame.height; ++row) {
@@ -189,7 +171,7 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
   std::vector<CostlyStep> steps = CostlyPathSteps(a, options.fill_window);
   if (int(steps.size()) > options.max_steps) steps.resize(std::size_t(options.max_steps));
   const std::vector<int> next = NextFrames(a.clips);
-  const std::vector<glm::vec2> shifts = ClipShifts(a);
+  const std::vector<glm::vec2> shifts = a.ClipShifts();
   const bool ground = a.anchor == AnchorMode::kGround;
 
   StageTimer stage(progress, "inbetweens", std::int64_t(steps.size()));

@@ -388,22 +388,10 @@ void DrawMadeSteps(const AssetContents& a, SourceFrames& sources, const std::vec
   };
   // The point of each frame held in place: its anchor, on both axes as velocity matching holds
   // it, but for ground anchors at the row its clip draws it on (ClipShift's vertical).
-  std::vector<float> shift_y(a.clips.size(), 0.0f);
-  if (a.anchor == AnchorMode::kGround && a.clips.size() > 1) {
-    double all = 0;
-    for (const FrameInfo& f : a.frames) all += f.anchor.y;
-    all /= double(a.frames.size());
-    for (std::size_t c = 0; c < a.clips.size(); ++c) {
-      double sum = 0;
-      for (int i = 0; i < a.clips[c].frame_count; ++i) {
-        sum += a.frames[std::size_t(a.clips[c].first_frame + i)].anchor.y;
-      }
-      shift_y[c] = float(all - sum / a.clips[c].frame_count);
-    }
-  }
+  const std::vector<glm::vec2> shifts = a.ClipShifts();
   auto held = [&](const FrameInfo& f) {
     return glm::vec2(f.anchor.x,
-                     a.anchor == AnchorMode::kGround ? -shift_y[std::size_t(f.clip)] : f.anchor.y);
+                     a.anchor == AnchorMode::kGround ? -shifts[std::size_t(f.clip)].y : f.anchor.y);
   };
   std::vector<std::vector<Cell>> cells;
   std::size_t widest = 0;

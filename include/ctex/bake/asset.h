@@ -165,6 +165,9 @@ struct AssetContents {
   /// of the frame its step leaves, index_in_clip -1, no source file, velocity 0). Throws Error
   /// when out of range. O(steps) for a made frame.
   FrameInfo ShownFrame(int frame) const;
+  /// Per clip, its alignment as ctex::Asset::ClipShift computes it: the mean anchor over every
+  /// frame minus the clip's mean anchor (all zero for a one-clip asset).
+  std::vector<glm::vec2> ClipShifts() const;
 };
 
 /// Serialises `contents` (after Validate) into .ctex bytes. Deterministic: the same contents give
