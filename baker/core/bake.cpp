@@ -101,8 +101,10 @@ std::vector<ClipInfo> ClipsWithLoops(const std::vector<ClipInfo>& given,
   const std::vector<bool> detected = DetectLoops(distances, clips);
   for (std::size_t c = 0; c < clips.size(); ++c) clips[c].loops = detected[c];
   for (const auto& [name, loops] : options.loop_overrides) {
+    // A named copy: Clang 14 cannot capture a structured binding in a lambda.
+    const std::string& wanted = name;
     auto it = std::find_if(clips.begin(), clips.end(),
-                           [&](const ClipInfo& clip) { return clip.name == name; });
+                           [&](const ClipInfo& clip) { return clip.name == wanted; });
     if (it == clips.end()) {
       std::string names;
       for (const ClipInfo& clip : clips) names += (names.empty() ? "" : ", ") + clip.name;

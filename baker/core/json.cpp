@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 
 #include "ctex/bake/error.h"
 
@@ -120,7 +121,7 @@ class Parser {
       const std::size_t key_at = pos_;
       std::string key = String();
       for (const auto& member : v.object) {
-        if (member.first == key) {
+        if (member.key == key) {
           pos_ = key_at;
           Fail("key \"" + key + "\" appears twice");
         }
@@ -132,7 +133,7 @@ class Parser {
       ++pos_;
       SkipSpace();
       JsonValue member = Value(depth + 1);
-      v.object.emplace_back(std::move(key), std::move(member));
+      v.object.push_back(JsonMember{std::move(key), std::move(member)});
       SkipSpace();
       if (pos_ < text_.size() && text_[pos_] == ',') {
         ++pos_;

@@ -31,8 +31,8 @@ TEST(Json, ReadsWhatRfc8259Allows) {
       "f.json");
   ASSERT_EQ(v.type, JsonValue::Type::kObject);
   ASSERT_EQ(v.object.size(), 3u);
-  EXPECT_EQ(v.object[0].first, "a");
-  const JsonValue& a = v.object[0].second;
+  EXPECT_EQ(v.object[0].key, "a");
+  const JsonValue& a = v.object[0].value;
   ASSERT_EQ(a.array.size(), 6u);
   EXPECT_EQ(a.array[0].number, 1.0);
   EXPECT_EQ(a.array[1].number, -2500.0);
@@ -40,10 +40,10 @@ TEST(Json, ReadsWhatRfc8259Allows) {
   EXPECT_TRUE(a.array[3].boolean);
   EXPECT_FALSE(a.array[4].boolean);
   EXPECT_EQ(a.array[5].type, JsonValue::Type::kNull);
-  EXPECT_EQ(v.object[1].second.object[0].second.string, "x\"y\\z/\n\xC3\xA9\xF0\x9F\x98\x80");
-  EXPECT_EQ(v.object[2].first, "");
-  EXPECT_EQ(v.object[2].second.string, "caf\xC3\xA9");
-  EXPECT_EQ(v.object[2].second.line, 2);
+  EXPECT_EQ(v.object[1].value.object[0].value.string, "x\"y\\z/\n\xC3\xA9\xF0\x9F\x98\x80");
+  EXPECT_EQ(v.object[2].key, "");
+  EXPECT_EQ(v.object[2].value.string, "caf\xC3\xA9");
+  EXPECT_EQ(v.object[2].value.line, 2);
   EXPECT_EQ(ParseJson("  \"s\"  ", "f").string, "s");
   EXPECT_EQ(ParseJson("[]", "f").array.size(), 0u);
   EXPECT_EQ(ParseJson("{}", "f").object.size(), 0u);

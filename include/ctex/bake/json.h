@@ -5,10 +5,11 @@
 
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 namespace ctex::bake {
+
+struct JsonMember;
 
 /// One JSON value as plain data. Only the member of its type is set.
 struct JsonValue {
@@ -19,8 +20,16 @@ struct JsonValue {
   std::string string;  ///< UTF-8, escapes decoded
   std::vector<JsonValue> array;
   /// Members in the order of the text; keys are unique (a repeated key is an error).
-  std::vector<std::pair<std::string, JsonValue>> object;
+  /// (A vector of a struct declared below: a std::pair of the incomplete JsonValue does not
+  /// compile with Clang's libstdc++ checks.)
+  std::vector<JsonMember> object;
   int line = 0, column = 0;  ///< where the value starts in the text, 1-based (column in bytes)
+};
+
+/// One member of a JSON object.
+struct JsonMember {
+  std::string key;
+  JsonValue value;
 };
 
 /// "null", "true or false", "number", "string", "array" or "object" (static).
