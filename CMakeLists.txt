@@ -20,6 +20,16 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 add_compile_options(-Wall -Wextra)
+# lld links the ~50 test and tool executables 5x faster than GNU ld (0.9 s against 0.16 s for one
+# test); it changes nothing in the objects, and the installed static libraries are not linked here.
+option(CTEX_USE_LLD "Link executables with lld when the compiler accepts -fuse-ld=lld" ON)
+if(CTEX_USE_LLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=lld" CTEX_LINKER_ACCEPTS_LLD)
+  if(CTEX_LINKER_ACCEPTS_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
 if(CTEX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
