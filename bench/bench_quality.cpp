@@ -415,7 +415,7 @@ void InbetweenRows(const Options& o, const std::vector<std::pair<int, int>>& pai
   // The made frames themselves.
   std::vector<double> counts;
   long made_steps_above = 0, made_steps = 0;
-  double drawn_area = 0, made_area = 0;
+  double drawn_area = 0, made_area = 0, worst_made = 0;
   for (int f = 0; f < asset.ShownFrameCount(); ++f) {
     const ctex::SpriteRect rect = asset.Sprite(f);
     (f < n ? drawn_area : made_area) += double(rect.width) * double(rect.height);
@@ -433,6 +433,7 @@ void InbetweenRows(const Options& o, const std::vector<std::pair<int, int>>& pai
       }
       ++made_steps;
       made_steps_above += step(r.metric, shown, next) > abrupt;
+      worst_made = std::max(worst_made, step(r.metric, shown, next));
       shown = next;
     }
   }
@@ -440,13 +441,13 @@ void InbetweenRows(const Options& o, const std::vector<std::pair<int, int>>& pai
   for (double c : counts) in_range += c >= 0.75 && c <= 1.3;
   std::printf(
       "\n%s: %d made frames in %d steps; outline count min %.2f median %.2f max %.2f, %.0f%% in "
-      "[0.75, 1.3]; %ld of %ld made steps above the abrupt threshold; made rects %.0f%% of the "
-      "drawn rects' area\n",
+      "[0.75, 1.3]; %ld of %ld made steps above the abrupt threshold (the worst %.2f of it); made "
+      "rects %.0f%% of the drawn rects' area\n",
       o.name.c_str(), asset.MadeFrameCount(), asset.MadeStepCount(),
       counts.empty() ? 0.0 : *std::min_element(counts.begin(), counts.end()), Quantile(counts, 0.5),
       counts.empty() ? 0.0 : *std::max_element(counts.begin(), counts.end()),
       counts.empty() ? 0.0 : 100.0 * double(in_range) / double(counts.size()), made_steps_above,
-      made_steps, drawn_area > 0 ? 100.0 * made_area / drawn_area : 0.0);
+      made_steps, abrupt > 0 ? worst_made / abrupt : 0.0, drawn_area > 0 ? 100.0 * made_area / drawn_area : 0.0);
 }
 
 }  // namespace

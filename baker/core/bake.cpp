@@ -258,8 +258,8 @@ BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSi
   result.contents = BakeFromDistances(frames, distances, fitted, progress, &result.report);
   if (inbetweens) {
     std::vector<TrimmedFrame> made;
-    result.report.inbetweens =
-        AddMadeSteps(frames.trimmed, fitted.inbetweens, &result.contents, &made, progress);
+    result.report.inbetweens = AddMadeSteps(frames, load, fitted.distance, fitted.inbetweens,
+                                            &result.contents, &made, progress);
     std::vector<std::string> names = FrameNames(frames);
     for (const MadeStepData& step : result.contents.made_steps) {
       for (std::size_t k = 0; k < step.frames.size(); ++k) {

@@ -65,6 +65,25 @@ struct PendingFrame {
   FrameSource source;  // empty file for in-memory frames
 };
 
+// Registration (paper 3.1): `s`'s ink and coverage resampled about its centroid at `scale`
+// (working pixels per source pixel) onto the w x h working grid, coverage rounded to bytes.
+void RegisterSegmented(const Segmented& s, double scale, int w, int h, float* ink,
+                       std::uint8_t* coverage) {
+  thread_local AxisWeights wx, wy;
+  thread_local std::vector<float> row_pass, cover;
+  const int pixels = w * h;
+  MakeAxisWeights(w, s.centroid_x, scale, s.crop_x0, wx);
+  MakeAxisWeights(h, s.centroid_y, scale, s.crop_y0, wy);
+  cover.resize(std::size_t(pixels));
+  Resample(s.Ink(), s.crop_width, s.crop_height, wx, wy, w, h, row_pass, ink);
+  Resample(s.Cover(), s.crop_width, s.crop_height, wx, wy, w, h, row_pass, cover.data());
+  for (int p = 0; p < pixels; ++p) {
+    // lround of a value in [0, 255], exactly, without a library call: the sum is exact in
+    // double and the value is not negative, so truncation is the rounding half up.
+    coverage[p] = std::uint8_t(int(double(std::clamp(cover[p], 0.0f, 1.0f) * 255.0f) + 0.5));
+  }
+}
+
 // Decodes record i by `decode(i, out)` and segments it (in parallel), sets the clips' scales and
 // the anchor, registers every frame at one working scale, then finds velocities and held drawings.
 FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<ClipInfo> clips,
@@ -147,20 +166,9 @@ FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<Cli
     StageTimer stage(progress, "register", n);
     ParallelFor(n, [&](int i) {
       Segmented& s = segmented[i];
-      thread_local AxisWeights wx, wy;
-      thread_local std::vector<float> row_pass, cover;
-      MakeAxisWeights(w, s.centroid_x, scale * frame_scale[i], s.crop_x0, wx);
-      MakeAxisWeights(h, s.centroid_y, scale * frame_scale[i], s.crop_y0, wy);
-      cover.resize(pixels);
       float* ink = set.ink.col(i).data();
-      Resample(s.Ink(), s.crop_width, s.crop_height, wx, wy, w, h, row_pass, ink);
-      Resample(s.Cover(), s.crop_width, s.crop_height, wx, wy, w, h, row_pass, cover.data());
       std::uint8_t* cov = &set.coverage[std::size_t(i) * pixels];
-      for (int p = 0; p < pixels; ++p) {
-        // lround of a value in [0, 255], exactly, without a library call: the sum is exact in
-        // double and the value is not negative, so truncation is the rounding half up.
-        cov[p] = std::uint8_t(int(double(std::clamp(cover[p], 0.0f, 1.0f) * 255.0f) + 0.5));
-      }
+      RegisterSegmented(s, scale * frame_scale[i], w, h, ink, cov);
       hashes[i] = HashBytes(ink, sizeof(float) * pixels) ^ (HashBytes(cov, pixels) * 31);
       FrameInfo& info = set.frames[i];
       info.clip = records[i].clip;
@@ -262,6 +270,50 @@ FrameSet LoadFrameSetFromImages(const std::vector<std::vector<RgbaImage>>& clips
     sources[c].images_have_alpha = use_alpha;
   }
   return LoadFrameSet(sources, options, progress);
+}
+
+FrameSet RegisterLike(const FrameSet& like, const std::vector<RgbaImage>& images, float draw_scale,
+                      const LoadOptions& options) {
+  if (like.working_width <= 0 || like.working_height <= 0) {
+    throw Error("register like: the frame set has no working grid");
+  }
+  if (!(draw_scale > 0) || !std::isfinite(draw_scale)) {
+    throw Error("register like: draw scale " + std::to_string(draw_scale) + " is not positive");
+  }
+  const int n = int(images.size());
+  FrameSet set;
+  set.clips.push_back({"registered", "memory", 0, n, options.fps});
+  set.clips[0].draw_scale = draw_scale;
+  set.segmentation = Segmentation::kAlpha;
+  set.working_width = like.working_width;
+  set.working_height = like.working_height;
+  set.working_scale = like.working_scale;
+  set.anchor = like.anchor;
+  const int w = set.working_width, h = set.working_height, pixels = w * h;
+  set.ink.resize(pixels, n);
+  set.coverage.resize(std::size_t(pixels) * std::size_t(n));
+  set.frames.resize(std::size_t(n));
+  LoadOptions segment = options;
+  segment.keep_trimmed = false;
+  CropArena arena;
+  for (int i = 0; i < n; ++i) {
+    const std::string name = "registered[" + std::to_string(i) + "]";
+    Decoded decoded;
+    DecodeMemory(images[std::size_t(i)], true, name, decoded);
+    const Segmented s = Segment(decoded, segment, name, arena);
+    RegisterSegmented(s, double(like.working_scale) * draw_scale, w, h, set.ink.col(i).data(),
+                      &set.coverage[std::size_t(i) * std::size_t(pixels)]);
+    FrameInfo& info = set.frames[std::size_t(i)];
+    info.index_in_clip = i;
+    info.source_width = s.source_width;
+    info.source_height = s.source_height;
+    info.centroid = {float(s.centroid_x), float(s.centroid_y)};
+    info.anchor = info.centroid;
+    info.pixel_volume = float(s.volume);
+    info.bounds.x0 = s.bbox_x0, info.bounds.y0 = s.bbox_y0;
+    info.bounds.x1 = s.bbox_x1, info.bounds.y1 = s.bbox_y1;
+  }
+  return set;
 }
 
 std::string FrameName(const std::vector<ClipInfo>& clips, const FrameInfo& frame) {

@@ -31,6 +31,9 @@ constexpr double kMostDisagreeing = 0.3;
 // A made frame's outline count must lie in this range: one outline (a dissolve of two drawings
 // that do not overlap counts near 2, a washed-out frame well under 1).
 constexpr double kFewestOutline = 0.75, kMostOutline = 1.3;
+// When no spacing makes every step good: the share of the best spacing's gain over the cut that
+// fewer frames may forgo.
+constexpr double kForgoneGain = 0.1;
 
 // Premultiplied float RGBA with, per pixel, the registration residual of the square drawn there.
 struct Canvas {
@@ -334,10 +337,34 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
     }
     chosen = std::move(t);
   } else {
-    for (int n = guess + 1; n <= max_inbetweens && t.worst > good; ++n) t = make(n);
-    // Even the most frames are not all good: still better than the cut when below it.
-    if (t.worst <= good || (int(t.frames.size()) == max_inbetweens && t.worst < direct)) {
-      chosen = std::move(t);
+    std::vector<Try> tries;
+    tries.push_back(std::move(t));
+    while (tries.back().worst > good && int(tries.back().frames.size()) < max_inbetweens) {
+      tries.push_back(make(int(tries.back().frames.size()) + 1));
+    }
+    if (tries.back().worst <= good) {
+      chosen = std::move(tries.back());
+    } else {
+      // Even the most frames are not all good (a measure can have a floor a warp does not pass:
+      // resampling softens texture the set's metric sees). Still better than the cut when below
+      // it, and then the fewest frames that reach nine tenths of the best gain: more would buy
+      // little and spend the area other steps need.
+      double best = direct;
+      for (const Try& x : tries) best = std::min(best, x.worst);
+      const double enough = best + kForgoneGain * (direct - best);
+      if (best < direct) {
+        for (Try& x : tries) {
+          if (x.worst <= enough) {
+            chosen = std::move(x);
+            break;
+          }
+        }
+        // The guess itself may already be past the floor: then fewer may be too.
+        for (int n = guess - 1; n >= 1 && int(chosen->frames.size()) == n + 1; --n) {
+          Try fewer = make(n);
+          if (fewer.worst <= enough) chosen = std::move(fewer);
+        }
+      }
     }
   }
   if (!chosen) return result;

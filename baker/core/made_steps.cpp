@@ -12,6 +12,7 @@
 #include <mutex>
 #include <optional>
 
+#include "ctex/bake/distances.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/image.h"
 #include "ctex/bake/inbetween.h"
@@ -24,6 +25,10 @@ namespace {
 
 // Transparent pixels kept around the union of the two drawings: room for the warps' arcs.
 constexpr int kCanvasMargin = 8;
+
+// A made step is refused when one of its steps costs more than this share of the abrupt
+// threshold.
+constexpr double kAbruptShare = 0.9;
 
 // The runtime's AnchorVelocity (ctex/resequence.h) over the bake's records.
 glm::vec2 AnchorVelocityOf(const AssetContents& a, const std::vector<int>& next, int frame) {
@@ -154,10 +159,12 @@ std::vector<CostlyStep> CostlyPathSteps(const AssetContents& a, int fill_window)
   return steps;
 }
 
-MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
-                             const MadeStepOptions& options, AssetContents* contents,
-                             std::vector<TrimmedFrame>* made_pixels, ProgressSink* progress) {
+MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
+                             const DistanceOptions& distance, const MadeStepOptions& options,
+                             AssetContents* contents, std::vector<TrimmedFrame>* made_pixels,
+                             ProgressSink* progress) {
   options.Validate();
+  const std::vector<TrimmedFrame>& trimmed = frames.trimmed;
   AssetContents& a = *contents;
   if (trimmed.size() != a.frames.size()) {
     throw Error("inbetweens: " + std::to_string(trimmed.size()) + " trimmed frames for " +
@@ -215,7 +222,6 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
       results[std::size_t(i)].refusal = Refusal::kNoGain;
       return;
     }
-    const double good = double(a.good_threshold) / scale;
     // Each frame is measured as the step into it and as the step out of it, and the search for
     // n tries several spacings: outlines are kept by content (the canvas is the step's own).
     std::vector<std::pair<std::uint64_t, DrawingOutline>> outlines;
@@ -228,18 +234,36 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
       outlines.emplace_back(key, OutlineOf(image));
       return outlines.back().second;
     };
+    // The set's own metric of a step, by content pair: the search asks for a step once, the
+    // costs stored ask again.
+    const float draw_scale = a.clips[std::size_t(fa.clip)].draw_scale;
+    std::vector<std::pair<std::pair<std::uint64_t, std::uint64_t>, double>> metric_of;
+    auto metric = [&](const RgbaImage& shown, const RgbaImage& next_frame) {
+      const std::pair key{HashBytes(shown.pixels.data(), shown.pixels.size()),
+                          HashBytes(next_frame.pixels.data(), next_frame.pixels.size())};
+      for (const auto& [k, d] : metric_of) {
+        if (k == key) return d;
+      }
+      const FrameSet pair = RegisterLike(frames, {shown, next_frame}, draw_scale, load);
+      const double d = ComputeDistances(pair, distance)(0, 1);
+      metric_of.emplace_back(key, d);
+      return d;
+    };
+    // Both measures in the metric's units; a step is good when both are.
+    auto step_cost = [&](const RgbaImage& shown, const RgbaImage& next_frame) {
+      // Copies: the next look-up may move the kept ones.
+      const DrawingOutline a_outline = outline(shown);
+      const DrawingOutline b_outline = outline(next_frame);
+      return std::max(metric(shown, next_frame), PartialHausdorff(a_outline, b_outline) * scale);
+    };
     const StepInbetweens made =
-        MakeStepInbetweens(from, to, options.most, good,
-                           [&outline](const RgbaImage& shown, const RgbaImage& next_frame) {
-                             // Copies: the next look-up may move the kept ones.
-                             const DrawingOutline a_outline = outline(shown);
-                             const DrawingOutline b_outline = outline(next_frame);
-                             return PartialHausdorff(a_outline, b_outline);
-                           });
-    // A made step must not be abrupt: when even one of its steps is, by the estimate in the
-    // metric's units, the step stays a cut (its crossfade hint says what it is).
+        MakeStepInbetweens(from, to, options.most, double(a.good_threshold), step_cost);
+    // A made step must not be abrupt: when even one of its steps is, by either measure, the step
+    // stays a cut (its crossfade hint says what it is). With a tenth to spare: the same frames
+    // registered at another working scale (a remeasure from the atlas, where the made frames'
+    // extents count too) put a step a few percent higher or lower.
     bool abrupt = false;
-    for (double c : made.step_costs) abrupt = abrupt || c * scale > double(a.abrupt_threshold);
+    for (double c : made.step_costs) abrupt = abrupt || c > kAbruptShare * a.abrupt_threshold;
     Refusal& refusal = results[std::size_t(i)].refusal;
     refusal = !made.registered      ? Refusal::kRegistration
               : !made.agreed        ? Refusal::kDisagreement
@@ -251,14 +275,15 @@ MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
       MadeStepData data;
       data.from = step.from;
       data.to = step.to;
-      data.exit_cost = float(made.step_costs.back() * scale);
+      // The costs the runtime reads are the set's metric, as for drawn steps.
+      data.exit_cost = float(metric(made.frames.back(), to));
       MadeStepResult& out = results[std::size_t(i)];
       out.pixels.resize(made.frames.size());
       for (std::size_t k = 0; k < made.frames.size(); ++k) {
         const FrameInfo& fp = a.frames[std::size_t(step.drawn_next)];
         MadeFrameData m = Measure(made.frames[k], x0, y0, fp.source_width, fp.source_height, anchor,
                                   &out.pixels[k]);
-        m.cost = float(made.step_costs[k] * scale);
+        m.cost = float(metric(k == 0 ? from : made.frames[k - 1], made.frames[k]));
         data.frames.push_back(m);
       }
       out.step = std::move(data);

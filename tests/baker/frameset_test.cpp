@@ -11,6 +11,7 @@
 #include <numbers>
 #include <set>
 
+#include "ctex/bake/distances.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/tools/synth.h"
 #include "test_images.h"
@@ -407,6 +408,65 @@ TEST(LoadFrameSet, RegistersCentroidsAtTheCentreAcrossCanvasSizes) {
   EXPECT_EQ(set.clips[1].frame_count, 2);
   EXPECT_EQ(set.frames[4].clip, 1);
   EXPECT_EQ(set.frames[4].index_in_clip, 1);
+}
+
+// The bake measures a made inbetween by registering it as the drawn frames were: a drawn frame's
+// own trimmed pixels, on a canvas of another size at another place, register to its column.
+TEST(RegisterLike, ADrawnFrameRegistersToItsOwnColumnAndDistances) {
+  std::vector<std::vector<RgbaImage>> clips(2);
+  clips[0] = {Disc(64, 48, 20.3, 17.8, 9, true), Disc(64, 48, 30.7, 25.1, 10, true),
+              Disc(64, 48, 41.2, 30.4, 11, true)};
+  clips[1] = {Disc(100, 90, 50, 40, 12, true), Disc(100, 90, 70.5, 60.25, 8, true)};
+  LoadOptions options;
+  options.working_size = 48;
+  options.keep_trimmed = true;
+  options.clip_scale_auto = false;
+  options.clip_scales = {{"b", 1.5f}};
+  const FrameSet set = LoadFrameSetFromImages(clips, {"a", "b"}, options, true);
+  ASSERT_EQ(set.trimmed.size(), 5u);
+  for (int f : {1, 4}) {
+    // The trimmed pixels pasted 7 px right of and 3 px below where they were, on a larger canvas.
+    const TrimmedFrame& t = set.trimmed[std::size_t(f)];
+    RgbaImage moved(t.x + t.image.width + 20, t.y + t.image.height + 20);
+    for (int y = 0; y < t.image.height; ++y) {
+      for (int x = 0; x < t.image.width; ++x) {
+        std::copy_n(t.image.At(x, y), 4, moved.At(t.x + 7 + x, t.y + 3 + y));
+      }
+    }
+    const float scale = set.clips[std::size_t(set.frames[std::size_t(f)].clip)].draw_scale;
+    const FrameSet again = RegisterLike(set, {moved}, scale, options);
+    ASSERT_EQ(again.FrameCount(), 1);
+    EXPECT_EQ(again.working_width, set.working_width);
+    EXPECT_EQ(again.working_height, set.working_height);
+    const float ink_error = (again.ink.col(0) - set.ink.col(f)).cwiseAbs().maxCoeff();
+    EXPECT_LT(ink_error, 1e-4f) << "frame " << f;
+    int coverage_off = 0;
+    for (int p = 0; p < set.PixelCount(); ++p) {
+      coverage_off = std::max(coverage_off,
+                              std::abs(int(again.coverage[std::size_t(p)]) -
+                                       int(set.coverage[std::size_t(f) * set.PixelCount() + p])));
+    }
+    EXPECT_LE(coverage_off, 1) << "frame " << f;
+    EXPECT_NEAR(again.frames[0].centroid.x, set.frames[std::size_t(f)].centroid.x + 7, 1e-3);
+  }
+  // Every metric measures a pair registered alike as the set's own distances do.
+  const TrimmedFrame &t0 = set.trimmed[0], &t2 = set.trimmed[2];
+  RgbaImage first(64, 48), third(64, 48);
+  for (const auto& [t, image] : {std::pair{&t0, &first}, std::pair{&t2, &third}}) {
+    for (int y = 0; y < t->image.height; ++y) {
+      std::copy_n(t->image.At(0, y), 4 * std::size_t(t->image.width), image->At(t->x, t->y + y));
+    }
+  }
+  const FrameSet pair = RegisterLike(set, {first, third}, 1.0f, options);
+  for (Metric metric : {Metric::kL2, Metric::kCorrelation, Metric::kHausdorff}) {
+    DistanceOptions distance;
+    distance.metric = metric;
+    const float whole = ComputeDistances(set, distance)(0, 2);
+    EXPECT_NEAR(ComputeDistances(pair, distance)(0, 1), whole, 1e-3 * whole + 1e-5)
+        << MetricName(metric);
+  }
+  EXPECT_THROW(RegisterLike(set, {first}, 0.0f, options), Error);
+  EXPECT_THROW(RegisterLike(set, {RgbaImage(8, 8)}, 1.0f, options), Error);  // nothing drawn
 }
 
 TEST(LoadFrameSet, VelocityIsCentralInsideAClipAndOneSidedAtItsEnds) {

@@ -159,6 +159,49 @@ TEST(StepInbetweens, TheFewestThatBringEveryStepUnderGood) {
   }
 }
 
+// A measure with a floor no warped frame passes (as the set's metric sees resampled texture): no
+// spacing gets every step under good, so the fewest frames within a tenth of the best gain.
+TEST(StepInbetweens, AFloorAboveGoodGetsTheFewestNearTheBestGain) {
+  const RgbaImage a = Disc({34, 48}), b = Disc({94, 48});
+  const double floor = 14;
+  auto floored = [&](const RgbaImage& x, const RgbaImage& y) {
+    return std::max(OutlineStep(x, y), floor);
+  };
+  const double good = 10, most = 8;
+  const StepInbetweens step = MakeStepInbetweens(a, b, int(most), good, floored);
+  ASSERT_FALSE(step.frames.empty());
+  auto worst_of = [](const StepInbetweens& s) {
+    double worst = 0;
+    for (double cost : s.step_costs) worst = std::max(worst, cost);
+    return worst;
+  };
+  const double direct = floored(a, b), chosen = worst_of(step);
+  EXPECT_GT(chosen, good);
+  // Every spacing from 1 to the most: none is better than the chosen by more than a tenth of
+  // the best gain, and none with fewer frames is within it.
+  double best = direct;
+  std::vector<double> worst(std::size_t(most) + 1, direct);
+  for (int n = 1; n <= int(most); ++n) {
+    double w = 0;
+    const RgbaImage* shown = &a;
+    std::vector<RgbaImage> frames;
+    const Registration forward = RegisterDrawings(a, b), backward = RegisterDrawings(b, a);
+    for (int k = 1; k <= n; ++k) {
+      frames.push_back(MakeInbetween(a, b, forward, backward, float(k) / float(n + 1)));
+    }
+    for (const RgbaImage& f : frames) {
+      w = std::max(w, floored(*shown, f));
+      shown = &f;
+    }
+    worst[std::size_t(n)] = std::max(w, floored(*shown, b));
+    best = std::min(best, worst[std::size_t(n)]);
+  }
+  EXPECT_LE(chosen, best + 0.1 * (direct - best) + 1e-9);
+  EXPECT_LT(int(step.frames.size()), int(most)) << "the floor is reached well before the most";
+  EXPECT_GT(worst[step.frames.size() - 1], best + 0.1 * (direct - best))
+      << step.frames.size() << " made";
+}
+
 TEST(StepInbetweens, NoneWhenTheStepIsAlreadyGoodOrOff) {
   const RgbaImage a = Disc({44, 48}), b = Disc({50, 48});
   EXPECT_TRUE(MakeStepInbetweens(a, b, 4, 20, OutlineStep).frames.empty());

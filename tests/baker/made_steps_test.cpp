@@ -110,6 +110,48 @@ TEST(MadeSteps, EveryMadeStepIsACostlyPathStepMadeCheaper) {
   }
 }
 
+TEST(MadeSteps, TheStoredCostsAreTheSetsMetricOfTheShownFrames) {
+  // What the runtime reads as a made step's cost is the set's own metric between the frames it
+  // shows, each registered as the drawn frames are: remeasured here from the atlas, independently
+  // of the bake, on a frame set loaded again from the same drawings.
+  const std::string path = test::ScratchDir("made_steps_costs") + "/sheet.ctex";
+  WriteAssetFiles(path, SheetBake().contents);
+  const std::unique_ptr<OpenedAsset> opened = OpenAsset(path);
+  const AssetContents& a = opened->contents;
+  SourceFrames sources(&a, path);
+  ASSERT_TRUE(sources.FromAtlas());
+  std::vector<std::vector<RgbaImage>> drawings;
+  std::vector<std::string> names;
+  for (const ClipSource& clip : ArmSheet().clips) {
+    drawings.push_back(clip.images);
+    names.push_back(clip.name);
+  }
+  const BakeOptions options = SheetOptions(6);
+  const FrameSet like = LoadFrameSetFromImages(drawings, names, options.load, true);
+  DistanceOptions distance = options.distance;
+  distance.metric = a.metric;
+  const Eigen::MatrixXf whole = ComputeDistances(like, distance);
+  int made_frame = int(a.frames.size());
+  ASSERT_FALSE(a.made_steps.empty());
+  for (const MadeStepData& step : a.made_steps) {
+    SCOPED_TRACE(std::to_string(step.from) + " -> " + std::to_string(step.to));
+    std::vector<RgbaImage> shown = {sources.Load(step.from)};  // a pose: p is a
+    for (std::size_t k = 0; k < step.frames.size(); ++k)
+      shown.push_back(sources.Load(made_frame++));
+    shown.push_back(sources.Load(step.to));
+    const FrameSet registered = RegisterLike(like, shown, 1.0f, options.load);
+    const Eigen::MatrixXf d = ComputeDistances(registered, distance);
+    for (std::size_t k = 0; k < step.frames.size(); ++k) {
+      const float measured = d(Eigen::Index(k), Eigen::Index(k + 1));
+      EXPECT_NEAR(step.frames[k].cost, measured, 0.02f * measured + 1e-4f) << "into m_" << k + 1;
+    }
+    const Eigen::Index last = Eigen::Index(step.frames.size());
+    EXPECT_NEAR(step.exit_cost, d(last, last + 1), 0.02f * d(last, last + 1) + 1e-4f);
+    // And the cut they replace costs what the set's distances say: one measure throughout.
+    EXPECT_NEAR(d(0, last + 1), whole(step.from, step.to), 0.02f * whole(step.from, step.to));
+  }
+}
+
 TEST(MadeSteps, MadeFramesSitWhereTheirStepGoes) {
   // A pose's made frames are on its own canvas, anchored where its anchor is (a pose has no
   // drawn motion to carry on), and b is drawn where the jump out of them puts it: its anchor on

@@ -284,4 +284,15 @@ FrameSet LoadFrameSetFromImages(const std::vector<std::vector<RgbaImage>>& clips
                                 const LoadOptions& options, bool use_alpha,
                                 ProgressSink* progress = nullptr);
 
+/// `images` (straight-alpha RGBA, drawn at `draw_scale`) pre-processed as `like`'s frames were:
+/// segmented by alpha with `options` (like's load options), and registered by centroid onto
+/// like's working grid at like's working scale times `draw_scale`. So the set's metric
+/// (ComputeDistances) measures them in the units of like's distances, as for a frame of like's
+/// drawn at that scale: the bake measures its made inbetweens this way. The result is one clip
+/// of the images in order (anchors are centroids; no duplicates are looked for; nothing
+/// trimmed). Throws Error if like has no working grid, draw_scale is not positive, or an image
+/// has no coverage.
+FrameSet RegisterLike(const FrameSet& like, const std::vector<RgbaImage>& images, float draw_scale,
+                      const LoadOptions& options);
+
 }  // namespace ctex::bake

@@ -88,11 +88,13 @@ using StepCost = std::function<double(const RgbaImage& shown, const RgbaImage& n
 /// evenly spaced inbetweens (MakeInbetween) whose every step costs at most `good` by
 /// `step_cost`: it starts at n = ceil(direct / good) - 1 (even steps cost about direct / (n + 1))
 /// and walks down while n - 1 still fits, or up until n fits, so the n returned fits and n - 1
-/// does not (when n > 1). When even max_inbetweens do not get there,
-/// those are returned if their worst step is below the direct step's (fewer, larger steps are
-/// still better than a cut), else none. No frame is made when the direct step already costs at
-/// most `good`, when max_inbetweens is 0, when the registration fails (`registered`), when the
-/// warps disagree (`agreed`), or when a frame of the chosen n draws two outlines or too few
+/// does not (when n > 1). When even max_inbetweens do not get there (a measure with a floor
+/// warped frames do not pass), the fewest n tried whose worst step is within a tenth of the best
+/// gain over the direct step is returned (fewer, larger steps are still better than a cut, and
+/// more frames would buy little), or none when no n beats the direct step. No frame is made when
+/// the direct step already costs at most `good`, when max_inbetweens is 0, when the registration
+/// fails (`registered`), when the warps disagree (`agreed`), or when a frame of the chosen n draws
+/// two outlines or too few
 /// (`one_outline`). Throws
 /// Error if max_inbetweens is outside [0, 64], `good` is not finite, or as MakeInbetween.
 StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, int max_inbetweens,

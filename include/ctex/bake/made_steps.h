@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ctex/bake/asset.h"
+#include "ctex/bake/distances.h"
 #include "ctex/bake/frameset.h"
 #include "ctex/bake/progress.h"
 
@@ -68,17 +69,20 @@ struct MadeStepsReport {
 /// max_steps in order, until the made area would pass max_area) and stores them in
 /// contents->made_steps (with contents->inbetweens = most), their trimmed pixels appended to
 /// `made_pixels` in frame order (for the atlas, which must then be packed from the drawn frames'
-/// then these). `trimmed` holds every drawn frame's trimmed source pixels
-/// (LoadOptions::keep_trimmed). Each step a -> b (p drawn after a) puts p and b on one canvas where
-/// p's pixels sit where the drawn motion shows p and b's where the jump out of the last made frame
-/// shows b (velocity matching, clip alignment, ground anchors: docs/INBETWEENS.md), then
-/// MakeStepInbetweens with the partial Hausdorff distance: every step is made at most good / D(p,
-/// b) of the cut's partial Hausdorff distance, the set's good threshold carried over as a share of
-/// the cut. The costs stored are that measure scaled back to the metric's units. Deterministic
-/// whatever the thread count. Throws Error for bad options or sizes.
-MadeStepsReport AddMadeSteps(const std::vector<TrimmedFrame>& trimmed,
-                             const MadeStepOptions& options, AssetContents* contents,
-                             std::vector<TrimmedFrame>* made_pixels,
+/// then these). `frames` is the drawn frames as the bake loaded them, with their trimmed source
+/// pixels (LoadOptions::keep_trimmed), `load` the options they were loaded with and `distance`
+/// the bake's distance options. Each step a -> b (p drawn after a) puts p and b on one canvas
+/// where p's pixels sit where the drawn motion shows p and b's where the jump out of the last
+/// made frame shows b (velocity matching, clip alignment, ground anchors: docs/INBETWEENS.md),
+/// then MakeStepInbetweens with two measures, every step at most the set's good threshold by
+/// both: the set's own metric (each drawing segmented and registered as the drawn frames were,
+/// RegisterLike, then ComputeDistances) and the partial Hausdorff distance, whose good is the
+/// same share of the cut (good / D(p, b) of the cut's partial Hausdorff distance). A step any of
+/// whose made steps is abrupt by either measure stays a cut. The costs stored are the set's
+/// metric. Deterministic whatever the thread count. Throws Error for bad options or sizes.
+MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
+                             const DistanceOptions& distance, const MadeStepOptions& options,
+                             AssetContents* contents, std::vector<TrimmedFrame>* made_pixels,
                              ProgressSink* progress = nullptr);
 
 }  // namespace ctex::bake
