@@ -33,10 +33,11 @@
 // I's atlas on its canvas, then the loader's segmentation and registration and the metric of I
 // (LoadFrameSetFromImages, ComputeDistances), and also by the partial Hausdorff distance at rank
 // 0.9 of the registered frames' edges (units: its own median drawn step). They report the worst
-// step by both measures, the made frames' outline counts (edge pixels over the mean of p's and
-// b's, p drawn after a), made steps above the abrupt threshold derived from the new matrix, and
-// the atlas area the made frames add.
-// Usage: bench_quality --name NAME --paper P.ctex --default D.ctex --distances D.npy
+// step by both measures, of_cut_med (the median over pairs of the worst step over the pair's
+// straight cut a -> b, by the metric / by the partial distance), the made frames' outline counts
+// (edge pixels over the mean of p's and b's, p drawn after a), made steps above the abrupt
+// threshold derived from the new matrix, and the atlas area the made frames add. Usage:
+// bench_quality --name NAME --paper P.ctex --default D.ctex --distances D.npy
 //                      [--pairs 300] [--seed 12] [--budget 0.5] [--header] [--examples N]
 //                      [--inbetweens I.ctex]
 // Prints markdown table rows (one per method); --header prints the table's header first;
@@ -366,6 +367,8 @@ void InbetweenRows(const Options& o, const std::vector<std::pair<int, int>>& pai
 
   struct Row {
     std::vector<double> worst_metric, worst_partial, frames, seconds;
+    // Worst step over the pair's straight cut (a -> b at once), by each measure.
+    std::vector<double> share_metric, share_partial;
     long steps = 0, above = 0;
   };
   auto show = [&](bool inbetweens, int a, int b, Row* row) {
@@ -389,6 +392,10 @@ void InbetweenRows(const Options& o, const std::vector<std::pair<int, int>>& pai
     }
     row->worst_metric.push_back(worst_m);
     row->worst_partial.push_back(worst_p);
+    const double cut_m = step(r.metric, a, b) / unit_metric,
+                 cut_p = step(r.partial, a, b) / unit_partial;
+    if (cut_m > 0) row->share_metric.push_back(worst_m / cut_m);
+    if (cut_p > 0) row->share_partial.push_back(worst_p / cut_p);
     row->frames.push_back(count);
     row->seconds.push_back(seconds);
   };
@@ -398,17 +405,18 @@ void InbetweenRows(const Options& o, const std::vector<std::pair<int, int>>& pai
     show(true, a, b, &made_row);
   }
   auto print = [&](const char* method, const Row& t) {
-    std::printf("| %s | %d | %s | %.2f | %.2f | %.2f | %.2f | %.1f%% | %.0f | %.2f |\n",
-                o.name.c_str(), n, method, Quantile(t.worst_metric, 0.5),
-                Quantile(t.worst_metric, 0.9), Quantile(t.worst_partial, 0.5),
-                Quantile(t.worst_partial, 0.9),
-                100.0 * double(t.above) / double(std::max(1L, t.steps)), Quantile(t.frames, 0.5),
-                Quantile(t.seconds, 0.5));
+    std::printf(
+        "| %s | %d | %s | %.2f | %.2f | %.2f | %.2f | %.2f / %.2f | %.1f%% | %.0f | %.2f |\n",
+        o.name.c_str(), n, method, Quantile(t.worst_metric, 0.5), Quantile(t.worst_metric, 0.9),
+        Quantile(t.worst_partial, 0.5), Quantile(t.worst_partial, 0.9),
+        Quantile(t.share_metric, 0.5), Quantile(t.share_partial, 0.5),
+        100.0 * double(t.above) / double(std::max(1L, t.steps)), Quantile(t.frames, 0.5),
+        Quantile(t.seconds, 0.5));
   };
   std::printf(
       "\n| set | frames | method (remeasured from the atlas) | worst_med | worst_p90 | "
-      "partial_med | partial_p90 | above_p95 | frames | seconds |\n"
-      "| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+      "partial_med | partial_p90 | of_cut_med | above_p95 | frames | seconds |\n"
+      "| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
   print("default", cut_row);
   print("**default + inbetweens**", made_row);
 
@@ -447,7 +455,8 @@ void InbetweenRows(const Options& o, const std::vector<std::pair<int, int>>& pai
       counts.empty() ? 0.0 : *std::min_element(counts.begin(), counts.end()), Quantile(counts, 0.5),
       counts.empty() ? 0.0 : *std::max_element(counts.begin(), counts.end()),
       counts.empty() ? 0.0 : 100.0 * double(in_range) / double(counts.size()), made_steps_above,
-      made_steps, abrupt > 0 ? worst_made / abrupt : 0.0, drawn_area > 0 ? 100.0 * made_area / drawn_area : 0.0);
+      made_steps, abrupt > 0 ? worst_made / abrupt : 0.0,
+      drawn_area > 0 ? 100.0 * made_area / drawn_area : 0.0);
 }
 
 }  // namespace

@@ -130,6 +130,58 @@ std::vector<ClipInfo> ClipsWithLoops(const std::vector<ClipInfo>& given,
   return clips;
 }
 
+// The path tables again, once the made steps are known: a made step a -> b shows its made
+// frames instead of the cut, so the planner's continuity error for it is its worst made step
+// (the largest of its stored costs), and the time its frames take is one step cost each
+// (docs/PATHS.md's w(a -> b)). Everything else is as BakeFromDistances planned it, from the
+// graph, embedding and weights it stored: paths take a made step when it is cheaper than the
+// ways around. The asset's continuity errors stay the cuts' (what a made step costs shown
+// without its frames).
+void PlanWithMadeSteps(const Eigen::MatrixXf& distances, const PathOptions& paths,
+                       AssetContents* contents, ProgressSink* progress) {
+  AssetContents& a = *contents;
+  if (a.made_steps.empty() || !(a.continuity_weight > 0.0f)) return;
+  const int n = int(a.frames.size());
+  NeighbourGraph graph;
+  graph.offsets = a.offsets;
+  graph.neighbours = a.neighbours;
+  graph.is_temporal = a.temporal;
+  graph.frame_distance = a.transition_cost;
+  graph.graph_weight = a.transition_cost;
+  graph.k_used = a.k_used;
+  Embedding embedding;
+  embedding.coordinates.resize(n, a.stored_dims);
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < a.stored_dims; ++d) {
+      embedding.coordinates(i, d) = a.coordinates[std::size_t(i) * a.stored_dims + d];
+    }
+  }
+  std::vector<float> continuity = a.continuity;
+  std::vector<int> made_frames(a.neighbours.size(), 0);
+  for (const MadeStepData& step : a.made_steps) {
+    const auto begin = a.neighbours.begin() + a.offsets[std::size_t(step.from)];
+    const auto end = a.neighbours.begin() + a.offsets[std::size_t(step.from) + 1];
+    const std::size_t e =
+        std::size_t(std::lower_bound(begin, end, std::uint32_t(step.to)) - a.neighbours.begin());
+    float worst = step.exit_cost;
+    for (const MadeFrameData& m : step.frames) worst = std::max(worst, m.cost);
+    continuity[e] = std::min(continuity[e], worst);
+    made_frames[e] = int(step.frames.size());
+  }
+  ContinuityWeights weights =
+      ContinuityPathWeights(graph, a.embedding_weight, continuity, embedding, a.dimension,
+                            distances, a.clips, a.continuity_weight);
+  for (std::size_t e = 0; e < weights.weights.size(); ++e) {
+    weights.weights[e] += weights.step_cost * float(made_frames[e]);
+  }
+  StageTimer stage(progress, "paths with inbetweens", 0);
+  PathTables tables =
+      ComputePathTables(graph, weights.weights, progress, paths, TargetOrderWeights(graph));
+  a.path_cost = std::move(weights.weights);
+  a.first_moves = std::move(tables.moves);
+  a.max_path_frames = tables.max_path_frames;
+}
+
 }  // namespace
 
 void CheckDistancesMatch(const std::string& path, const Eigen::MatrixXf& distances,
@@ -260,6 +312,7 @@ BakeResult Bake(const BakeInputs& inputs, const BakeOptions& options, ProgressSi
     std::vector<TrimmedFrame> made;
     result.report.inbetweens = AddMadeSteps(frames, load, fitted.distance, fitted.inbetweens,
                                             &result.contents, &made, progress);
+    PlanWithMadeSteps(distances, fitted.paths, &result.contents, progress);
     std::vector<std::string> names = FrameNames(frames);
     for (const MadeStepData& step : result.contents.made_steps) {
       for (std::size_t k = 0; k < step.frames.size(); ++k) {

@@ -145,7 +145,7 @@ std::vector<CostlyStep> CostlyPathSteps(const AssetContents& a, int fill_window)
         continue;
       }
       const int p = next[std::size_t(from)] >= 0 ? next[std::size_t(from)] : from;
-      steps.push_back({from, to, p, uses[e], cost});
+      steps.push_back({from, to, p, uses[e], cost, a.good_threshold});
     }
   }
   // What a step's inbetweens can save over all the paths that take it: its uses times its
@@ -154,6 +154,39 @@ std::vector<CostlyStep> CostlyPathSteps(const AssetContents& a, int fill_window)
   auto gain = [good](const CostlyStep& x) { return double(x.uses) * double(x.cost - good); };
   std::sort(steps.begin(), steps.end(), [&](const CostlyStep& x, const CostlyStep& y) {
     if (gain(x) != gain(y)) return gain(x) > gain(y);
+    return std::make_pair(x.from, x.to) < std::make_pair(y.from, y.to);
+  });
+  return steps;
+}
+
+std::vector<CostlyStep> PoseSteps(const AssetContents& a, const std::vector<CostlyStep>& taken) {
+  const std::vector<int> next = NextFrames(a.clips);
+  std::vector<CostlyStep> steps;
+  for (int from = 0; from < int(a.frames.size()); ++from) {
+    // The drawing goes on (a one-frame loop holds its pose): not a pose.
+    if (next[std::size_t(from)] >= 0 && next[std::size_t(from)] != from) continue;
+    const FrameInfo& f = a.frames[std::size_t(from)];
+    for (std::uint32_t e = a.offsets[std::size_t(from)]; e < a.offsets[std::size_t(from) + 1];
+         ++e) {
+      const int to = int(a.neighbours[e]);
+      const float cost = a.continuity[e];
+      if (!std::isfinite(cost) || !(cost > 0.0f)) continue;
+      const FrameInfo& t = a.frames[std::size_t(to)];
+      if (a.clips[std::size_t(f.clip)].draw_scale != a.clips[std::size_t(t.clip)].draw_scale) {
+        continue;
+      }
+      const bool listed = std::any_of(taken.begin(), taken.end(), [&](const CostlyStep& c) {
+        return c.from == from && c.to == to;
+      });
+      if (!listed) {
+        steps.push_back(
+            {from, to, from, 0, cost, std::min(a.good_threshold, kPoseStepShare * cost)});
+      }
+    }
+  }
+  // The nearest first: they register best and need the fewest frames.
+  std::sort(steps.begin(), steps.end(), [](const CostlyStep& x, const CostlyStep& y) {
+    if (x.cost != y.cost) return x.cost < y.cost;
     return std::make_pair(x.from, x.to) < std::make_pair(y.from, y.to);
   });
   return steps;
@@ -176,6 +209,10 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
   MadeStepsReport report;
   if (options.most == 0) return report;
   std::vector<CostlyStep> steps = CostlyPathSteps(a, options.fill_window);
+  // Then the poses' other steps, for the paths planned again with the made steps
+  // (PlanWithMadeSteps): between poses the tables' own steps are often the hardest ones.
+  const std::vector<CostlyStep> poses = PoseSteps(a, steps);
+  steps.insert(steps.end(), poses.begin(), poses.end());
   if (int(steps.size()) > options.max_steps) steps.resize(std::size_t(options.max_steps));
   const std::vector<int> next = NextFrames(a.clips);
   const std::vector<glm::vec2> shifts = a.ClipShifts();
@@ -257,7 +294,7 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
       return std::max(metric(shown, next_frame), PartialHausdorff(a_outline, b_outline) * scale);
     };
     const StepInbetweens made =
-        MakeStepInbetweens(from, to, options.most, double(a.good_threshold), step_cost);
+        MakeStepInbetweens(from, to, options.most, double(step.target), step_cost);
     // A made step must not be abrupt: when even one of its steps is, by either measure, the step
     // stays a cut (its crossfade hint says what it is). With a tenth to spare: the same frames
     // registered at another working scale (a remeasure from the atlas, where the made frames'

@@ -17,6 +17,7 @@
 #include "ctex/bake/bake.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/made_steps.h"
+#include "ctex/bake/path_tables.h"
 #include "ctex/bake/tools/export.h"
 #include "ctex/bake/tools/render_path.h"
 #include "ctex/bake/tools/source_frames.h"
@@ -81,26 +82,71 @@ TEST(MadeSteps, OffByDefaultAndTheSameAssetOtherwise) {
   const BakeResult off = Bake(ArmSheet(), SheetOptions(0));
   EXPECT_TRUE(off.contents.made_steps.empty());
   EXPECT_EQ(off.contents.inbetweens, 0);
-  // Made frames add to the asset; the drawn frames, graph and paths are the bake's own.
+  // Made frames add to the asset; the drawn frames, graph, embedding and the cuts' costs are the
+  // bake's own.
   const AssetContents& on = SheetBake().contents;
+  const AssetContents& plain = off.contents;
   EXPECT_EQ(on.inbetweens, 6);
-  EXPECT_EQ(on.neighbours, off.contents.neighbours);
-  EXPECT_EQ(on.first_moves.runs, off.contents.first_moves.runs);
+  EXPECT_EQ(on.neighbours, plain.neighbours);
+  EXPECT_EQ(on.coordinates, plain.coordinates);
+  EXPECT_EQ(on.continuity, plain.continuity);
+  EXPECT_EQ(on.transition_cost, plain.transition_cost);
   EXPECT_EQ(on.atlas->sprites.size(), on.frames.size() + std::size_t(on.MadeFrameCount()));
+  // The planner weighs a made step by its worst made step, plus the time of its frames: only
+  // made steps weigh otherwise, and those whose worst made step saves more than its frames'
+  // time weigh less.
+  ASSERT_EQ(on.path_cost.size(), plain.path_cost.size());
+  int made_edges = 0, lighter = 0;
+  for (int from = 0; from < int(on.frames.size()); ++from) {
+    for (std::uint32_t e = on.offsets[std::size_t(from)]; e < on.offsets[std::size_t(from) + 1];
+         ++e) {
+      const int to = int(on.neighbours[e]);
+      const bool made =
+          std::any_of(on.made_steps.begin(), on.made_steps.end(),
+                      [&](const MadeStepData& m) { return m.from == from && m.to == to; });
+      if (!made) {
+        EXPECT_EQ(on.path_cost[e], plain.path_cost[e]) << from << " -> " << to;
+        continue;
+      }
+      ++made_edges;
+      lighter += on.path_cost[e] < plain.path_cost[e];
+      EXPECT_NE(on.path_cost[e], plain.path_cost[e]) << from << " -> " << to;
+    }
+  }
+  EXPECT_EQ(made_edges, int(on.made_steps.size()));
+  EXPECT_GT(lighter, 0);
+  // And the tables, planned again, go straight along made steps: the first move from a toward
+  // b is b for most of them (a chain of made steps can still be cheaper for some).
+  int straight = 0;
+  for (const MadeStepData& m : on.made_steps) straight += on.FirstMove(m.from, m.to) == m.to;
+  EXPECT_GT(2 * straight, int(on.made_steps.size()));
 }
 
-TEST(MadeSteps, EveryMadeStepIsACostlyPathStepMadeCheaper) {
+TEST(MadeSteps, EveryMadeStepIsACostlyPathStepOrAPoseStepMadeCheaper) {
   const AssetContents& a = SheetBake().contents;
   ASSERT_FALSE(a.made_steps.empty()) << "no step of the arm sheet got inbetweens";
-  const std::vector<CostlyStep> costly = CostlyPathSteps(a, 8);
+  // The steps as the asset's (planned again) tables take them, then the poses' others.
+  std::vector<CostlyStep> candidates = CostlyPathSteps(a, 8);
+  const std::size_t path_steps = candidates.size();
+  const std::vector<CostlyStep> poses = PoseSteps(a, candidates);
+  candidates.insert(candidates.end(), poses.begin(), poses.end());
   EXPECT_EQ(SheetBake().report.inbetweens.made, int(a.made_steps.size()));
+  int pose_steps = 0;
   for (const MadeStepData& step : a.made_steps) {
     SCOPED_TRACE(std::to_string(step.from) + " -> " + std::to_string(step.to));
-    const auto it = std::find_if(costly.begin(), costly.end(), [&](const CostlyStep& c) {
+    const auto it = std::find_if(candidates.begin(), candidates.end(), [&](const CostlyStep& c) {
       return c.from == step.from && c.to == step.to;
     });
-    ASSERT_NE(it, costly.end()) << "made for a step no path takes at a cost";
-    EXPECT_GT(it->cost, a.good_threshold);
+    ASSERT_NE(it, candidates.end())
+        << "made for a step that is neither a costly path step nor a pose's";
+    if (it - candidates.begin() < std::ptrdiff_t(path_steps)) {
+      EXPECT_GT(it->cost, a.good_threshold);
+      EXPECT_EQ(it->target, a.good_threshold);
+    } else {
+      ++pose_steps;
+      EXPECT_EQ(it->uses, 0);
+      EXPECT_EQ(it->target, std::min(a.good_threshold, kPoseStepShare * it->cost));
+    }
     // Pose sheets: a single pose has no drawn next frame, so p is a itself.
     EXPECT_EQ(it->drawn_next, step.from);
     ASSERT_LE(step.frames.size(), 6u);
@@ -108,6 +154,13 @@ TEST(MadeSteps, EveryMadeStepIsACostlyPathStepMadeCheaper) {
     for (const MadeFrameData& m : step.frames) worst = std::max(worst, m.cost);
     EXPECT_LT(worst, it->cost) << "the made steps are no better than the cut";
   }
+  // Pose steps come nearest first, every edge out of a pose that the paths do not take.
+  for (std::size_t k = 1; k < poses.size(); ++k) EXPECT_LE(poses[k - 1].cost, poses[k].cost);
+  const std::vector<int> next = NextFrames(a.clips);
+  for (const CostlyStep& p : poses) {
+    EXPECT_TRUE(next[std::size_t(p.from)] < 0 || next[std::size_t(p.from)] == p.from) << p.from;
+  }
+  EXPECT_GT(pose_steps, 0) << "the arm sheet's poses got no step of their own";
 }
 
 TEST(MadeSteps, TheStoredCostsAreTheSetsMetricOfTheShownFrames) {

@@ -38,7 +38,15 @@ struct CostlyStep {
   int drawn_next = 0;    ///< p: the frame drawn after a (Asset::NextFrame), a itself at a clip end
   long uses = 0;         ///< (source, target) pairs whose first move it is
   float cost = 0.0f;     ///< its continuity error D(p, b), units of the metric
+  /// Every made step must cost at most this (units of the metric): the good threshold, or for a
+  /// step out of a pose (PoseSteps) the smaller of good and kPoseStepShare of its cut.
+  float target = 0.0f;
 };
+
+/// Between two poses every step is a cut however it compares with the drawn steps (a pose sheet
+/// has few of them to set good by): a step out of a pose gets made frames when they bring each
+/// shown step to at most this share of the cut.
+inline constexpr float kPoseStepShare = 0.5f;
 
 /// The steps a -> b that the first-move tables of `contents` take (a first move of some target)
 /// whose continuity error is above good (finite), largest gain first (uses x (cost - good): what
@@ -47,6 +55,16 @@ struct CostlyStep {
 /// ahead of a in its clip, at most fill_window frames) and steps between clips of different draw
 /// scales. O(N^2) first moves.
 std::vector<CostlyStep> CostlyPathSteps(const AssetContents& contents, int fill_window);
+
+/// The steps out of a pose that `taken` does not hold: every edge a -> b of the graph whose a has
+/// no drawn next frame but itself (a single pose, the end of a clip that does not loop: p is a
+/// itself) and whose continuity error is finite and above 0, between clips of one draw scale,
+/// nearest first (by that error; ties by (a, b)), with no uses and the target min(good,
+/// kPoseStepShare x the error). A path between two poses that goes through a third is a cut
+/// twice; made frames on the direct step let the planner (BakeOptions' paths, planned again with
+/// the made steps) go straight. O(edges x taken).
+std::vector<CostlyStep> PoseSteps(const AssetContents& contents,
+                                  const std::vector<CostlyStep>& taken);
 
 /// What AddMadeSteps did, for a person and for `info`.
 struct MadeStepsReport {
@@ -65,8 +83,8 @@ struct MadeStepsReport {
   bool stopped_by_area = false;  ///< the area budget left costly steps without inbetweens
 };
 
-/// Makes inbetweens for the costly path steps of `contents` (CostlyPathSteps, the first
-/// max_steps in order, until the made area would pass max_area) and stores them in
+/// Makes inbetweens for the costly path steps of `contents` (CostlyPathSteps, then PoseSteps, the
+/// first max_steps in order, until the made area would pass max_area) and stores them in
 /// contents->made_steps (with contents->inbetweens = most), their trimmed pixels appended to
 /// `made_pixels` in frame order (for the atlas, which must then be packed from the drawn frames'
 /// then these). `frames` is the drawn frames as the bake loaded them, with their trimmed source
