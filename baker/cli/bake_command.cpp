@@ -157,7 +157,7 @@ int RunBake(Args& args) {
   if (asset.inbetweens > 0) {
     const MadeStepsReport& made = result.report.inbetweens;
     std::printf(
-        "inbetweens: %d frames for %d of %d costly path steps (%d left as cuts), %.1f s; their "
+        "inbetweens: %d frames for %d of %d candidate steps (%d left as cuts), %.1f s; their "
         "area %.0f%% of the drawn frames'%s\n",
         made.frames, made.made, made.candidates, made.refused, made.seconds,
         100.0 * made.area_share, made.stopped_by_area ? " (--inbetween-area stopped them)" : "");

@@ -445,7 +445,7 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
   if (progress) {
     progress->Note("inbetweens: " + std::to_string(report.frames) + " frames made for " +
                    std::to_string(report.made) + " of " + std::to_string(report.candidates) +
-                   " costly path steps (" + std::to_string(report.refused) +
+                   " candidate steps (" + std::to_string(report.refused) +
                    " left as cuts: " + std::to_string(report.refused_registration) +
                    " not registered, " + std::to_string(report.refused_disagreement) +
                    " warps disagree, " + std::to_string(report.refused_outline) +

@@ -68,7 +68,7 @@ std::vector<CostlyStep> PoseSteps(const AssetContents& contents,
 
 /// What AddMadeSteps did, for a person and for `info`.
 struct MadeStepsReport {
-  int candidates = 0;  ///< costly steps considered (at most max_steps, within the area budget)
+  int candidates = 0;  ///< steps considered (path steps, then pose steps; within both budgets)
   int made = 0;        ///< steps that got inbetweens
   int frames = 0;      ///< made frames
   int refused = 0;     ///< steps left as cuts, the sum of the reasons below
