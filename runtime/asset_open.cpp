@@ -40,6 +40,14 @@ bool Finite(const fbs::Vec2& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y());
 }
 
+// A frame's bounding box lies on its canvas, corners in order: engines cull and hit-test with it,
+// and one flipped byte could put it millions of pixels off.
+bool BoxOnCanvas(const fbs::Box& box, std::uint32_t width, std::uint32_t height) {
+  return box.x0() >= 0 && box.y0() >= 0 && box.x0() <= box.x1() && box.y0() <= box.y1() &&
+         std::int64_t(box.x1()) <= std::int64_t(width) &&
+         std::int64_t(box.y1()) <= std::int64_t(height);
+}
+
 // Reads format_version from the root table alone, verifying only what that read touches.
 Status ReadFormatVersion(const std::uint8_t* data, std::size_t size, std::uint32_t* version) {
   flatbuffers::Verifier verifier(data, size);
@@ -361,6 +369,9 @@ Status VerifyClipsAndFrames(const fbs::Asset* root) {
     if (f->source_width() > kMaxCanvasSide || f->source_height() > kMaxCanvasSide) {
       return Corrupt("frames: source_width or source_height above 1048576");
     }
+    if (!BoxOnCanvas(f->bounds(), f->source_width(), f->source_height())) {
+      return Corrupt("frames: bounds inverted or outside the source canvas");
+    }
     if (!Finite(f->centroid()) || !Finite(f->velocity())) {
       return Corrupt("frames: centroid or velocity is not finite");
     }
@@ -438,6 +449,9 @@ Status VerifyMade(const fbs::Asset* root, std::size_t n, int* max_per_step) {
           m->source_height() != first->source_height() || m->anchor().x() != first->anchor().x() ||
           m->anchor().y() != first->anchor().y()) {
         return Corrupt("made_frames: the frames of a step differ in canvas or anchor");
+      }
+      if (!BoxOnCanvas(m->bounds(), m->source_width(), m->source_height())) {
+        return Corrupt("made_frames: bounds inverted or outside the canvas");
       }
       if (!Finite(m->anchor()) || !Finite(m->centroid())) {
         return Corrupt("made_frames: anchor or centroid is not finite");

@@ -376,6 +376,11 @@ TEST(MadeFrames, OpenRefusesBadMadeTables) {
        }},
       {"made_frames: the frames of a step differ in canvas or anchor",
        [&](schema::Asset* r) { set_u32(made_field(r, 2, 2), 47); }},
+      {"made_frames: bounds inverted or outside the canvas",
+       [&](schema::Asset* r) {
+         // MadeFrame: step, w, h, anchor (2), centroid (2), pixel_volume, bounds x0 y0 x1 y1.
+         set_u32(made_field(r, 1, 10), 1 << 24);
+       }},
       {"made_frames: pixel_volume or cost negative or not finite",
        [&](schema::Asset* r) {
          // MadeFrame: step, w, h, anchor (2), centroid (2), pixel_volume, bounds (4), cost.
@@ -386,6 +391,8 @@ TEST(MadeFrames, OpenRefusesBadMadeTables) {
          for (int k = 0; k < 3; ++k) {
            set_u32(made_field(r, k, 1), 20);
            set_u32(made_field(r, k, 2), 20);
+           // Bounds that fit the smaller canvas, so the sprite's rect is what is wrong.
+           for (int b = 8; b < 12; ++b) set_u32(made_field(r, k, b), b < 10 ? 0 : 1);
          }
        }},
   };
@@ -424,6 +431,8 @@ TEST(MadeFrames, TheBakersChecksAgree) {
   refused([](bake::AssetContents& a) { a.atlas.reset(); }, "made frames need the atlas");
   refused([](bake::AssetContents& a) { a.made_steps[0].frames[1].anchor.x = 31.0f; },
           "differ in canvas or anchor");
+  refused([](bake::AssetContents& a) { a.made_steps[0].frames[0].bounds.x0 = -3; },
+          "bounds inverted or outside its canvas");
   refused(
       [](bake::AssetContents& a) {
         a.made_steps.push_back(a.made_steps[0]);
