@@ -10,9 +10,9 @@
 #include <fstream>
 #include <glm/gtc/quaternion.hpp>
 
-#include "ctex/bake/tools/gltf_pose.h"
 #include "ctex/bake/error.h"
 #include "ctex/bake/tools/gltf.h"
+#include "ctex/bake/tools/gltf_pose.h"
 #include "gltf_test_model.h"
 #include "test_images.h"
 
@@ -249,10 +249,10 @@ TEST(GltfLoad, GltfWithExternalBufferAndMatrixNodeLoads) {
   const std::string dir = test::ScratchDir("gltf_test_external");
   test::WriteBytes(dir + "/mesh.bin", b.bin());
   test::WriteBytes(dir + "/mesh.gltf",
-            b.Json("\"nodes\":[{\"mesh\":0,\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,3,0,1]}],"
-                   "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" +
-                       std::to_string(pos) + ",\"COLOR_0\":" + std::to_string(col) + "}}]}]",
-                   "mesh.bin"));
+                   b.Json("\"nodes\":[{\"mesh\":0,\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,3,0,1]}],"
+                          "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" +
+                              std::to_string(pos) + ",\"COLOR_0\":" + std::to_string(col) + "}}]}]",
+                          "mesh.bin"));
   const Model model = LoadModel(dir + "/mesh.gltf");
   Pose pose;
   PosedGeometry g;
@@ -286,9 +286,9 @@ TEST(GltfErrors, MissingBufferFile) {
   const int pos = b.Floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);
   const std::string dir = test::ScratchDir("gltf_test_missing");
   test::WriteBytes(dir + "/lonely.gltf",
-            b.Json("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" +
-                       std::to_string(pos) + "}}]}],\"nodes\":[{\"mesh\":0}]",
-                   "missing.bin"));
+                   b.Json("\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" +
+                              std::to_string(pos) + "}}]}],\"nodes\":[{\"mesh\":0}]",
+                          "missing.bin"));
   ExpectError([&] { LoadModel(dir + "/lonely.gltf"); }, {"lonely.gltf", "missing.bin"});
 }
 
