@@ -440,8 +440,9 @@ void InbetweenRows(const Options& o, const std::vector<std::pair<int, int>>& pai
         counts.push_back(double(r.edge_pixels[std::size_t(next)]) / sources);
       }
       ++made_steps;
-      made_steps_above += step(r.metric, shown, next) > abrupt;
-      worst_made = std::max(worst_made, step(r.metric, shown, next));
+      const double cost = step(r.metric, shown, next);
+      made_steps_above += cost > abrupt;
+      worst_made = std::max(worst_made, cost);
       shown = next;
     }
   }

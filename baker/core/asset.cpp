@@ -27,6 +27,11 @@ std::string Sizes(std::size_t got, std::size_t expected) {
   return std::to_string(got) + " entries, expected " + std::to_string(expected);
 }
 
+// The runtime's bounds check (asset_open.cpp): corners in order, on the w x h canvas.
+bool BoxOnCanvas(const PixelBox& b, int width, int height) {
+  return b.x0 >= 0 && b.y0 >= 0 && b.x0 <= b.x1 && b.y0 <= b.y1 && b.x1 <= width && b.y1 <= height;
+}
+
 }  // namespace
 
 void AssetContents::ValidateExceptPaths() const {
@@ -87,9 +92,7 @@ void AssetContents::ValidateExceptPaths() const {
     Require(frames[i].source_width >= 0 && frames[i].source_width <= (1 << 20) &&
                 frames[i].source_height >= 0 && frames[i].source_height <= (1 << 20),
             "frames[" + std::to_string(i) + "]: source canvas side outside [0, 1048576]");
-    const PixelBox& b = frames[i].bounds;
-    Require(b.x0 >= 0 && b.y0 >= 0 && b.x0 <= b.x1 && b.y0 <= b.y1 &&
-                b.x1 <= frames[i].source_width && b.y1 <= frames[i].source_height,
+    Require(BoxOnCanvas(frames[i].bounds, frames[i].source_width, frames[i].source_height),
             "frames[" + std::to_string(i) + "].bounds inverted or outside the source canvas");
   }
   if (atlas) {
@@ -151,8 +154,7 @@ void AssetContents::ValidateExceptPaths() const {
               where + ": a frame's canvas side outside [1, 1048576]");
       Require(m.width == first.width && m.height == first.height && m.anchor == first.anchor,
               where + ": its frames differ in canvas or anchor");
-      Require(m.bounds.x0 >= 0 && m.bounds.y0 >= 0 && m.bounds.x0 <= m.bounds.x1 &&
-                  m.bounds.y0 <= m.bounds.y1 && m.bounds.x1 <= m.width && m.bounds.y1 <= m.height,
+      Require(BoxOnCanvas(m.bounds, m.width, m.height),
               where + ": a frame's bounds inverted or outside its canvas");
       Require(std::isfinite(m.anchor.x) && std::isfinite(m.anchor.y) &&
                   std::isfinite(m.centroid.x) && std::isfinite(m.centroid.y) &&

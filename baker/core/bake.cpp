@@ -159,10 +159,8 @@ void PlanWithMadeSteps(const Eigen::MatrixXf& distances, const PathOptions& path
   std::vector<float> continuity = a.continuity;
   std::vector<int> made_frames(a.neighbours.size(), 0);
   for (const MadeStepData& step : a.made_steps) {
-    const auto begin = a.neighbours.begin() + a.offsets[std::size_t(step.from)];
-    const auto end = a.neighbours.begin() + a.offsets[std::size_t(step.from) + 1];
-    const std::size_t e =
-        std::size_t(std::lower_bound(begin, end, std::uint32_t(step.to)) - a.neighbours.begin());
+    // Made steps are taken from the graph's edges (CostlyPathSteps, PoseSteps).
+    const std::size_t e = std::size_t(FindEdge(a, step.from, step.to));
     float worst = step.exit_cost;
     for (const MadeFrameData& m : step.frames) worst = std::max(worst, m.cost);
     continuity[e] = std::min(continuity[e], worst);

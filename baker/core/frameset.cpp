@@ -84,6 +84,16 @@ void RegisterSegmented(const Segmented& s, double scale, int w, int h, float* in
   }
 }
 
+// What segmentation measured of a frame, into its record: canvas, centroid, volume, mask box.
+void SetMeasures(const Segmented& s, FrameInfo* info) {
+  info->source_width = s.source_width;
+  info->source_height = s.source_height;
+  info->centroid = {float(s.centroid_x), float(s.centroid_y)};
+  info->pixel_volume = float(s.volume);
+  info->bounds.x0 = s.bbox_x0, info->bounds.y0 = s.bbox_y0;
+  info->bounds.x1 = s.bbox_x1, info->bounds.y1 = s.bbox_y1;
+}
+
 // Decodes record i by `decode(i, out)` and segments it (in parallel), sets the clips' scales and
 // the anchor, registers every frame at one working scale, then finds velocities and held drawings.
 FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<ClipInfo> clips,
@@ -175,10 +185,7 @@ FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<Cli
       info.index_in_clip = records[i].index_in_clip;
       info.source_file = records[i].source.file;
       info.subimage = records[i].source.subimage;
-      info.source_width = s.source_width;
-      info.source_height = s.source_height;
-      info.centroid.x = float(s.centroid_x);
-      info.centroid.y = float(s.centroid_y);
+      SetMeasures(s, &info);
       switch (set.anchor) {
         case AnchorMode::kCentroid:
           info.anchor = info.centroid;
@@ -190,9 +197,6 @@ FrameSet BuildFrameSet(const std::vector<PendingFrame>& records, std::vector<Cli
           info.anchor = options.pivot / float(frame_scale[i]);
           break;
       }
-      info.pixel_volume = float(s.volume);
-      info.bounds.x0 = s.bbox_x0, info.bounds.y0 = s.bbox_y0;
-      info.bounds.x1 = s.bbox_x1, info.bounds.y1 = s.bbox_y1;
       if (options.keep_trimmed) set.trimmed[i] = {s.crop_x0, s.crop_y0, std::move(s.trimmed)};
       stage.Add();
     });
@@ -305,13 +309,8 @@ FrameSet RegisterLike(const FrameSet& like, const std::vector<RgbaImage>& images
                       &set.coverage[std::size_t(i) * std::size_t(pixels)]);
     FrameInfo& info = set.frames[std::size_t(i)];
     info.index_in_clip = i;
-    info.source_width = s.source_width;
-    info.source_height = s.source_height;
-    info.centroid = {float(s.centroid_x), float(s.centroid_y)};
+    SetMeasures(s, &info);
     info.anchor = info.centroid;
-    info.pixel_volume = float(s.volume);
-    info.bounds.x0 = s.bbox_x0, info.bounds.y0 = s.bbox_y0;
-    info.bounds.x1 = s.bbox_x1, info.bounds.y1 = s.bbox_y1;
   }
   return set;
 }

@@ -260,10 +260,13 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
       return;
     }
     // Each frame is measured as the step into it and as the step out of it, and the search for
-    // n tries several spacings: outlines are kept by content (the canvas is the step's own).
+    // n tries several spacings: outlines and the metric are kept by content (the canvas is the
+    // step's own), each frame hashed once per step asked.
+    auto key_of = [](const RgbaImage& image) {
+      return HashBytes(image.pixels.data(), image.pixels.size());
+    };
     std::vector<std::pair<std::uint64_t, DrawingOutline>> outlines;
-    auto outline = [&outlines](const RgbaImage& image) -> const DrawingOutline& {
-      const std::uint64_t key = HashBytes(image.pixels.data(), image.pixels.size());
+    auto outline = [&outlines](std::uint64_t key, const RgbaImage& image) -> const DrawingOutline& {
       for (const auto& [k, o] : outlines) {
         if (k == key) return o;
       }
@@ -275,9 +278,9 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
     // costs stored ask again.
     const float draw_scale = a.clips[std::size_t(fa.clip)].draw_scale;
     std::vector<std::pair<std::pair<std::uint64_t, std::uint64_t>, double>> metric_of;
-    auto metric = [&](const RgbaImage& shown, const RgbaImage& next_frame) {
-      const std::pair key{HashBytes(shown.pixels.data(), shown.pixels.size()),
-                          HashBytes(next_frame.pixels.data(), next_frame.pixels.size())};
+    auto metric_by = [&](std::uint64_t shown_key, std::uint64_t next_key, const RgbaImage& shown,
+                         const RgbaImage& next_frame) {
+      const std::pair key{shown_key, next_key};
       for (const auto& [k, d] : metric_of) {
         if (k == key) return d;
       }
@@ -286,12 +289,17 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
       metric_of.emplace_back(key, d);
       return d;
     };
+    auto metric = [&](const RgbaImage& shown, const RgbaImage& next_frame) {
+      return metric_by(key_of(shown), key_of(next_frame), shown, next_frame);
+    };
     // Both measures in the metric's units; a step is good when both are.
     auto step_cost = [&](const RgbaImage& shown, const RgbaImage& next_frame) {
+      const std::uint64_t shown_key = key_of(shown), next_key = key_of(next_frame);
       // Copies: the next look-up may move the kept ones.
-      const DrawingOutline a_outline = outline(shown);
-      const DrawingOutline b_outline = outline(next_frame);
-      return std::max(metric(shown, next_frame), PartialHausdorff(a_outline, b_outline) * scale);
+      const DrawingOutline a_outline = outline(shown_key, shown);
+      const DrawingOutline b_outline = outline(next_key, next_frame);
+      return std::max(metric_by(shown_key, next_key, shown, next_frame),
+                      PartialHausdorff(a_outline, b_outline) * scale);
     };
     const StepInbetweens made =
         MakeStepInbetweens(from, to, options.most, double(step.target), step_cost);
