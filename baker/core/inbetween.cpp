@@ -299,7 +299,19 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
   MakeInbetween(from, to, forward, backward, 0.5f, options, &halfway);
   result.disagreeing_share = halfway.disagreeing_share;
   result.agreed = halfway.disagreeing_share <= kMostDisagreeing;
-  if (!result.agreed) return result;
+  // Where the warps disagree on much of the drawing, regions picked side by side would piece
+  // two different drawings together: each frame is then one drawing warped, `from` up to
+  // halfway and `to` after (at halfway the better fit), with one switch between them.
+  result.whole_sides = !result.agreed;
+  const bool halfway_from =
+      forward.cost_after * backward.cost_before <= backward.cost_after * forward.cost_before;
+  auto frame_at = [&](float t) {
+    if (!result.whole_sides) return MakeInbetween(from, to, forward, backward, t, options);
+    if (t < 0.5f || (t == 0.5f && halfway_from)) {
+      return WarpDrawing(from, forward, InterpolateLattice(forward, t));
+    }
+    return WarpDrawing(to, backward, InterpolateLattice(backward, 1.0f - t));
+  };
   const DrawingOutline from_outline = OutlineOf(from), to_outline = OutlineOf(to);
   // n evenly spaced frames and their worst step.
   struct Try {
@@ -310,8 +322,7 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
   auto make = [&](int n) {
     Try t;
     for (int k = 1; k <= n; ++k) {
-      t.frames.push_back(
-          MakeInbetween(from, to, forward, backward, float(k) / float(n + 1), options));
+      t.frames.push_back(frame_at(float(k) / float(n + 1)));
     }
     const RgbaImage* shown = &from;
     for (const RgbaImage& frame : t.frames) {

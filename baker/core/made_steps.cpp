@@ -89,12 +89,13 @@ MadeFrameData Measure(const RgbaImage& image, int x0, int y0, int width, int hei
 }
 
 // Why a step stays a cut (MadeStepsReport's counts).
-enum class Refusal { kNone, kPlacement, kRegistration, kDisagreement, kOutline, kAbrupt, kNoGain };
+enum class Refusal { kNone, kPlacement, kRegistration, kOutline, kAbrupt, kNoGain };
 
 struct MadeStepResult {
   std::optional<MadeStepData> step;
   std::vector<TrimmedFrame> pixels;
   Refusal refusal = Refusal::kNone;
+  bool whole_sides = false;  // StepInbetweens::whole_sides
 };
 
 }  // namespace
@@ -311,13 +312,13 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
     for (double c : made.step_costs) abrupt = abrupt || c > kAbruptShare * a.abrupt_threshold;
     Refusal& refusal = results[std::size_t(i)].refusal;
     refusal = !made.registered      ? Refusal::kRegistration
-              : !made.agreed        ? Refusal::kDisagreement
               : !made.one_outline   ? Refusal::kOutline
               : made.frames.empty() ? Refusal::kNoGain
               : abrupt              ? Refusal::kAbrupt
                                     : Refusal::kNone;
     if (refusal == Refusal::kNone) {
       MadeStepData data;
+      results[std::size_t(i)].whole_sides = made.whole_sides;
       data.from = step.from;
       data.to = step.to;
       // The costs the runtime reads are the set's metric, as for drawn steps.
@@ -389,6 +390,7 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
         // A copy of an earlier step's frames, for this step.
         const MadeStepResult& first = results[original[i]];
         results[i].pixels = first.pixels;
+        results[i].whole_sides = first.whole_sides;
         if (first.step) {
           results[i].step = *first.step;
           results[i].step->from = steps[i].from;
@@ -423,9 +425,6 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
         case Refusal::kRegistration:
           ++report.refused_registration;
           break;
-        case Refusal::kDisagreement:
-          ++report.refused_disagreement;
-          break;
         case Refusal::kOutline:
           ++report.refused_outline;
           break;
@@ -445,6 +444,7 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
   });
   for (std::size_t i : order) {
     report.frames += int(results[i].step->frames.size());
+    if (results[i].whole_sides) ++report.made_whole_sides;
     a.made_steps.push_back(std::move(*results[i].step));
     for (TrimmedFrame& t : results[i].pixels) made_pixels->push_back(std::move(t));
   }
@@ -453,10 +453,11 @@ MadeStepsReport AddMadeSteps(const FrameSet& frames, const LoadOptions& load,
   if (progress) {
     progress->Note("inbetweens: " + std::to_string(report.frames) + " frames made for " +
                    std::to_string(report.made) + " of " + std::to_string(report.candidates) +
-                   " candidate steps (" + std::to_string(report.refused) +
+                   " candidate steps (" + std::to_string(report.made_whole_sides) +
+                   " of them whole warped drawings, where the warps disagree; " +
+                   std::to_string(report.refused) +
                    " left as cuts: " + std::to_string(report.refused_registration) +
-                   " not registered, " + std::to_string(report.refused_disagreement) +
-                   " warps disagree, " + std::to_string(report.refused_outline) +
+                   " not registered, " + std::to_string(report.refused_outline) +
                    " not one outline, " + std::to_string(report.refused_abrupt) + " abrupt, " +
                    std::to_string(report.refused_no_gain + report.refused_placement) +
                    " no gain or off the canvas) in " + internal::FormatNumber(report.seconds) +

@@ -220,30 +220,85 @@ TEST(StepInbetweens, NoneWhereTheRegistrationFails) {
 }
 
 // A disc that turns its face from one side to the other: the outline stays, the inside shows
-// something else. The registration fits the outline, but the warps disagree on the face, and
-// a morph would be no drawing: the step stays a cut.
-TEST(StepInbetweens, NoneWhereTheWarpsDisagree) {
-  auto face = [](float side) {
-    return Render(
-        [side](glm::vec2 p) {
-          const glm::vec2 centre(64, 48);
-          const float d = glm::length(p - centre) - 30;
-          if (d > 0) return Colour{};
-          if (d > -3) return Colour{0.1f, 0.08f, 0.1f, 1};
-          if (glm::length(p - (centre + glm::vec2(side * 12, 0))) < 13) {
-            return Colour{0.2f, 0.3f, 0.9f, 1};
-          }
-          return Colour{0.95f, 0.55f, 0.2f, 1};
-        },
-        128, 96);
-  };
-  const StepInbetweens step = MakeStepInbetweens(face(-1), face(1), 4, 0.5, OutlineStep);
+// something else. The registration fits the outline, but the warps disagree on the face, so
+// regions taken side by side would piece the two faces together: each frame is one face
+// warped whole, the first before halfway and the second after.
+RgbaImage Face(glm::vec2 centre, float side) {
+  return Render(
+      [centre, side](glm::vec2 p) {
+        const float d = glm::length(p - centre) - 30;
+        if (d > 0) return Colour{};
+        if (d > -3) return Colour{0.1f, 0.08f, 0.1f, 1};
+        if (glm::length(p - (centre + glm::vec2(side * 12, 0))) < 14) {
+          return Colour{0.2f, 0.3f, 0.9f, 1};
+        }
+        return Colour{0.95f, 0.55f, 0.2f, 1};
+      },
+      160, 96);
+}
+
+// The blue face's horizontal centroid minus the disc's (coverage): negative when the face is on
+// the left.
+double FaceSide(const RgbaImage& image) {
+  double disc = 0, disc_x = 0, face = 0, face_x = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.At(x, y);
+      if (p[3] < 128) continue;
+      disc += 1, disc_x += x;
+      if (p[2] > 160 && p[0] < 120) face += 1, face_x += x;
+    }
+  }
+  return face > 0 && disc > 0 ? face_x / face - disc_x / disc : 0.0;
+}
+
+TEST(StepInbetweens, WholeWarpedDrawingsWhereTheWarpsDisagree) {
+  const RgbaImage from = Face({48, 48}, -1), to = Face({112, 48}, 1);
+  const StepInbetweens step = MakeStepInbetweens(from, to, 5, 4, OutlineStep);
+  ASSERT_TRUE(step.registered);
   EXPECT_FALSE(step.agreed) << "disagreeing share " << step.disagreeing_share;
-  EXPECT_TRUE(step.frames.empty());
-  // The moved disc agrees, and draws one outline.
+  EXPECT_GT(step.disagreeing_share, 0.3);
+  ASSERT_TRUE(step.whole_sides);
+  ASSERT_GE(step.frames.size(), 2u);
+  ASSERT_EQ(step.step_costs.size(), step.frames.size() + 1);
+  // The disc moves on through the frames, with the first face before halfway and the second
+  // after: no frame shows both faces or none.
+  const DrawingOutline from_outline = OutlineOf(from), to_outline = OutlineOf(to);
+  const int n = int(step.frames.size());
+  double last_x = 48;
+  for (int k = 1; k <= n; ++k) {
+    const RgbaImage& frame = step.frames[std::size_t(k - 1)];
+    const double t = double(k) / (n + 1);
+    double x = 0, covered = 0;
+    for (int y = 0; y < frame.height; ++y) {
+      for (int c = 0; c < frame.width; ++c) {
+        if (frame.At(c, y)[3] >= 128) x += c + 0.5, covered += 1;
+      }
+    }
+    x /= covered;
+    EXPECT_GT(x, last_x) << "frame " << k;
+    // Near the straight path: the faces pull the lattice a little (block matching sees them).
+    EXPECT_NEAR(x, 48 + 64 * t, 5.0) << "frame " << k;
+    last_x = x;
+    const double side = FaceSide(frame);
+    if (t < 0.5) {
+      EXPECT_LT(side, -6) << "frame " << k;
+    } else if (t > 0.5) {
+      EXPECT_GT(side, 6) << "frame " << k;
+    }
+    const double count = OutlineCount(OutlineOf(frame), from_outline, to_outline);
+    EXPECT_GE(count, 0.75) << "frame " << k;
+    EXPECT_LE(count, 1.3) << "frame " << k;
+  }
+  // Each step is smaller than the cut.
+  const double direct = OutlineStep(from, to);
+  for (double cost : step.step_costs) EXPECT_LT(cost, direct);
+
+  // A disc that only moves agrees, and is composited.
   const StepInbetweens moved =
       MakeStepInbetweens(Disc({34, 48}), Disc({94, 48}), 8, 16, OutlineStep);
   EXPECT_TRUE(moved.agreed) << "disagreeing share " << moved.disagreeing_share;
+  EXPECT_FALSE(moved.whole_sides);
   EXPECT_TRUE(moved.one_outline);
   EXPECT_LT(moved.disagreeing_share, 0.1);
 }

@@ -69,11 +69,16 @@ struct StepInbetweens {
   bool registered = false;
   /// InbetweenStats::disagreeing_share of the frame halfway (t = 0.5); -1 when not made.
   double disagreeing_share = -1;
-  /// The two warps agree on at least 70 % of the halfway frame's drawing; when false no frame is
-  /// made. Registrations that fit can still show different things: a turn from the back to the
-  /// front lowers the matching cost, but the warps then disagree on the face and the body, and
-  /// the frames would morph one into the other.
+  /// The two warps agree on at least 70 % of the halfway frame's drawing. Registrations that fit
+  /// can still show different things: a turn from the back to the front lowers the matching
+  /// cost, but the warps then disagree on the face and the body, and regions taken side by side
+  /// would piece the two drawings together. Then `whole_sides` is set.
   bool agreed = false;
+  /// The frames are not composited: each is one drawing warped whole, `from` forward for
+  /// t < 1/2 and `to` back for t > 1/2 (at t = 1/2 the one whose registration lowered its
+  /// matching cost more), so the step from the last of one to the first of the other is where
+  /// the drawing changes. Set when the warps do not agree (`agreed` false).
+  bool whole_sides = false;
   /// Every made frame's outline count is within [0.75, 1.3] of its sources' (one outline, not
   /// two, not a washed-out one); when false no frame is made.
   bool one_outline = false;
@@ -83,9 +88,10 @@ struct StepInbetweens {
 /// partial Hausdorff distance of their outlines, or the larger of several).
 using StepCost = std::function<double(const RgbaImage& shown, const RgbaImage& next)>;
 
-/// Inbetweens for the step from -> to: registers each onto the other (`registered`), checks the
-/// halfway frame's warps agree (`agreed`), then looks for the fewest n (up to max_inbetweens)
-/// evenly spaced inbetweens (MakeInbetween) whose every step costs at most `good` by
+/// Inbetweens for the step from -> to: registers each onto the other (`registered`), checks
+/// whether the halfway frame's warps agree (`agreed`; when not, the frames are whole warped
+/// drawings, `whole_sides`), then looks for the fewest n (up to max_inbetweens) evenly spaced
+/// inbetweens (MakeInbetween) whose every step costs at most `good` by
 /// `step_cost`: it starts at n = ceil(direct / good) - 1 (even steps cost about direct / (n + 1))
 /// and walks down while n - 1 still fits, or up until n fits, so the n returned fits and n - 1
 /// does not (when n > 1). When even max_inbetweens do not get there (a measure with a floor
@@ -93,10 +99,9 @@ using StepCost = std::function<double(const RgbaImage& shown, const RgbaImage& n
 /// gain over the direct step is returned (fewer, larger steps are still better than a cut, and
 /// more frames would buy little), or none when no n beats the direct step. No frame is made when
 /// the direct step already costs at most `good`, when max_inbetweens is 0, when the registration
-/// fails (`registered`), when the warps disagree (`agreed`), or when a frame of the chosen n draws
-/// two outlines or too few
-/// (`one_outline`). Throws
-/// Error if max_inbetweens is outside [0, 64], `good` is not finite, or as MakeInbetween.
+/// fails (`registered`), or when a frame of the chosen n draws two outlines or too few
+/// (`one_outline`). Throws Error if max_inbetweens is outside [0, 64], `good` is not finite, or
+/// as MakeInbetween.
 StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, int max_inbetweens,
                                   double good, const StepCost& step_cost,
                                   const RegistrationOptions& registration = {},

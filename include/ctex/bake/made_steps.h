@@ -70,10 +70,12 @@ std::vector<CostlyStep> PoseSteps(const AssetContents& contents,
 struct MadeStepsReport {
   int candidates = 0;  ///< steps considered (path steps, then pose steps; within both budgets)
   int made = 0;        ///< steps that got inbetweens
-  int frames = 0;      ///< made frames
-  int refused = 0;     ///< steps left as cuts, the sum of the reasons below
+  /// of those, steps whose warps disagree, made of whole warped drawings
+  /// (StepInbetweens::whole_sides: a view change, a part that appears)
+  int made_whole_sides = 0;
+  int frames = 0;                ///< made frames
+  int refused = 0;               ///< steps left as cuts, the sum of the reasons below
   int refused_registration = 0;  ///< a registration did not fit (StepInbetweens::registered)
-  int refused_disagreement = 0;  ///< the warps disagree (a view change, a part that appears)
   int refused_outline = 0;       ///< a made frame draws two outlines or too few
   int refused_abrupt = 0;        ///< even the made steps would be abrupt
   int refused_no_gain = 0;       ///< no spacing beats the cut
