@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -333,51 +334,62 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
     for (double c : t.costs) t.worst = std::max(t.worst, c);
     return t;
   };
+  // Each n is made at most once (the walks below ask for some twice).
+  std::map<int, Try> tried;
+  auto worst = [&](int n) {
+    auto it = tried.find(n);
+    if (it == tried.end()) it = tried.emplace(n, make(n)).first;
+    return it->second.worst;
+  };
   // The fewest n with every step good. Steps of an even spacing cost about direct / (n + 1), so
-  // the search starts there and walks down while n - 1 still fits, or up until n fits: two or
-  // three tries instead of n.
+  // the search starts there and walks down while n - 1 still fits. When the guess does not fit,
+  // its worst step w predicts that (n + 1) w / good - 1 frames would: that is tried next, and so
+  // on, until one fits (then the walk down, to just above the last that did not), the cap is
+  // reached, or more frames bought less than a tenth of the gain so far (a floor, below).
   const int guess =
       std::clamp(int(std::ceil(direct / std::max(good, 1e-9))) - 1, 1, max_inbetweens);
-  std::optional<Try> chosen;
-  Try t = make(guess);
-  if (t.worst <= good) {
-    for (int n = guess - 1; n >= 1; --n) {
-      Try fewer = make(n);
-      if (fewer.worst > good) break;
-      t = std::move(fewer);
-    }
-    chosen = std::move(t);
+  int chosen_n = 0;
+  if (worst(guess) <= good) {
+    chosen_n = guess;
+    while (chosen_n > 1 && worst(chosen_n - 1) <= good) --chosen_n;
   } else {
-    std::vector<Try> tries;
-    tries.push_back(std::move(t));
-    while (tries.back().worst > good && int(tries.back().frames.size()) < max_inbetweens) {
-      tries.push_back(make(int(tries.back().frames.size()) + 1));
+    int n = guess;
+    double best = worst(guess);
+    while (n < max_inbetweens) {
+      const int next =
+          std::clamp(int(std::ceil(double(n + 1) * worst(n) / good)) - 1, n + 1, max_inbetweens);
+      const double w = worst(next);
+      if (w <= good) {
+        chosen_n = next;
+        while (chosen_n - 1 > n && worst(chosen_n - 1) <= good) --chosen_n;
+        break;
+      }
+      const bool floor = best - w < kForgoneGain * (direct - best);
+      best = std::min(best, w);
+      n = next;
+      if (floor) break;
     }
-    if (tries.back().worst <= good) {
-      chosen = std::move(tries.back());
-    } else {
-      // Even the most frames are not all good (a measure can have a floor a warp does not pass:
+    if (chosen_n == 0) {
+      // No spacing tried is all good (a measure can have a floor a warp does not pass:
       // resampling softens texture the set's metric sees). Still better than the cut when below
       // it, and then the fewest frames that reach nine tenths of the best gain: more would buy
       // little and spend the area other steps need.
-      double best = direct;
-      for (const Try& x : tries) best = std::min(best, x.worst);
+      best = direct;
+      for (const auto& [k, x] : tried) best = std::min(best, x.worst);
       const double enough = best + kForgoneGain * (direct - best);
       if (best < direct) {
-        for (Try& x : tries) {
+        for (const auto& [k, x] : tried) {
           if (x.worst <= enough) {
-            chosen = std::move(x);
+            chosen_n = k;
             break;
           }
         }
-        // The guess itself may already be past the floor: then fewer may be too.
-        for (int n = guess - 1; n >= 1 && int(chosen->frames.size()) == n + 1; --n) {
-          Try fewer = make(n);
-          if (fewer.worst <= enough) chosen = std::move(fewer);
-        }
+        while (chosen_n > 1 && worst(chosen_n - 1) <= enough) --chosen_n;
       }
     }
   }
+  std::optional<Try> chosen;
+  if (chosen_n > 0) chosen = std::move(tried.at(chosen_n));
   if (!chosen) return result;
   result.one_outline = true;
   for (const RgbaImage& frame : chosen->frames) {

@@ -93,15 +93,18 @@ using StepCost = std::function<double(const RgbaImage& shown, const RgbaImage& n
 /// drawings, `whole_sides`), then looks for the fewest n (up to max_inbetweens) evenly spaced
 /// inbetweens (MakeInbetween) whose every step costs at most `good` by
 /// `step_cost`: it starts at n = ceil(direct / good) - 1 (even steps cost about direct / (n + 1))
-/// and walks down while n - 1 still fits, or up until n fits, so the n returned fits and n - 1
-/// does not (when n > 1). When even max_inbetweens do not get there (a measure with a floor
-/// warped frames do not pass), the fewest n tried whose worst step is within a tenth of the best
-/// gain over the direct step is returned (fewer, larger steps are still better than a cut, and
-/// more frames would buy little), or none when no n beats the direct step. No frame is made when
-/// the direct step already costs at most `good`, when max_inbetweens is 0, when the registration
-/// fails (`registered`), or when a frame of the chosen n draws two outlines or too few
-/// (`one_outline`). Throws Error if max_inbetweens is outside [0, 64], `good` is not finite, or
-/// as MakeInbetween.
+/// and walks down while n - 1 still fits; when the guess does not fit, its worst step w predicts
+/// n' = (n + 1) w / good - 1 frames, which are tried next, and so on, until some n' fits (then the
+/// walk down, to just above the last that did not), the cap is reached, or more frames bought
+/// less than a tenth of the gain over the direct step so far. So the n returned fits and n - 1
+/// does not (when n > 1). When no n tried gets there (a measure with a floor warped frames do
+/// not pass), the fewest n whose worst step is within a tenth of the best gain tried is returned
+/// (walking down from the fewest tried while still within it: fewer, larger steps are still
+/// better than a cut, and more frames would buy little), or none when no n beats the direct
+/// step. Each n is made once. No frame is made when the direct step already costs at most
+/// `good`, when max_inbetweens is 0, when the registration fails (`registered`), or when a frame
+/// of the chosen n draws two outlines or too few (`one_outline`). Throws Error if max_inbetweens
+/// is outside [0, 64], `good` is not finite, or as MakeInbetween.
 StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, int max_inbetweens,
                                   double good, const StepCost& step_cost,
                                   const RegistrationOptions& registration = {},
