@@ -302,8 +302,14 @@ test("made frames: the counts, records and rects are the C API's", async () => {
 
 test("the player shows a made step's frames between its ends, each with a valid rect", async () => {
   const asset = await ctex.load(madePath);
-  const steps = madeSteps(asset);
+  // The made steps the planned tables take straight from a to b (most of them: a path may still
+  // find a cheaper way round a made step, which is then shown inside that path only).
+  const steps = madeSteps(asset).filter((step) => {
+    const path = asset.findPath(step.from, step.to);
+    return path.length === 2 && path[0] === step.from && path[1] === step.to;
+  });
   assert.ok(steps.length > 0);
+  assert.ok(2 * steps.length > madeSteps(asset).length, "most made steps are first moves");
   const player = new ctex.Player(asset);
   let shown = 0;
   for (const step of steps) {
