@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <optional>
 #include <string>
@@ -35,6 +36,9 @@ constexpr double kFewestOutline = 0.75, kMostOutline = 1.3;
 // When no spacing makes every step good: the share of the best spacing's gain over the cut that
 // fewer frames may forgo.
 constexpr double kForgoneGain = 0.1;
+// Whole warped drawings: how many evenly spaced t the switch between the two sides is chosen
+// among (WholeSidesSwitch).
+constexpr int kSwitchSamples = 6;
 
 // Premultiplied float RGBA with, per pixel, the registration residual of the square drawn there.
 struct Canvas {
@@ -276,6 +280,35 @@ RgbaImage MakeInbetween(const RgbaImage& from, const RgbaImage& to, const Regist
   return Straight(out);
 }
 
+float WholeSidesSwitch(const RgbaImage& from, const RgbaImage& to, const Registration& forward,
+                       const Registration& backward) {
+  CheckCanvas(from, forward, "the first drawing");
+  CheckCanvas(to, backward, "the second drawing");
+  // Samples t_k = k / (m + 1), k = 0 .. m + 1; the switch after t_k shows from warped by t_k,
+  // then to warped back from t_(k+1).
+  constexpr int m = kSwitchSamples;
+  std::vector<DrawingOutline> forward_at{OutlineOf(from)}, backward_at;
+  for (int k = 1; k <= m; ++k) {
+    const float t = float(k) / float(m + 1);
+    forward_at.push_back(OutlineOf(WarpDrawing(from, forward, InterpolateLattice(forward, t))));
+    backward_at.push_back(
+        OutlineOf(WarpDrawing(to, backward, InterpolateLattice(backward, 1 - t))));
+  }
+  backward_at.push_back(OutlineOf(to));
+  // The least switch; ties go to the one nearest halfway (then the earlier).
+  int best = -1;
+  double best_cost = 0;
+  for (int k = 0; k <= m; ++k) {
+    const double cost = PartialHausdorff(forward_at[std::size_t(k)], backward_at[std::size_t(k)]);
+    const auto off_middle = [m](int j) { return std::abs(2 * j - m); };
+    if (best < 0 || cost < best_cost || (cost == best_cost && off_middle(k) < off_middle(best))) {
+      best = k;
+      best_cost = cost;
+    }
+  }
+  return float(2 * best + 1) / float(2 * (m + 1));
+}
+
 StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, int max_inbetweens,
                                   double good, const StepCost& step_cost,
                                   const RegistrationOptions& registration,
@@ -301,16 +334,14 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
   result.disagreeing_share = halfway.disagreeing_share;
   result.agreed = halfway.disagreeing_share <= kMostDisagreeing;
   // Where the warps disagree on much of the drawing, regions picked side by side would piece
-  // two different drawings together: each frame is then one drawing warped, `from` up to
-  // halfway and `to` after (at halfway the better fit), with one switch between them.
+  // two different drawings together: each frame is then one drawing warped, `from` before the
+  // switch and `to` after. The switch goes where the two warps look most alike, so that the
+  // step where the drawing changes is as small as it can be.
   result.whole_sides = !result.agreed;
-  const bool halfway_from =
-      forward.cost_after * backward.cost_before <= backward.cost_after * forward.cost_before;
+  if (result.whole_sides) result.switch_at = WholeSidesSwitch(from, to, forward, backward);
   auto frame_at = [&](float t) {
     if (!result.whole_sides) return MakeInbetween(from, to, forward, backward, t, options);
-    if (t < 0.5f || (t == 0.5f && halfway_from)) {
-      return WarpDrawing(from, forward, InterpolateLattice(forward, t));
-    }
+    if (t < result.switch_at) return WarpDrawing(from, forward, InterpolateLattice(forward, t));
     return WarpDrawing(to, backward, InterpolateLattice(backward, 1.0f - t));
   };
   const DrawingOutline from_outline = OutlineOf(from), to_outline = OutlineOf(to);

@@ -222,7 +222,7 @@ TEST(StepInbetweens, NoneWhereTheRegistrationFails) {
 // A disc that turns its face from one side to the other: the outline stays, the inside shows
 // something else. The registration fits the outline, but the warps disagree on the face, so
 // regions taken side by side would piece the two faces together: each frame is one face
-// warped whole, the first before halfway and the second after.
+// warped whole, the first before the switch and the second after.
 RgbaImage Face(glm::vec2 centre, float side) {
   return Render(
       [centre, side](glm::vec2 p) {
@@ -252,6 +252,29 @@ double FaceSide(const RgbaImage& image) {
   return face > 0 && disc > 0 ? face_x / face - disc_x / disc : 0.0;
 }
 
+// The switch goes where the two warped drawings are most alike: no other sampled pair of warps
+// (from by t_k, to back from t_(k+1)) is nearer than the one it switches between.
+TEST(StepInbetweens, TheSwitchIsWhereTheWarpsAreMostAlike) {
+  const RgbaImage from = Face({48, 48}, -1), to = Face({112, 48}, 1);
+  const Registration forward = RegisterDrawings(from, to), backward = RegisterDrawings(to, from);
+  const float s = WholeSidesSwitch(from, to, forward, backward);
+  ASSERT_GT(s, 0.0f);
+  ASSERT_LT(s, 1.0f);
+  std::printf("face: switch at t = %.3f\n", s);
+  // The pair of warps it switches between, against every other sampled pair.
+  auto switch_cost = [&](int k) {
+    const float t0 = float(k) / 7, t1 = float(k + 1) / 7;
+    const RgbaImage a = k == 0 ? from : WarpDrawing(from, forward, InterpolateLattice(forward, t0));
+    const RgbaImage b =
+        k == 6 ? to : WarpDrawing(to, backward, InterpolateLattice(backward, 1 - t1));
+    return OutlineStep(a, b);
+  };
+  const int chosen = int(std::lround(s * 14 - 1)) / 2;
+  EXPECT_NEAR(s, (2 * chosen + 1) / 14.0f, 1e-6);
+  for (int k = 0; k <= 6; ++k) EXPECT_LE(switch_cost(chosen), switch_cost(k)) << k;
+  EXPECT_THROW(WholeSidesSwitch(from, RgbaImage(16, 16), forward, backward), Error);
+}
+
 TEST(StepInbetweens, WholeWarpedDrawingsWhereTheWarpsDisagree) {
   const RgbaImage from = Face({48, 48}, -1), to = Face({112, 48}, 1);
   const StepInbetweens step = MakeStepInbetweens(from, to, 5, 4, OutlineStep);
@@ -261,8 +284,10 @@ TEST(StepInbetweens, WholeWarpedDrawingsWhereTheWarpsDisagree) {
   ASSERT_TRUE(step.whole_sides);
   ASSERT_GE(step.frames.size(), 2u);
   ASSERT_EQ(step.step_costs.size(), step.frames.size() + 1);
-  // The disc moves on through the frames, with the first face before halfway and the second
+  // The disc moves on through the frames, with the first face before the switch and the second
   // after: no frame shows both faces or none.
+  EXPECT_GT(step.switch_at, 0.0f);
+  EXPECT_LT(step.switch_at, 1.0f);
   const DrawingOutline from_outline = OutlineOf(from), to_outline = OutlineOf(to);
   const int n = int(step.frames.size());
   double last_x = 48;
@@ -281,9 +306,9 @@ TEST(StepInbetweens, WholeWarpedDrawingsWhereTheWarpsDisagree) {
     EXPECT_NEAR(x, 48 + 64 * t, 5.0) << "frame " << k;
     last_x = x;
     const double side = FaceSide(frame);
-    if (t < 0.5) {
+    if (t < step.switch_at) {
       EXPECT_LT(side, -6) << "frame " << k;
-    } else if (t > 0.5) {
+    } else {
       EXPECT_GT(side, 6) << "frame " << k;
     }
     const double count = OutlineCount(OutlineOf(frame), from_outline, to_outline);

@@ -57,6 +57,15 @@ RgbaImage MakeInbetween(const RgbaImage& from, const RgbaImage& to, const Regist
                         const Registration& backward, float t, const InbetweenOptions& options = {},
                         InbetweenStats* stats = nullptr);
 
+/// Where whole warped drawings (StepInbetweens::whole_sides) should switch from `from` to `to`:
+/// from warped forward by t and to warped back by 1 - t are compared at t = k / 7, k = 0 .. 7
+/// (the drawings themselves at the ends), and the switch after the k whose pair of outlines is
+/// nearest (partial Hausdorff distance; ties nearest halfway) is returned as (2k + 1) / 14, so
+/// that frames before it show `from`. The nearest pair is often early: `to` warped back almost
+/// to `from`'s pose is most like `from`. Throws Error as MakeInbetween for mismatched sizes.
+float WholeSidesSwitch(const RgbaImage& from, const RgbaImage& to, const Registration& forward,
+                       const Registration& backward);
+
 /// The inbetweens made for one step from -> to, and what they cost.
 struct StepInbetweens {
   std::vector<RgbaImage> frames;  ///< m_1 .. m_n, evenly spaced (t = k / (n + 1)); empty: a cut
@@ -75,10 +84,12 @@ struct StepInbetweens {
   /// would piece the two drawings together. Then `whole_sides` is set.
   bool agreed = false;
   /// The frames are not composited: each is one drawing warped whole, `from` forward for
-  /// t < 1/2 and `to` back for t > 1/2 (at t = 1/2 the one whose registration lowered its
-  /// matching cost more), so the step from the last of one to the first of the other is where
-  /// the drawing changes. Set when the warps do not agree (`agreed` false).
+  /// t < switch_at and `to` back for t >= switch_at, so the step from the last of one to the
+  /// first of the other is where the drawing changes. Set when the warps do not agree (`agreed`
+  /// false).
   bool whole_sides = false;
+  /// With `whole_sides`, where the drawing changes (WholeSidesSwitch), in (0, 1).
+  float switch_at = 0.5f;
   /// Every made frame's outline count is within [0.75, 1.3] of its sources' (one outline, not
   /// two, not a washed-out one); when false no frame is made.
   bool one_outline = false;
