@@ -377,8 +377,13 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
   // its worst step w predicts that (n + 1) w / good - 1 frames would: that is tried next, and so
   // on, until one fits (then the walk down, to just above the last that did not), the cap is
   // reached, or more frames bought less than a tenth of the gain so far (a floor, below).
-  const int guess =
-      std::clamp(int(std::ceil(direct / std::max(good, 1e-9))) - 1, 1, max_inbetweens);
+  // Frames n where steps of about `cost` each come under good, as a count in [low, the cap]
+  // (clamped before the conversion: a good of 0 would ask for infinitely many).
+  auto frames_for = [&](double cost, int low) {
+    const double n = std::ceil(cost / std::max(good, 1e-9)) - 1;
+    return int(std::clamp(n, double(low), double(max_inbetweens)));
+  };
+  const int guess = frames_for(direct, 1);
   int chosen_n = 0;
   if (worst(guess) <= good) {
     chosen_n = guess;
@@ -387,8 +392,7 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
     int n = guess;
     double best = worst(guess);
     while (n < max_inbetweens) {
-      const int next =
-          std::clamp(int(std::ceil(double(n + 1) * worst(n) / good)) - 1, n + 1, max_inbetweens);
+      const int next = frames_for(double(n + 1) * worst(n), n + 1);
       const double w = worst(next);
       if (w <= good) {
         chosen_n = next;

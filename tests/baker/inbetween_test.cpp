@@ -202,6 +202,18 @@ TEST(StepInbetweens, AFloorAboveGoodGetsTheFewestNearTheBestGain) {
       << step.frames.size() << " made";
 }
 
+// A good threshold of 0 (a set whose drawn steps cost nothing) asks for more frames than any cap:
+// the search stays within the cap and still returns the fewest near the best gain.
+TEST(StepInbetweens, AGoodOfZeroStaysWithinTheCap) {
+  const RgbaImage a = Disc({34, 48}), b = Disc({94, 48});
+  const StepInbetweens step = MakeStepInbetweens(a, b, 8, 0.0, OutlineStep);
+  ASSERT_TRUE(step.registered);
+  ASSERT_FALSE(step.frames.empty());
+  EXPECT_LE(step.frames.size(), 8u);
+  ASSERT_EQ(step.step_costs.size(), step.frames.size() + 1);
+  for (double cost : step.step_costs) EXPECT_LT(cost, OutlineStep(a, b));
+}
+
 TEST(StepInbetweens, NoneWhenTheStepIsAlreadyGoodOrOff) {
   const RgbaImage a = Disc({44, 48}), b = Disc({50, 48});
   EXPECT_TRUE(MakeStepInbetweens(a, b, 4, 20, OutlineStep).frames.empty());
