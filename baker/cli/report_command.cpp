@@ -158,10 +158,13 @@ int RunRenderPath(Args& args) {
     std::printf("# k frame clip:index offset_x offset_y scale blend_from blend_weight\n");
     for (std::size_t i = 0; i < states.size(); ++i) {
       const SpriteState& s = states[i];
-      const FrameInfo& f = a.frames[std::size_t(s.frame)];
-      std::printf("%zu %d %s:%d %.3f %.3f %.4f %d %.3f\n", i, s.frame,
-                  a.clips[std::size_t(f.clip)].name.c_str(), f.index_in_clip, s.offset.x,
-                  s.offset.y, s.scale, s.blend_from_frame, s.blend_weight);
+      // A made frame (past the drawn ones) is listed under the clip of the step it is in.
+      const FrameInfo f = a.ShownFrame(s.frame);
+      const std::string index =
+          f.index_in_clip >= 0 ? std::to_string(f.index_in_clip) : std::string("made");
+      std::printf("%zu %d %s:%s %.3f %.3f %.4f %d %.3f\n", i, s.frame,
+                  a.clips[std::size_t(f.clip)].name.c_str(), index.c_str(), s.offset.x, s.offset.y,
+                  s.scale, s.blend_from_frame, s.blend_weight);
     }
   }
   if (quiet) return 0;
