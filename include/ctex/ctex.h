@@ -389,8 +389,9 @@ typedef struct ctex_player_options {
  * formula with its blend_from_* fields (blend_from_position, blend_from_anchor) and mix the two:
  * each pixel is (1 - blend_weight) x the frame + blend_weight x the from-frame (premultiplied), or
  * draw the frame, then the from-frame over it with alpha blend_weight. blend_weight = 1 - t /
- * mix_time, t the animation time since the costly jump (include/ctex/player.h, SpriteState, has the
- * whole rule). */
+ * mix_time, t the animation time since the costly jump; the steps of a made step (frames the
+ * bake drew for a cut) never start one (include/ctex/player.h, SpriteState, has the whole
+ * rule). */
 typedef struct ctex_sprite_state {
   int32_t frame; /* -1 before the first play */
   int32_t clip, source_file, subimage;

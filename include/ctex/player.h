@@ -209,7 +209,9 @@ struct WanderOptions {
 /// at the step and decaying from there as the frame's offset would have without the jump. Its
 /// weight is linear in the animation time t since the step: blend_weight = 1 - t / mix_time
 /// while t < mix_time, 0 afterwards (blend_from_frame is then -1). A later costly jump replaces
-/// the hint; drawn steps (a clip's next frame) never start one.
+/// the hint; drawn steps (a clip's next frame) never start one, nor do the steps into, between
+/// and out of a made step's frames (Asset::IsMade), whatever their cost: they are the bake's
+/// inbetweens for that cut, and a dissolve over them would draw two outlines again.
 struct SpriteState {
   /// -1 before the first Play. May be a made frame (Asset::IsMade, >= FrameCount(): an inbetween
   /// shown inside its step), which has no source file (source_file -1): draw it from the atlas

@@ -28,9 +28,9 @@ constexpr int kDrawn = 12;  // two clips of 6; the made frames are 12, 13, 14
 // Two clips, 0..5 and 6..11, chained inside each and joined by one costly jump 3 - 8 that the
 // paths between the clips take; the step 3 -> 8 has three made frames (12, 13, 14) on the canvas
 // of frame 3's clip (200 x 100) with the anchor where the bake puts it, at 3's anchor advanced
-// by its velocity (104, 50); each step of it costs 0.5, the exit 0.6. An atlas of one page holds
-// every frame.
-bake::AssetContents MadeContents() {
+// by its velocity (104, 50); each step of it costs `made_cost` (0.5), the exit `exit_cost` (0.6).
+// An atlas of one page holds every frame.
+bake::AssetContents MadeContents(float made_cost = 0.5f, float exit_cost = 0.6f) {
   std::vector<test::Edge> edges;
   for (int i = 0; i + 1 < 6; ++i) edges.push_back({i, i + 1, 1.0f, 0.5f});
   for (int i = 6; i + 1 < 12; ++i) edges.push_back({i, i + 1, 1.0f, 0.5f});
@@ -42,7 +42,7 @@ bake::AssetContents MadeContents() {
   bake::MadeStepData step;
   step.from = 3;
   step.to = 8;
-  step.exit_cost = 0.6f;
+  step.exit_cost = exit_cost;
   for (int k = 0; k < 3; ++k) {
     bake::MadeFrameData m;
     m.width = 200;
@@ -51,7 +51,7 @@ bake::AssetContents MadeContents() {
     m.centroid = {104.0f + float(k), 50.0f};
     m.pixel_volume = 900.0f + 50.0f * float(k);
     m.bounds = {90, 40, 120, 70};
-    m.cost = 0.5f;
+    m.cost = made_cost;
     step.frames.push_back(m);
     atlas.sprites.push_back({0, 30 * k, 30, 30, 30, 90, 40});
   }
@@ -277,6 +277,68 @@ TEST(MadeFrames, PlayerShowsThemAndReportsOneTransition) {
   EXPECT_EQ(arrived[0].request, request);
   const auto changed = test::OfType(events, PlayerEventType::kFrameChanged);
   EXPECT_EQ(changed.size(), 8u);  // 2, 3, the three made frames, 8, 9, 10
+}
+
+// The states of `ticks` Updates at 24 Hz after a GoTo(10) from frame 1 with `options`.
+std::vector<SpriteState> GoToStates(const Asset& asset, const PlayerOptions& options, int ticks) {
+  std::vector<SpriteState> states;
+  Player player;
+  EXPECT_TRUE(player.Init(asset, options).IsOk());
+  EXPECT_TRUE(player.Play(1).IsOk());
+  Steps(player, 1);
+  EXPECT_TRUE(player.GoTo(10).IsOk());
+  for (int k = 0; k < ticks; ++k) {
+    SpriteState state;
+    EXPECT_TRUE(player.Update(1.0f / 24.0f, &state).IsOk());
+    states.push_back(state);
+  }
+  return states;
+}
+
+// A made step whose steps cost more than good (as where one warped drawing gives way to the
+// other): its qualities say so, but no crossfade hint dissolves a into m_1 or m_n into b, which
+// would draw two outlines over the frames made to avoid them. The same cut shown without its
+// made frames gets its hint.
+TEST(MadeFrames, NoCrossfadeHintInsideAMadeStep) {
+  const Opened o(MadeContents(2.0f, 2.0f));  // good 1, abrupt 3: every step is kInspect
+  ASSERT_TRUE(o.status.IsOk()) << o.status.Message();
+  const Asset& asset = o.asset;
+  PlayerOptions options;
+  options.mix_time = 0.5f;  // 12 ticks: a hint would cover every made frame and b
+  const std::vector<SpriteState> made = GoToStates(asset, options, 10);
+  std::vector<int> frames;
+  for (const SpriteState& s : made) frames.push_back(s.frame);
+  EXPECT_EQ(std::vector<int>(frames.begin(), frames.begin() + 8),
+            (std::vector<int>{2, 3, 12, 13, 14, 8, 9, 10}));
+  for (const SpriteState& s : made) {
+    SCOPED_TRACE("frame " + std::to_string(s.frame));
+    EXPECT_EQ(s.blend_from_frame, -1);
+    EXPECT_EQ(s.blend_weight, 0.0f);
+  }
+  // The qualities are reported as they are: the step into m_1 is one kInspect transition.
+  {
+    Player player;
+    ASSERT_TRUE(player.Init(asset, options).IsOk());
+    ASSERT_TRUE(player.Play(1).IsOk());
+    Steps(player, 1);
+    test::Drain(player);
+    ASSERT_TRUE(player.GoTo(10).IsOk());
+    Steps(player, 8);
+    const auto transitions = test::OfType(test::Drain(player), PlayerEventType::kTransition);
+    ASSERT_EQ(transitions.size(), 1u);
+    EXPECT_EQ(transitions[0].frame, 12);
+    EXPECT_FLOAT_EQ(transitions[0].cost, 2.0f);
+    EXPECT_EQ(transitions[0].quality, TransitionQuality::kInspect);
+  }
+
+  // Without its made frames the step 3 -> 8 is a cut of the same quality, and is hinted.
+  options.resequence.show_inbetweens = false;
+  const std::vector<SpriteState> cut = GoToStates(asset, options, 6);
+  ASSERT_EQ(cut[2].frame, 8);
+  EXPECT_EQ(cut[2].blend_from_frame, 3);
+  EXPECT_GT(cut[2].blend_weight, 0.0f);
+  EXPECT_EQ(cut[3].frame, 9);
+  EXPECT_EQ(cut[3].blend_from_frame, 3);  // still fading
 }
 
 TEST(MadeFrames, RequestsDuringAMadeStepFinishItFirst) {

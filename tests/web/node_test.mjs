@@ -311,8 +311,12 @@ test("the player shows a made step's frames between its ends, each with a valid 
   assert.ok(steps.length > 0);
   assert.ok(2 * steps.length > madeSteps(asset).length, "most made steps are first moves");
   const player = new ctex.Player(asset);
-  let shown = 0;
+  let shown = 0, costly = 0;
   for (const step of steps) {
+    // A step of it above good would start a crossfade hint at a drawn jump; here none may.
+    const costs = [asset.transitionCost(step.from, step.first), asset.transitionCost(step.last, step.to)];
+    for (let f = step.first; f < step.last; f++) costs.push(asset.transitionCost(f, f + 1));
+    if (costs.some((c) => !(c < asset.thresholds.good))) costly++;
     player.play(step.from);
     const request = player.goto(step.to);
     const frames = [step.from];
@@ -320,6 +324,8 @@ test("the player shows a made step's frames between its ends, each with a valid 
     for (let tick = 0; tick < 600 && !arrived; tick++) {
       const s = player.update(1 / 60);
       if (s.frame !== frames[frames.length - 1]) frames.push(s.frame);
+      assert.equal(s.blendFromFrame, -1, `${step.from} -> ${step.to}: a crossfade over made frames`);
+      assert.equal(s.blendWeight, 0);
       if (asset.isMade(s.frame)) {
         shown++;
         // Drawn as any frame: its clip's (the step's first frame's) fps and placement.
@@ -344,6 +350,7 @@ test("the player shows a made step's frames between its ends, each with a valid 
     assert.equal(transitions, 1, `${step.from} -> ${step.to}: one transition`);
   }
   assert.ok(shown >= steps.length);
+  assert.ok(costly > 0, "no made step has a step above good: the crossfade check is empty");
   asset.close();
 });
 
