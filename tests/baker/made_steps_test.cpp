@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "ctex/path.h"
 #include "ctex/player.h"
 #include "ctex/resequence.h"
+#include "run_bake.h"
 #include "test_drawings.h"
 #include "test_images.h"
 
@@ -343,6 +345,53 @@ TEST(MadeSteps, RenderPathDrawsThemFromTheAtlas) {
     }
   }
 }
+
+#ifdef CTEX_BAKE_EXE
+TEST(MadeSteps, RenderPathListsTheMadeFramesOfItsStep) {
+  // `ctex-bake render-path --list` on a path through a made step: one line per state, the made
+  // frames named by the clip of the step they are in and "made" (it once indexed the drawn frames
+  // with a made frame's number), none of them crossfaded.
+  const std::string dir = test::ScratchDir("made_steps_list");
+  const std::string path = dir + "/sheet.ctex";
+  WriteAssetFiles(path, SheetBake().contents);
+  const std::unique_ptr<OpenedAsset> opened = OpenAsset(path);
+  const MadeStepData& step = opened->contents.made_steps.front();
+  const test::CommandResult run =
+      test::RunBake("render-path " + path + " " + std::to_string(step.from) + " " +
+                    std::to_string(step.to) + " -o " + dir + "/frames/ --list --hold 0 --quiet");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::istringstream lines(run.output);
+  std::string line;
+  std::vector<int> listed;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    int k = 0, frame = -1, blend_from = 0;
+    std::string name;
+    float offset_x, offset_y, scale, blend_weight = -1.0f;
+    ASSERT_TRUE(fields >> k >> frame >> name >> offset_x >> offset_y >> scale >> blend_from >>
+                blend_weight)
+        << line;
+    listed.push_back(frame);
+    const std::string& clip =
+        opened->contents.clips[std::size_t(opened->contents.frames[std::size_t(step.from)].clip)]
+            .name;
+    if (opened->view().IsMade(frame)) {
+      EXPECT_EQ(name, clip + ":made") << line;
+      EXPECT_EQ(blend_from, -1) << line;
+      EXPECT_EQ(blend_weight, 0.0f) << line;
+    } else {
+      EXPECT_EQ(name.find(":made"), std::string::npos) << line;
+    }
+  }
+  const MadeStepRecord made =
+      opened->view().MadeStep(opened->view().FindMadeStep(step.from, step.to));
+  std::vector<int> expected = {step.from};
+  for (int k = 0; k < made.frame_count; ++k) expected.push_back(made.first_frame + k);
+  expected.push_back(step.to);
+  EXPECT_EQ(listed, expected) << run.output;
+}
+#endif
 
 }  // namespace
 }  // namespace ctex::bake
