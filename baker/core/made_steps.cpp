@@ -4,6 +4,7 @@
 #include "ctex/bake/made_steps.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -88,6 +89,163 @@ MadeFrameData Measure(const RgbaImage& image, int x0, int y0, int width, int hei
   return m;
 }
 
+// A transition's (source, target's) worst steps, for ordering the costly steps: its costliest
+// candidates, costliest first (indices into the candidate list; count of them), and the worst
+// of its other shown steps (drawn motion and filled steps count 0). Past the tracked ones, a
+// transition's steps are taken to be good.
+constexpr int kTrackedSteps = 4;
+struct TransitionWorst {
+  std::array<int, kTrackedSteps> step{};
+  std::array<float, kTrackedSteps> cost{};
+  int count = 0;
+  float floor = 0.0f;
+};
+
+void AddStep(TransitionWorst& w, int candidate, float cost) {
+  if (candidate < 0) {
+    w.floor = std::max(w.floor, cost);
+    return;
+  }
+  int k = std::min(w.count, kTrackedSteps - 1);
+  if (w.count == kTrackedSteps && !(cost > w.cost[std::size_t(k)])) return;
+  w.count = std::min(w.count + 1, kTrackedSteps);
+  for (; k > 0 && cost > w.cost[std::size_t(k - 1)]; --k) {
+    w.step[std::size_t(k)] = w.step[std::size_t(k - 1)];
+    w.cost[std::size_t(k)] = w.cost[std::size_t(k - 1)];
+  }
+  w.step[std::size_t(k)] = candidate;
+  w.cost[std::size_t(k)] = cost;
+}
+
+void RemoveStep(TransitionWorst& w, int candidate) {
+  int k = 0;
+  while (k < w.count && w.step[std::size_t(k)] != candidate) ++k;
+  if (k == w.count) return;
+  for (; k + 1 < w.count; ++k) {
+    w.step[std::size_t(k)] = w.step[std::size_t(k + 1)];
+    w.cost[std::size_t(k)] = w.cost[std::size_t(k + 1)];
+  }
+  --w.count;
+}
+
+// At most this many transitions are followed (targets sampled evenly beyond it).
+constexpr std::size_t kMaxOrderedTransitions = std::size_t(1) << 20;
+
+// The candidates `steps` (the path steps, largest uses x excess first) in the order a greedy
+// takes them by what they save the transitions' worst steps: each pick is the step that, made
+// good, lowers the worst steps of the transitions whose worst it is the most (each to the larger
+// of its next worst step and good); then those transitions' next worst steps count. The steps
+// that lower no transition's worst step follow in their order. O(N^2) first moves.
+std::vector<CostlyStep> OrderByWorstSteps(const AssetContents& a, int fill_window,
+                                          std::vector<CostlyStep> steps) {
+  const int n = int(a.frames.size());
+  const int candidates = int(steps.size());
+  if (n < 2 || candidates < 2) return steps;
+  std::vector<int> candidate_of(a.neighbours.size(), -1);
+  for (int c = 0; c < candidates; ++c) {
+    const long e = FindEdge(a, steps[std::size_t(c)].from, steps[std::size_t(c)].to);
+    if (e >= 0) candidate_of[std::size_t(e)] = c;
+  }
+  const std::vector<int> next = NextFrames(a.clips);
+  // The shown step s -> x: 0 for drawn motion and filled steps, else its continuity error.
+  auto shown = [&](int s, int x, int* candidate) {
+    *candidate = -1;
+    if (x == next[std::size_t(s)]) return 0.0f;
+    const FrameInfo &fs = a.frames[std::size_t(s)], &fx = a.frames[std::size_t(x)];
+    if (fs.clip == fx.clip && x - s > 1 && x - s <= fill_window) return 0.0f;
+    const long e = FindEdge(a, s, x);
+    if (e < 0) return 0.0f;
+    *candidate = candidate_of[std::size_t(e)];
+    const float cost = a.continuity[std::size_t(e)];
+    return std::isfinite(cost) ? cost : 0.0f;
+  };
+  const std::size_t stride =
+      std::max<std::size_t>(1, std::size_t(n) * std::size_t(n) / kMaxOrderedTransitions + 1);
+  std::vector<TransitionWorst> worst;
+  std::vector<TransitionWorst> to_target(static_cast<std::size_t>(n));
+  std::vector<std::uint8_t> known(static_cast<std::size_t>(n));
+  std::vector<int> chain;
+  for (int t = 0; t < n; t += int(stride)) {
+    // Each frame's path to t is its first move and then that frame's path: the worst steps
+    // follow by memo, each first move read once.
+    std::fill(known.begin(), known.end(), 0);
+    to_target[std::size_t(t)] = TransitionWorst();
+    known[std::size_t(t)] = 1;
+    for (int s = 0; s < n; ++s) {
+      int cur = s;
+      chain.clear();
+      while (!known[std::size_t(cur)] && int(chain.size()) <= n) {
+        chain.push_back(cur);
+        const int move = a.FirstMove(cur, t);
+        if (move < 0 || move >= n || move == cur) break;  // no path: nothing to count
+        cur = move;
+      }
+      const bool reached = known[std::size_t(cur)] != 0;
+      for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+        TransitionWorst w;
+        if (reached) {
+          const int move = a.FirstMove(*it, t);
+          w = to_target[std::size_t(move)];
+          int candidate = -1;
+          const float cost = shown(*it, move, &candidate);
+          AddStep(w, candidate, cost);
+        }
+        to_target[std::size_t(*it)] = w;
+        known[std::size_t(*it)] = 1;
+      }
+    }
+    for (int s = 0; s < n; ++s) {
+      if (s != t && to_target[std::size_t(s)].count > 0) worst.push_back(to_target[std::size_t(s)]);
+    }
+  }
+  // What picking each candidate saves now, and which transitions it is among the worst of. The
+  // saving is counted in cubes, c^3 - rest^3: lowering one transition's worst step from 6 to 3
+  // counts more than lowering eight from 3 to 2, so the tail goes first (measured against the
+  // plain difference, squares and fifth powers in docs/benchmarks.md, "Made inbetweens").
+  const double good = a.good_threshold;
+  auto cube = [](double x) { return x * x * x; };
+  auto saving = [good, cube](const TransitionWorst& w) {
+    if (w.count == 0) return 0.0;
+    const double rest = std::max({w.count > 1 ? double(w.cost[1]) : 0.0, double(w.floor), good});
+    return std::max(0.0, cube(double(w.cost[0])) - cube(rest));
+  };
+  std::vector<double> gain(static_cast<std::size_t>(candidates), 0.0);
+  std::vector<std::vector<std::uint32_t>> among(static_cast<std::size_t>(candidates));
+  for (std::size_t i = 0; i < worst.size(); ++i) {
+    const TransitionWorst& w = worst[i];
+    gain[std::size_t(w.step[0])] += saving(w);
+    for (int k = 0; k < w.count; ++k)
+      among[std::size_t(w.step[std::size_t(k)])].push_back(std::uint32_t(i));
+  }
+  std::vector<CostlyStep> ordered;
+  std::vector<std::uint8_t> picked(static_cast<std::size_t>(candidates), 0);
+  for (;;) {
+    int best = -1;
+    for (int c = 0; c < candidates; ++c) {
+      if (!picked[std::size_t(c)] && gain[std::size_t(c)] > 0 &&
+          (best < 0 || gain[std::size_t(c)] > gain[std::size_t(best)])) {
+        best = c;
+      }
+    }
+    if (best < 0) break;
+    picked[std::size_t(best)] = 1;
+    ordered.push_back(steps[std::size_t(best)]);
+    for (std::uint32_t i : among[std::size_t(best)]) {
+      // Made good, the step leaves the transition's list: its next worst is the one to lower.
+      TransitionWorst& w = worst[i];
+      const int first = w.step[0];
+      const double before = saving(w);
+      RemoveStep(w, best);
+      if (w.count == 0) continue;
+      gain[std::size_t(w.step[0])] += first == best ? saving(w) : saving(w) - before;
+    }
+  }
+  for (int c = 0; c < candidates; ++c) {
+    if (!picked[std::size_t(c)]) ordered.push_back(steps[std::size_t(c)]);
+  }
+  return ordered;
+}
+
 // Why a step stays a cut (MadeStepsReport's counts).
 enum class Refusal { kNone, kPlacement, kRegistration, kOutline, kAbrupt, kNoGain };
 
@@ -157,7 +315,7 @@ std::vector<CostlyStep> CostlyPathSteps(const AssetContents& a, int fill_window)
     if (gain(x) != gain(y)) return gain(x) > gain(y);
     return std::make_pair(x.from, x.to) < std::make_pair(y.from, y.to);
   });
-  return steps;
+  return OrderByWorstSteps(a, fill_window, std::move(steps));
 }
 
 std::vector<CostlyStep> PoseSteps(const AssetContents& a, const std::vector<CostlyStep>& taken) {

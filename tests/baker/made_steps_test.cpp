@@ -124,6 +124,66 @@ TEST(MadeSteps, OffByDefaultAndTheSameAssetOtherwise) {
   EXPECT_GT(2 * straight, int(on.made_steps.size()));
 }
 
+// Three clips of five in a row, joined end to start: X = 4 -> 5 (continuity 2) and
+// Y = 9 -> 10 (2.5), the same backward. X is the first move of more targets (every frame past
+// it) but the worst step of fewer transitions: every path from the first or second clip into the
+// third takes Y, the costlier. Made good, Y lowers the worst step of 50 transitions (25 from 2.5
+// to good, 25 from 2.5 to X's 2), X that of 25 (from 2 to good). So Y comes first, though
+// uses x excess (X 10 x 1, Y 5 x 1.5) puts X first.
+TEST(MadeSteps, CostlyStepsComeInTheOrderTheyLowerTransitionsWorstSteps) {
+  AssetContents a;
+  for (int c = 0; c < 3; ++c) {
+    ClipInfo clip;
+    clip.name = "clip" + std::to_string(c);
+    clip.first_frame = 5 * c;
+    clip.frame_count = 5;
+    a.clips.push_back(clip);
+    for (int i = 0; i < 5; ++i) {
+      FrameInfo f;
+      f.clip = c;
+      f.index_in_clip = i;
+      a.frames.push_back(f);
+    }
+  }
+  // The chain 0 - 1 - ... - 14, every step of weight 1; continuity 0 forward inside a clip, 0.5
+  // back, and the joins' own both ways.
+  auto join_cost = [](int lo) { return lo == 4 ? 2.0f : lo == 9 ? 2.5f : 0.0f; };
+  NeighbourGraph graph;
+  graph.offsets.push_back(0);
+  for (int i = 0; i < 15; ++i) {
+    for (int j : {i - 1, i + 1}) {
+      if (j < 0 || j >= 15) continue;
+      graph.neighbours.push_back(std::uint32_t(j));
+      graph.frame_distance.push_back(1.0f);
+      graph.graph_weight.push_back(1.0f);
+      graph.is_temporal.push_back(1);
+      const float join = join_cost(std::min(i, j));
+      a.continuity.push_back(join > 0 ? join : j == i + 1 ? 0.0f : 0.5f);
+    }
+    graph.offsets.push_back(std::uint32_t(graph.neighbours.size()));
+  }
+  a.offsets = graph.offsets;
+  a.neighbours = graph.neighbours;
+  a.first_moves = ComputePathTables(graph, graph.graph_weight).moves;
+  a.good_threshold = 1.0f;
+  const std::vector<CostlyStep> steps = CostlyPathSteps(a, 1);
+  ASSERT_EQ(steps.size(), 4u);  // X and Y both ways; the steps back inside a clip cost 0.5
+  auto is = [](const CostlyStep& s, int from, int to) { return s.from == from && s.to == to; };
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_TRUE(is(steps[std::size_t(k)], 9, 10) || is(steps[std::size_t(k)], 10, 9));
+    EXPECT_TRUE(is(steps[std::size_t(k + 2)], 4, 5) || is(steps[std::size_t(k + 2)], 5, 4));
+  }
+  const auto x = std::find_if(steps.begin(), steps.end(), [&](auto& s) { return is(s, 4, 5); });
+  const auto y = std::find_if(steps.begin(), steps.end(), [&](auto& s) { return is(s, 9, 10); });
+  ASSERT_NE(x, steps.end());
+  ASSERT_NE(y, steps.end());
+  EXPECT_EQ(x->uses, 10);  // toward every frame of the second and third clips
+  EXPECT_EQ(y->uses, 5);
+  EXPECT_GT(double(x->uses) * (x->cost - a.good_threshold),
+            double(y->uses) * (y->cost - a.good_threshold));
+}
+
 TEST(MadeSteps, EveryMadeStepIsACostlyPathStepOrAPoseStepMadeCheaper) {
   const AssetContents& a = SheetBake().contents;
   ASSERT_FALSE(a.made_steps.empty()) << "no step of the arm sheet got inbetweens";

@@ -49,11 +49,15 @@ struct CostlyStep {
 inline constexpr float kPoseStepShare = 0.5f;
 
 /// The steps a -> b that the first-move tables of `contents` take (a first move of some target)
-/// whose continuity error is above good (finite), largest gain first (uses x (cost - good): what
-/// inbetweens can save over every path that takes the step; ties by (a, b)): those a
-/// drawn frame does not carry on from. Left out: steps Resequence fills with drawn frames (b
-/// ahead of a in its clip, at most fill_window frames) and steps between clips of different draw
-/// scales. O(N^2) first moves.
+/// whose continuity error is above good (finite): those a drawn frame does not carry on from.
+/// Left out: steps Resequence fills with drawn frames (b ahead of a in its clip, at most
+/// fill_window frames) and steps between clips of different draw scales. In the order a greedy
+/// takes them by what they save the transitions' worst steps: every (source, target)'s table path
+/// is followed, and each pick is the step that, made good, lowers the transitions whose worst step
+/// it is the most in total (each to the larger of its next worst step and good); then those
+/// transitions' next worst steps count. The steps that are no transition's worst follow, largest
+/// uses x (cost - good) first (ties by (a, b)). O(N^2) first moves (targets sampled evenly past
+/// 2^20 transitions).
 std::vector<CostlyStep> CostlyPathSteps(const AssetContents& contents, int fill_window);
 
 /// The steps out of a pose that `taken` does not hold: every edge a -> b of the graph whose a has
