@@ -8,7 +8,7 @@ import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
 import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
-import { PerformanceObserver } from "node:perf_hooks";
+import { PerformanceObserver, performance } from "node:perf_hooks";
 import { test } from "node:test";
 import { pathToFileURL } from "node:url";
 import v8 from "node:v8";
@@ -391,14 +391,20 @@ const collectGarbage = runInNewContext("gc");
 // `work` returns its sum, kept in a local: a double stored in a closure's variable would box.
 // `work` runs twice after the collection: once to have the JIT compile it again (a full
 // collection may drop compiled code, whose recompiling grows the heap), then measured.
+// Only collections that start while `work` runs count: the observer's entries arrive later, and
+// in the 50 ms it waits for them the runner or a timer may collect for reasons of its own.
 function collectionsDuring(work) {
   collectGarbage();
   work();
-  let count = 0;
-  const observer = new PerformanceObserver((list) => { count += list.getEntries().length; });
+  let count = 0, start = 0, end = 0;
+  const observer = new PerformanceObserver((list) => {
+    for (const e of list.getEntries()) if (e.startTime >= start && e.startTime <= end) count++;
+  });
   observer.observe({ entryTypes: ["gc"] });
   const before = process.memoryUsage().heapUsed;
+  start = performance.now();
   const sum = work();
+  end = performance.now();
   const after = process.memoryUsage().heapUsed;
   return new Promise((resolve) => setTimeout(() => {
     observer.disconnect();
