@@ -78,9 +78,7 @@ void RegisterSegmented(const Segmented& s, double scale, int w, int h, float* in
   Resample(s.Ink(), s.crop_width, s.crop_height, wx, wy, w, h, row_pass, ink);
   Resample(s.Cover(), s.crop_width, s.crop_height, wx, wy, w, h, row_pass, cover.data());
   for (int p = 0; p < pixels; ++p) {
-    // lround of a value in [0, 255], exactly, without a library call: the sum is exact in
-    // double and the value is not negative, so truncation is the rounding half up.
-    coverage[p] = std::uint8_t(int(double(std::clamp(cover[p], 0.0f, 1.0f) * 255.0f) + 0.5));
+    coverage[p] = internal::UnitToByte(cover[p]);
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -28,6 +29,14 @@ T Median(std::vector<T> values) {
 /// madvise; elsewhere nothing): large buffers written once, such as the registered images of
 /// hundreds of megabytes, cost more to fault in with 4 KiB pages than to fill. Only a hint.
 void AskForHugePages(void* data, std::size_t bytes);
+
+/// std::lround(clamp(v, 0, 1) * 255) as a byte, exactly, without the library call (which per
+/// pixel is a measurable share of the bake): the sum is exact in double and not negative, so
+/// truncation is the rounding half up. NaN gives 0.
+inline std::uint8_t UnitToByte(float v) {
+  if (!(v > 0.0f)) return 0;
+  return std::uint8_t(int(double(std::min(v, 1.0f) * 255.0f) + 0.5));
+}
 
 /// `value` printed with the printf `format`, which takes one double ("%.3g", "%.2f").
 std::string FormatNumber(double value, const char* format = "%.3g");

@@ -12,6 +12,7 @@
 #include "ctex/bake/edges.h"
 #include "ctex/bake/error.h"
 #include "drawing_pixels.h"
+#include "helpers.h"
 
 namespace ctex::bake {
 
@@ -149,13 +150,11 @@ RgbaImage Straight(const Canvas& c) {
   const std::size_t n = std::size_t(c.width) * c.height;
   for (std::size_t p = 0; p < n; ++p) {
     const float a = std::clamp(c.rgba[p * 4 + 3], 0.0f, 1.0f);
-    const std::uint8_t alpha = std::uint8_t(std::lround(a * 255.0f));
+    const std::uint8_t alpha = internal::UnitToByte(a);
     image.pixels[p * 4 + 3] = alpha;
     if (alpha == 0) continue;
-    for (int k = 0; k < 3; ++k) {
-      const float v = std::clamp(c.rgba[p * 4 + k] / a, 0.0f, 1.0f);
-      image.pixels[p * 4 + k] = std::uint8_t(std::lround(v * 255.0f));
-    }
+    for (int k = 0; k < 3; ++k)
+      image.pixels[p * 4 + k] = internal::UnitToByte(c.rgba[p * 4 + k] / a);
   }
   return image;
 }

@@ -78,7 +78,7 @@ void Measure(const CoverAt& cover_at, int w, const Box& box, const LoadOptions& 
 template <class Pixels>
 void KeepTrimmed(const Pixels& px, int w, bool has_alpha, const std::array<float, 3>& key,
                  const float* cover, Segmented& out) {
-  auto byte = [](float v) { return std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  auto byte = [](float v) { return UnitToByte(v); };
   out.trimmed = RgbaImage(out.crop_width, out.crop_height);
   for (int y = 0; y < out.crop_height; ++y) {
     const std::size_t src = std::size_t(y + out.crop_y0) * w + out.crop_x0;
