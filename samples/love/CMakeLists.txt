@@ -39,6 +39,17 @@ add_test(NAME ctex_love_synth
 set_tests_properties(ctex_love_synth PROPERTIES FIXTURES_REQUIRED ctex_love_asset
                                                 FIXTURES_SETUP ctex_love_log TIMEOUT 300)
 set_property(GLOBAL PROPERTY CTEX_LOVE_DATA ${love_dir})
+# The same frames with made frames (inbetweens) for a few steps: the sample reads their records
+# back through its ffi.cdef and makes their quads from the atlas (a few seconds).
+add_test(NAME ctex_love_synth_bake_made
+         COMMAND ctex-bake bake ${love_dir}/frames -o ${love_dir}/made/sprite.ctex --inbetweens 4
+                 --inbetween-steps 16 --quiet)
+set_tests_properties(ctex_love_synth_bake_made PROPERTIES FIXTURES_REQUIRED ctex_love_frames
+                                                          FIXTURES_SETUP ctex_love_made TIMEOUT 300)
+add_test(NAME ctex_love_synth_made
+         COMMAND ${love_run} ${love_dir}/made/sprite.ctex $<TARGET_FILE:ctex_runtime_shared>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/keys.txt ${love_dir}/made/run wave walk - jump made)
+set_tests_properties(ctex_love_synth_made PROPERTIES FIXTURES_REQUIRED ctex_love_made TIMEOUT 300)
 
 set(love_girl ${PROJECT_SOURCE_DIR}/../shared/data/sprites/cute-girl/frames)
 if(EXISTS ${love_girl})

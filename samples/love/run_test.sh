@@ -3,11 +3,12 @@
 # The LÖVE sample under ctest (samples/love/CMakeLists.txt): plays SPRITE.ctex in Xvfb with the
 # key script, then checks the log of states it went through and the screenshot it took.
 #
-#   run_test.sh SAMPLE_DIR SPRITE.ctex LIBCTEX KEYS OUT_DIR IDLE WALK RUN JUMP
+#   run_test.sh SAMPLE_DIR SPRITE.ctex LIBCTEX KEYS OUT_DIR IDLE WALK RUN JUMP [made]
 #
-# IDLE WALK RUN JUMP: the clip names the sample should pick for each mode ("-" for none).
+# IDLE WALK RUN JUMP: the clip names the sample should pick for each mode ("-" for none). "made":
+# the asset holds made frames (baked with --inbetweens), which the sample must report loading.
 set -euo pipefail
-sample=$1 asset=$2 lib=$3 keys=$4 out=$5 idle=$6 walk=$7 run=$8 jump=$9
+sample=$1 asset=$2 lib=$3 keys=$4 out=$5 idle=$6 walk=$7 run=$8 jump=$9 want_made=${10:-}
 mkdir -p "$out"
 shot=$out/shot.png
 log=$out/log.txt
@@ -79,6 +80,9 @@ made=$(sed -n 's/^ctex .*, \([0-9]*\) made frames$/\1/p' "$log")
 bad_made=$(awk -v m="${made:-0}" '$1 == "tick" && $6 ~ /^made:/ {
   k = substr($6, 6); if ((k !~ /^[0-9]+$/ || k + 0 >= m + 0) && n++ < 3) print }' "$log")
 [ -z "$bad_made" ] || fail "made frames outside [0, ${made:-0}): $bad_made"
+if [ "$want_made" = made ] && [ "${made:-0}" -le 0 ]; then
+  fail "the asset should hold made frames, but the sample loaded none"
+fi
 
 # ---- the screenshot: the sprite drawn inside the window, not blank ----
 background=$(convert "$shot" -format "%[pixel:p{0,0}]" info:)
