@@ -217,12 +217,15 @@ std::vector<CostlyStep> OrderByWorstSteps(const AssetContents& a, int fill_windo
     for (int k = 0; k < w.count; ++k)
       among[std::size_t(w.step[std::size_t(k)])].push_back(std::uint32_t(i));
   }
+  // The gains are sums kept by adding and taking away: what is left below a billionth of the
+  // largest is rounding, not a saving.
+  const double no_saving = 1e-9 * *std::max_element(gain.begin(), gain.end());
   std::vector<CostlyStep> ordered;
   std::vector<std::uint8_t> picked(static_cast<std::size_t>(candidates), 0);
   for (;;) {
     int best = -1;
     for (int c = 0; c < candidates; ++c) {
-      if (!picked[std::size_t(c)] && gain[std::size_t(c)] > 0 &&
+      if (!picked[std::size_t(c)] && gain[std::size_t(c)] > no_saving &&
           (best < 0 || gain[std::size_t(c)] > gain[std::size_t(best)])) {
         best = c;
       }
