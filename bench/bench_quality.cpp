@@ -441,6 +441,12 @@ void InbetweenRows(const Options& o, const std::vector<std::pair<int, int>>& pai
       }
       ++made_steps;
       const double cost = step(r.metric, shown, next);
+      if (cost > abrupt) {
+        // Which one, for a person to look at (render-path of from -> to draws it).
+        std::fprintf(stderr,
+                     "%s: made step %d -> %d, step %d of %d: %.2f of the abrupt threshold\n",
+                     o.name.c_str(), s.from, s.to, k + 1, s.frame_count + 1, cost / abrupt);
+      }
       made_steps_above += cost > abrupt;
       worst_made = std::max(worst_made, cost);
       shown = next;
