@@ -61,11 +61,11 @@ class Placement {
 
   /// Lets `seconds` of animation time pass: the hint ages, and in kInPlace the offsets decay.
   void Evolve(double seconds, const PlayerOptions& options);
-  /// Places the step `from` -> `to`: at a jump the velocity-matching correction and, when
-  /// `hint_allowed` and its quality is not good, a crossfade hint from `from`; in kExtract the
-  /// drawn motion goes to the root delta.
-  void Step(const Asset& asset, int from, int to, bool jump, bool hint_allowed,
-            TransitionQuality quality, const PlayerOptions& options);
+  /// Places the step `from` -> `to`: at a jump the velocity-matching correction and, when its
+  /// quality is not good and neither end is a made frame, a crossfade hint from `from`; in
+  /// kExtract the drawn motion goes to the root delta.
+  void Step(const Asset& asset, int from, int to, bool jump, TransitionQuality quality,
+            const PlayerOptions& options);
   /// Writes offset, position, scale and the blend_* fields of `*state` for `frame` on screen, of
   /// a clip drawn at `draw_scale` (ClipRecord::draw_scale).
   void Write(const Asset& asset, const FrameRecord& frame, float draw_scale,
@@ -114,7 +114,7 @@ inline void Placement::Evolve(double seconds, const PlayerOptions& options) {
   }
 }
 
-inline void Placement::Step(const Asset& asset, int from, int to, bool jump, bool hint_allowed,
+inline void Placement::Step(const Asset& asset, int from, int to, bool jump,
                             TransitionQuality quality, const PlayerOptions& options) {
   const FrameRecord before = asset.Frame(from), after = asset.Frame(to);
   const glm::vec2 shift_before = Shift(before.clip), shift_after = Shift(after.clip);
@@ -125,7 +125,10 @@ inline void Placement::Step(const Asset& asset, int from, int to, bool jump, boo
     kick_x = k.x;
     kick_y = k.y;
   }
-  if (jump && hint_allowed && quality != TransitionQuality::kGood && options.mix_time > 0.0f) {
+  // Not on the steps into, between and out of a made step's frames: they are the bake's
+  // inbetweens for that cut, and a dissolve over them would draw two outlines again.
+  if (jump && quality != TransitionQuality::kGood && options.mix_time > 0.0f &&
+      !asset.IsMade(from) && !asset.IsMade(to)) {
     // The from-frame stays where it is on screen at the step and decays as it would have.
     blend_frame_ = from;
     blend_x_ = off_x_, blend_y_ = off_y_, blend_u_ = off_u_, blend_v_ = off_v_;

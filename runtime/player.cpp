@@ -504,10 +504,7 @@ bool Player::Advance() {
     cost = next == frame_ ? 0.0f : asset_.TransitionCost(frame_, next);
     quality = Classify(cost, options_.resequence.thresholds.value_or(asset_.DefaultThresholds()));
   }
-  // The steps into, through and out of a made step's frames are its drawn inbetweens: no
-  // crossfade hint there, a dissolve over them would draw two outlines again.
-  const bool hint = jump && !asset_.IsMade(frame_) && !asset_.IsMade(next);
-  placement_->Step(asset_, frame_, next, jump, hint, quality, options_);
+  placement_->Step(asset_, frame_, next, jump, quality, options_);
   Show(next, cost, quality, jump, wrapped, previous);
   return true;
 }
