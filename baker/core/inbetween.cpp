@@ -279,6 +279,16 @@ RgbaImage MakeInbetween(const RgbaImage& from, const RgbaImage& to, const Regist
   return Straight(out);
 }
 
+namespace {
+
+// `drawing` warped along `registration` by t: the frame at t of one side of whole warped drawings
+// (from forward by t, to back by 1 - t).
+RgbaImage WarpedBy(const RgbaImage& drawing, const Registration& registration, float t) {
+  return WarpDrawing(drawing, registration, InterpolateLattice(registration, t));
+}
+
+}  // namespace
+
 float WholeSidesSwitch(const RgbaImage& from, const RgbaImage& to, const Registration& forward,
                        const Registration& backward) {
   CheckCanvas(from, forward, "the first drawing");
@@ -289,9 +299,8 @@ float WholeSidesSwitch(const RgbaImage& from, const RgbaImage& to, const Registr
   std::vector<DrawingOutline> forward_at{OutlineOf(from)}, backward_at;
   for (int k = 1; k <= m; ++k) {
     const float t = float(k) / float(m + 1);
-    forward_at.push_back(OutlineOf(WarpDrawing(from, forward, InterpolateLattice(forward, t))));
-    backward_at.push_back(
-        OutlineOf(WarpDrawing(to, backward, InterpolateLattice(backward, 1 - t))));
+    forward_at.push_back(OutlineOf(WarpedBy(from, forward, t)));
+    backward_at.push_back(OutlineOf(WarpedBy(to, backward, 1.0f - t)));
   }
   backward_at.push_back(OutlineOf(to));
   // The least switch; ties go to the one nearest halfway (then the earlier).
@@ -340,8 +349,7 @@ StepInbetweens MakeStepInbetweens(const RgbaImage& from, const RgbaImage& to, in
   if (result.whole_sides) result.switch_at = WholeSidesSwitch(from, to, forward, backward);
   auto frame_at = [&](float t) {
     if (!result.whole_sides) return MakeInbetween(from, to, forward, backward, t, options);
-    if (t < result.switch_at) return WarpDrawing(from, forward, InterpolateLattice(forward, t));
-    return WarpDrawing(to, backward, InterpolateLattice(backward, 1.0f - t));
+    return t < result.switch_at ? WarpedBy(from, forward, t) : WarpedBy(to, backward, 1.0f - t);
   };
   const DrawingOutline from_outline = OutlineOf(from), to_outline = OutlineOf(to);
   // n evenly spaced frames and their worst step.
