@@ -89,6 +89,13 @@ MadeFrameData Measure(const RgbaImage& image, int x0, int y0, int width, int hei
   return m;
 }
 
+// Resequence shows a -> b with the drawn frames between them (ResequenceOptions::fill_window):
+// b a few frames ahead of a in its clip.
+bool IsFilled(const AssetContents& a, int from, int to, int fill_window) {
+  return a.frames[std::size_t(from)].clip == a.frames[std::size_t(to)].clip && to - from > 1 &&
+         to - from <= fill_window;
+}
+
 // A transition's (source, target's) worst steps, for ordering the costly steps: its costliest
 // candidates, costliest first (indices into the candidate list; count of them), and the worst
 // of its other shown steps (drawn motion and filled steps count 0). Past the tracked ones, a
@@ -135,9 +142,10 @@ constexpr std::size_t kMaxOrderedTransitions = std::size_t(1) << 20;
 // takes them by what they save the transitions' worst steps: each pick is the step that, made
 // good, lowers the worst steps of the transitions whose worst it is the most (each to the larger
 // of its next worst step and good); then those transitions' next worst steps count. The steps
-// that lower no transition's worst step follow in their order. O(N^2) first moves.
-std::vector<CostlyStep> OrderByWorstSteps(const AssetContents& a, int fill_window,
-                                          std::vector<CostlyStep> steps) {
+// that lower no transition's worst step follow in their order. `next`: NextFrames(a.clips).
+// O(N^2) first moves.
+std::vector<CostlyStep> OrderByWorstSteps(const AssetContents& a, const std::vector<int>& next,
+                                          int fill_window, std::vector<CostlyStep> steps) {
   const int n = int(a.frames.size());
   const int candidates = int(steps.size());
   if (n < 2 || candidates < 2) return steps;
@@ -146,13 +154,10 @@ std::vector<CostlyStep> OrderByWorstSteps(const AssetContents& a, int fill_windo
     const long e = FindEdge(a, steps[std::size_t(c)].from, steps[std::size_t(c)].to);
     if (e >= 0) candidate_of[std::size_t(e)] = c;
   }
-  const std::vector<int> next = NextFrames(a.clips);
   // The shown step s -> x: 0 for drawn motion and filled steps, else its continuity error.
   auto shown = [&](int s, int x, int* candidate) {
     *candidate = -1;
-    if (x == next[std::size_t(s)]) return 0.0f;
-    const FrameInfo &fs = a.frames[std::size_t(s)], &fx = a.frames[std::size_t(x)];
-    if (fs.clip == fx.clip && x - s > 1 && x - s <= fill_window) return 0.0f;
+    if (x == next[std::size_t(s)] || IsFilled(a, s, x, fill_window)) return 0.0f;
     const long e = FindEdge(a, s, x);
     if (e < 0) return 0.0f;
     *candidate = candidate_of[std::size_t(e)];
@@ -181,17 +186,19 @@ std::vector<CostlyStep> OrderByWorstSteps(const AssetContents& a, int fill_windo
         cur = move;
       }
       const bool reached = known[std::size_t(cur)] != 0;
-      for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      // Back along the chain: each frame's first move is the next frame in it (the last's, cur).
+      for (std::size_t i = chain.size(); i-- > 0;) {
+        const int frame = chain[i];
         TransitionWorst w;
         if (reached) {
-          const int move = a.FirstMove(*it, t);
+          const int move = i + 1 < chain.size() ? chain[i + 1] : cur;
           w = to_target[std::size_t(move)];
           int candidate = -1;
-          const float cost = shown(*it, move, &candidate);
+          const float cost = shown(frame, move, &candidate);
           AddStep(w, candidate, cost);
         }
-        to_target[std::size_t(*it)] = w;
-        known[std::size_t(*it)] = 1;
+        to_target[std::size_t(frame)] = w;
+        known[std::size_t(frame)] = 1;
       }
     }
     for (int s = 0; s < n; ++s) {
@@ -301,8 +308,8 @@ std::vector<CostlyStep> CostlyPathSteps(const AssetContents& a, int fill_window)
       const int to = int(a.neighbours[e]);
       const float cost = a.continuity[e];
       if (uses[e] == 0 || !std::isfinite(cost) || !(cost > a.good_threshold)) continue;
+      if (IsFilled(a, from, to, fill_window)) continue;
       const FrameInfo& t = a.frames[std::size_t(to)];
-      if (t.clip == f.clip && to - from > 1 && to - from <= fill_window) continue;  // filled
       if (a.clips[std::size_t(f.clip)].draw_scale != a.clips[std::size_t(t.clip)].draw_scale) {
         continue;
       }
@@ -318,7 +325,7 @@ std::vector<CostlyStep> CostlyPathSteps(const AssetContents& a, int fill_window)
     if (gain(x) != gain(y)) return gain(x) > gain(y);
     return std::make_pair(x.from, x.to) < std::make_pair(y.from, y.to);
   });
-  return OrderByWorstSteps(a, fill_window, std::move(steps));
+  return OrderByWorstSteps(a, next, fill_window, std::move(steps));
 }
 
 std::vector<CostlyStep> PoseSteps(const AssetContents& a, const std::vector<CostlyStep>& taken) {
