@@ -8,6 +8,7 @@
 #include "ctex/bake/error.h"
 #include "ctex/bake/file_util.h"
 #include "ctex/bake/image.h"
+#include "helpers.h"
 #include "image_input.h"
 
 namespace ctex::bake {
@@ -57,9 +58,7 @@ void WriteImage(const std::string& path, const RgbaImage& image, bool with_alpha
 
 void WriteImage(const std::string& path, const GrayImage& image) {
   std::vector<std::uint8_t> bytes(image.pixels.size());
-  std::transform(image.pixels.begin(), image.pixels.end(), bytes.begin(), [](float v) {
-    return std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
-  });
+  std::transform(image.pixels.begin(), image.pixels.end(), bytes.begin(), internal::UnitToByte);
   WritePixels(path, image.width, image.height, 1, bytes.data());
 }
 

@@ -78,7 +78,6 @@ void Measure(const CoverAt& cover_at, int w, const Box& box, const LoadOptions& 
 template <class Pixels>
 void KeepTrimmed(const Pixels& px, int w, bool has_alpha, const std::array<float, 3>& key,
                  const float* cover, Segmented& out) {
-  auto byte = [](float v) { return UnitToByte(v); };
   out.trimmed = RgbaImage(out.crop_width, out.crop_height);
   for (int y = 0; y < out.crop_height; ++y) {
     const std::size_t src = std::size_t(y + out.crop_y0) * w + out.crop_x0;
@@ -87,10 +86,10 @@ void KeepTrimmed(const Pixels& px, int w, bool has_alpha, const std::array<float
     for (int x = 0; x < out.crop_width; ++x, dst += 4) {
       const float a = cover_row[x];
       if (has_alpha) {
-        for (int c = 0; c < 4; ++c) dst[c] = byte(px(src + x, c));
+        for (int c = 0; c < 4; ++c) dst[c] = UnitToByte(px(src + x, c));
       } else if (a > 0.0f) {
-        for (int c = 0; c < 3; ++c) dst[c] = byte((px(src + x, c) - (1.0f - a) * key[c]) / a);
-        dst[3] = byte(a);
+        for (int c = 0; c < 3; ++c) dst[c] = UnitToByte((px(src + x, c) - (1.0f - a) * key[c]) / a);
+        dst[3] = UnitToByte(a);
       }  // background stays (0, 0, 0, 0)
     }
   }

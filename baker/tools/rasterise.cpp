@@ -9,6 +9,8 @@
 
 #include "ctex/bake/tools/rasterise.h"
 
+#include "../core/helpers.h"
+
 namespace ctex::bake {
 
 struct RenderScratch::Buffers {
@@ -56,7 +58,7 @@ struct Tables {
     for (int i = 0; i <= 4096; ++i) {
       const float c = i / 4096.0f;
       const float s = c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
-      to_srgb[i] = std::uint8_t(std::lround(std::clamp(s, 0.0f, 1.0f) * 255));
+      to_srgb[i] = internal::UnitToByte(s);
     }
   }
 };
